@@ -1,0 +1,469 @@
+// Bench suite `grid`: the paper's grid algorithms (section 4) on a 1280x1024 sphere-on-plane patch
+// at e ~ 0.65 from the default camera, against PCL, Open3D and OpenCV on the same data in the same
+// run, and against the memory floor of each operation (reading its inputs and writing its outputs
+// once). Then the paper's Table 3: overlap detection by nearest-point search on each of the
+// paper's representations.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <span>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "bench/grid/peers.h"
+#include "bench/grid/timing.h"
+#include "bench/report.h"
+#include "pipeline/core/representations.h"
+#include "pipeline/geometry/nearest_point.h"
+#include "pipeline/geometry/normals.h"
+#include "pipeline/geometry/triangulate.h"
+#include "sim/default_rig.h"
+#include "sim/sphere_on_plane.h"
+
+namespace gridscan::bench {
+namespace {
+
+constexpr int kReps = 21;     // our operations and the floors: a few ms each
+constexpr int kPeerReps = 5;  // the peers: 20 ms to seconds each
+constexpr double kPi = 3.14159265358979323846;
+
+std::string format(const char* fmt, auto... args) {
+  char buffer[2048];
+  std::snprintf(buffer, sizeof buffer, fmt, args...);
+  return buffer;
+}
+
+// ---- The memory floor ----
+
+using Bytes = std::span<const std::byte>;
+template <typename T>
+Bytes bytesOf(const T* data, std::size_t count) {
+  return {reinterpret_cast<const std::byte*>(data), count * sizeof(T)};
+}
+
+// Reads every input byte once (a sum the compiler cannot drop) and writes `out_bytes` bytes of
+// `out` once, split over `threads` threads: what no implementation of the operation can beat.
+double floorMs(const std::vector<Bytes>& inputs, std::vector<std::byte>& out, std::size_t out_bytes,
+               int threads) {
+  static volatile std::uint64_t sink;
+  auto part = [&](int t) {
+    std::uint64_t sum = 0;
+    for (const Bytes in : inputs) {
+      const std::size_t words = in.size() / 8;
+      const std::size_t begin = words * std::size_t(t) / std::size_t(threads);
+      const std::size_t end = words * std::size_t(t + 1) / std::size_t(threads);
+      const auto* p = reinterpret_cast<const std::uint64_t*>(in.data());
+      for (std::size_t i = begin; i < end; ++i) sum += p[i];
+    }
+    const std::size_t begin = out_bytes * std::size_t(t) / std::size_t(threads);
+    const std::size_t end = out_bytes * std::size_t(t + 1) / std::size_t(threads);
+    std::memset(out.data() + begin, int(sum & 0x7f), end - begin);
+    sink = sink + sum;
+  };
+  out.resize(std::max(out.size(), out_bytes));
+  return medianMs(kReps, [&] {
+    std::vector<std::jthread> workers;
+    for (int t = 1; t < threads; ++t) workers.emplace_back(part, t);
+    part(0);
+  });
+}
+
+// ---- Data for the peers ----
+
+OrganizedCloud organized(const DepthPatch& patch) {
+  OrganizedCloud cloud{patch.width(), patch.height(), std::vector<float>(3 * patch.depth().size())};
+  for (int v = 0; v < patch.height(); ++v)
+    for (int u = 0; u < patch.width(); ++u) {
+      const Eigen::Vector3f p = patch.point(u, v);
+      std::copy(p.data(), p.data() + 3, cloud.xyz.begin() + 3 * (std::ptrdiff_t(v) * patch.width() + u));
+    }
+  return cloud;
+}
+
+// The valid points of `patch` moved by `to_frame` (3 floats each), and their pixel indices.
+std::vector<float> validPoints(const DepthPatch& patch, const Pose& to_frame,
+                               std::vector<std::int32_t>& pixels) {
+  std::vector<float> xyz;
+  pixels.clear();
+  for (int v = 0; v < patch.height(); ++v)
+    for (int u = 0; u < patch.width(); ++u)
+      if (patch.valid(u, v)) {
+        const Eigen::Vector3d p = to_frame * patch.point(u, v).cast<double>();
+        xyz.insert(xyz.end(), {float(p.x()), float(p.y()), float(p.z())});
+        pixels.push_back(v * patch.width() + u);
+      }
+  return xyz;
+}
+
+// ---- Triangle sets ----
+
+Triangles canonical(const Triangles& in) {
+  Triangles out;
+  out.reserve(in.size());
+  for (auto t : in) {  // rotate the smallest index first, keeping the winding
+    std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+    out.push_back(t);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+struct SetComparison {
+  std::size_t equal = 0, ours_only = 0, peer_only = 0, near_threshold = 0;
+};
+
+// Counts the triangles in both sets and in one only; and of those in one only, how many have an
+// edge whose slope (connectivity.h) is within 25% of max_slope, where our depth-step test and
+// PCL's 3D angle test can fall on different sides.
+SetComparison compareTriangles(const Triangles& ours, const Triangles& peer,
+                               const DepthPatch& patch, float max_slope) {
+  const Triangles a = canonical(ours), b = canonical(peer);
+  Triangles only_a, only_b;
+  std::set_difference(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(only_a));
+  std::set_difference(b.begin(), b.end(), a.begin(), a.end(), std::back_inserter(only_b));
+  SetComparison c{a.size() - only_a.size(), only_a.size(), only_b.size(), 0};
+  const CameraIntrinsics& in = patch.camera().intrinsics();
+  const int w = patch.width();
+  auto slope = [&](std::uint32_t i, std::uint32_t j) {
+    const int du = std::abs(int(i % unsigned(w)) - int(j % unsigned(w)));
+    const int dv = std::abs(int(i / unsigned(w)) - int(j / unsigned(w)));
+    const double s = std::sqrt(du * du / (in.fx * in.fx) + dv * dv / (in.fy * in.fy));
+    const double di = patch.depth()[i], dj = patch.depth()[j];
+    return std::abs(di - dj) / (s * std::max(di, dj));
+  };
+  for (const Triangles* only : {&only_a, &only_b})
+    for (const auto& t : *only) {
+      bool near = false;
+      for (int k = 0; k < 3; ++k) {
+        const double r = slope(t[std::size_t(k)], t[std::size_t((k + 1) % 3)]) / max_slope;
+        near |= r > 0.75 && r < 1.25;
+      }
+      c.near_threshold += near;
+    }
+  return c;
+}
+
+// ---- Normal accuracy ----
+
+// Pixels whose 21x21 neighbourhood (the widest peer window) lies on one surface of the scene and
+// which see it at less than 75 degrees of incidence: where every method should be right.
+std::vector<std::size_t> accuracyPixels(const DepthPatch& patch, const sim::SphereOnPlane& scene) {
+  const int w = patch.width(), h = patch.height(), r = 10;
+  auto label = [&](int u, int v) {
+    const float d = patch.depth()(u, v);
+    return std::isnan(d) ? 0 : d == float(scene.plane_z) ? 1 : 2;
+  };
+  std::vector<std::size_t> out;
+  for (int v = r; v < h - r; ++v)
+    for (int u = r; u < w - r; ++u) {
+      const int l = label(u, v);
+      if (l == 0 || label(u - r, v) != l || label(u + r, v) != l || label(u, v - r) != l ||
+          label(u, v + r) != l || label(u - r, v - r) != l || label(u + r, v + r) != l ||
+          label(u - r, v + r) != l || label(u + r, v - r) != l)
+        continue;
+      const Eigen::Vector3d p = patch.point(u, v).cast<double>();
+      if (scene.normalAt(p).dot(-p.normalized()) > std::cos(75 * kPi / 180))
+        out.push_back(std::size_t(v) * std::size_t(w) + std::size_t(u));
+    }
+  return out;
+}
+
+struct Accuracy {
+  double median = 0, p99 = 0;  // degrees, sign ignored (Open3D's normals are unoriented)
+  double missing = 0;          // fraction of the pixels with no normal
+};
+
+Accuracy accuracy(const DepthPatch& patch, const sim::SphereOnPlane& scene,
+                  const std::vector<std::size_t>& pixels, auto normal_of) {
+  std::vector<double> errors;
+  std::size_t missing = 0;
+  for (const std::size_t i : pixels) {
+    const Eigen::Vector3d n = normal_of(i);
+    if (!n.allFinite() || n.norm() == 0) {
+      ++missing;
+      continue;
+    }
+    const int u = int(i % std::size_t(patch.width())), v = int(i / std::size_t(patch.width()));
+    const Eigen::Vector3d truth = scene.normalAt(patch.point(u, v).cast<double>());
+    errors.push_back(std::atan2(n.cross(truth).norm(), std::abs(n.dot(truth))) * 180 / kPi);
+  }
+  std::sort(errors.begin(), errors.end());
+  if (errors.empty()) return {0, 0, 1};
+  return {errors[errors.size() / 2], errors[errors.size() * 99 / 100],
+          double(missing) / double(pixels.size())};
+}
+
+std::string describe(const Accuracy& a) {
+  return format("normal error vs analytic on %s: median %.4f deg, p99 %.4f deg, %.2f%% missing",
+                "interior pixels (21x21 on one surface, incidence < 75 deg)", a.median, a.p99,
+                100 * a.missing);
+}
+
+}  // namespace
+
+int run(const char* out_path) {
+  Report report("grid");
+  const auto camera = CameraModel::shared(sim::defaultCameraIntrinsics());
+  const sim::SphereOnPlane scene;
+  const DepthPatch patch = sim::renderDepth(scene, camera);
+  const Pose second_pose = sim::orbitPose(scene.sphere_centre, {0.05, 0.16, 0.0});
+  const DepthPatch second = sim::renderDepth(scene, camera, second_pose);
+  const std::size_t pixels = patch.depth().size();
+  const double ray_bytes = double(camera->rayTableBytes());
+  const std::string input = format("input: 1280x1024 sphere-on-plane, e = %.3f, default camera",
+                                   patch.acquisitionRatio());
+  std::printf("%s; second view e = %.3f, %zu valid points\n", input.c_str(),
+              second.acquisitionRatio(), second.validCount());
+  std::vector<std::byte> scratch;
+
+  // ---- Triangulation ----
+  const ConnectivityOptions connectivity;
+  GridMesh mesh;
+  const double tri_ms = medianMs(kReps, [&] { triangulate(patch, mesh, connectivity); });
+  const double tri_fresh_ms = medianMs(kReps, [&] { GridMesh m = triangulate(patch, connectivity); });
+  const std::size_t tri_bytes = mesh.triangles.size() * sizeof(mesh.triangles[0]);
+  const double tri_floor =
+      floorMs({bytesOf(patch.depth().data(), pixels)}, scratch, tri_bytes, 1);
+  const OrganizedCloud cloud = organized(patch);
+  const float angle_tolerance = float(std::atan(1.0 / connectivity.max_slope));
+  Triangles pcl_triangles;
+  const double pcl_mesh_ms = pclOrganizedFastMesh(cloud, angle_tolerance, kPeerReps, pcl_triangles);
+  const SetComparison sets =
+      compareTriangles(mesh.triangles, pcl_triangles, patch, connectivity.max_slope);
+  std::printf("triangulation: ours %.2f ms, floor %.2f ms, PCL %.1f ms\n", tri_ms, tri_floor,
+              pcl_mesh_ms);
+  const std::string tri_notes = format(
+      "%s; 1 thread; output reused (no allocation after the first patch); %zu triangles. PCL with "
+      "the equivalent cut: angle tolerance atan(1/max_slope) = %.2f deg, no distance tolerance, no "
+      "max edge length, viewpoint at the camera; PCL's diagonal rule is ours (smaller |dz|, a-d on a "
+      "tie) and so is its winding",
+      input.c_str(), angle_tolerance * 180 / kPi, mesh.triangles.size());
+  report.add({"triangulate", tri_ms, "ms", "PCL OrganizedFastMesh TRIANGLE_ADAPTIVE_CUT",
+              pcl_mesh_ms, tri_notes});
+  report.add({"triangulate_vs_floor", tri_ms, "ms", "memory floor", tri_floor,
+              format("read the depth (%.1f MB) and write the triangles (%.1f MB) once, 1 thread",
+                     patch.depth().bytes() / 1e6, tri_bytes / 1e6)});
+  report.add({"triangulate_fresh_output", tri_fresh_ms, "ms", "PCL OrganizedFastMesh TRIANGLE_ADAPTIVE_CUT",
+              pcl_mesh_ms,
+              "a new GridMesh per call: its first-touch page faults are inside the clock"});
+  report.add({"triangulate_triangles", double(mesh.triangles.size()), "triangles",
+              "PCL OrganizedFastMesh TRIANGLE_ADAPTIVE_CUT", double(pcl_triangles.size()),
+              format("the sets compared as oriented triangles: %zu equal, %zu ours only, %zu PCL "
+                     "only; of the %zu that differ, %zu have an edge within 25%% of the cut (slope "
+                     "%.1f), where PCL tests the 3D angle between the edge and the viewing ray and we "
+                     "the depth step over the nominal footprint (no distortion, ray not along z "
+                     "off-axis); the rest differ through such an edge's neighbours",
+                     sets.equal, sets.ours_only, sets.peer_only, sets.ours_only + sets.peer_only,
+                     sets.near_threshold, double(connectivity.max_slope))});
+
+  // ---- Normals ----
+  NormalMap normals;
+  const double nrm_ms = medianMs(kReps, [&] { pointNormals(patch, normals, connectivity); });
+  const double nrm_floor = floorMs({bytesOf(patch.depth().data(), pixels),
+                                    bytesOf(camera->rayX().data(), pixels),
+                                    bytesOf(camera->rayY().data(), pixels)},
+                                   scratch, normals.bytes(), 1);
+  const std::vector<std::size_t> interior = accuracyPixels(patch, scene);
+  const Accuracy ours_acc = accuracy(patch, scene, interior, [&](std::size_t i) {
+    return Eigen::Vector3d(normals.x[i], normals.y[i], normals.z[i]);
+  });
+  auto packed = [](const std::vector<float>& n) {
+    return [&n](std::size_t i) { return Eigen::Vector3d(n[3 * i], n[3 * i + 1], n[3 * i + 2]); };
+  };
+  std::vector<float> pcl_avg, pcl_cov, fals, o3d_sparse;
+  const double pcl_avg_ms = pclIntegralImageNormals(cloud, false, kPeerReps, pcl_avg);
+  const double pcl_cov_ms = pclIntegralImageNormals(cloud, true, kPeerReps, pcl_cov);
+  int fals_threads = 0, o3d_threads = 0;
+  const double fals_ms = opencvFalsNormals(cloud, camera->intrinsics(), kPeerReps, fals, fals_threads);
+  std::vector<std::int32_t> patch_pixels;
+  const std::vector<float> patch_points = validPoints(patch, Pose::identity(), patch_pixels);
+  const double o3d_nrm_ms = open3dEstimateNormals(patch_points, 3, o3d_sparse, o3d_threads);
+  std::vector<float> o3d(3 * pixels, std::nanf(""));
+  for (std::size_t k = 0; k < patch_pixels.size(); ++k)
+    std::copy_n(o3d_sparse.begin() + std::ptrdiff_t(3 * k), 3,
+                o3d.begin() + std::ptrdiff_t(3 * std::size_t(patch_pixels[k])));
+  std::printf("normals: ours %.2f ms, floor %.2f ms, FALS %.1f, PCL %.1f / %.1f, Open3D %.0f ms\n",
+              nrm_ms, nrm_floor, fals_ms, pcl_avg_ms, pcl_cov_ms, o3d_nrm_ms);
+  const std::string nrm_notes =
+      format("%s; ours: 4-neighbour central differences of ray * depth, 1 thread, %s", input.c_str(),
+             describe(ours_acc).c_str());
+  report.add({"point_normals", nrm_ms, "ms",
+              format("OpenCV rgbd RgbdNormals FALS (window 5, %d threads)", fals_threads), fals_ms,
+              nrm_notes + format("; FALS (pinhole K, no distortion): %s",
+                                 describe(accuracy(patch, scene, interior, packed(fals))).c_str())});
+  report.add({"point_normals_vs_pcl_average_3d_gradient", nrm_ms, "ms",
+              "PCL IntegralImageNormalEstimation AVERAGE_3D_GRADIENT", pcl_avg_ms,
+              format("PCL defaults (smoothing 10, max depth change 0.02), 1 thread: %s",
+                     describe(accuracy(patch, scene, interior, packed(pcl_avg))).c_str())});
+  report.add({"point_normals_vs_pcl_covariance_matrix", nrm_ms, "ms",
+              "PCL IntegralImageNormalEstimation COVARIANCE_MATRIX", pcl_cov_ms,
+              format("PCL defaults, 1 thread: %s",
+                     describe(accuracy(patch, scene, interior, packed(pcl_cov))).c_str())});
+  report.add({"point_normals_vs_open3d", nrm_ms, "ms",
+              format("Open3D EstimateNormals (knn 30, %d OpenMP threads)", o3d_threads), o3d_nrm_ms,
+              format("on the %zu valid points; unoriented; %s", patch_points.size() / 3,
+                     describe(accuracy(patch, scene, interior, packed(o3d))).c_str())});
+  report.add({"point_normals_vs_floor", nrm_ms, "ms", "memory floor", nrm_floor,
+              format("read depth and both ray tables (%.1f MB) and write the three normal planes "
+                     "(%.1f MB) once, 1 thread",
+                     (patch.depth().bytes() + ray_bytes) / 1e6, normals.bytes() / 1e6)});
+  std::vector<Eigen::Vector3f> tri_normals;
+  const double trin_ms = medianMs(kReps, [&] { tri_normals = triangleNormals(patch, mesh); });
+  const std::size_t trin_out = tri_normals.size() * sizeof(tri_normals[0]);
+  const double trin_floor = floorMs({bytesOf(mesh.triangles.data(), mesh.triangles.size()),
+                                     bytesOf(patch.depth().data(), pixels),
+                                     bytesOf(camera->rayX().data(), pixels),
+                                     bytesOf(camera->rayY().data(), pixels)},
+                                    scratch, trin_out, 1);
+  report.add({"triangle_normals_vs_floor", trin_ms, "ms", "memory floor", trin_floor,
+              format("%zu triangles, 1 thread; floor: read the triangles, depth and rays, write the "
+                     "normals (%.1f MB) once",
+                     tri_normals.size(), trin_out / 1e6)});
+
+  // ---- Nearest point: every valid point of the second view against the first ----
+  const Pose second_to_first = patch.pose().inverse() * second.pose();
+  std::vector<std::int32_t> query_pixels;
+  const std::vector<float> queries = validPoints(second, second_to_first, query_pixels);
+  const std::size_t n_queries = query_pixels.size();
+  NearestPoints near;
+  NearestPointOptions one_thread, two_threads;
+  two_threads.threads = 2;
+  const double np1_ms = medianMs(kReps, [&] { nearestPoints(second, patch, near, one_thread); });
+  const double np2_ms = medianMs(kReps, [&] { nearestPoints(second, patch, near, two_threads); });
+  NearestPoints near_n;
+  const double np2n_ms =
+      medianMs(kReps, [&] { nearestPoints(second, patch, near_n, two_threads, &normals); });
+  const std::vector<Bytes> np_inputs = {
+      bytesOf(second.depth().data(), pixels), bytesOf(camera->rayX().data(), pixels),
+      bytesOf(camera->rayY().data(), pixels), bytesOf(patch.depth().data(), pixels),
+      bytesOf(camera->rayX().data(), pixels), bytesOf(camera->rayY().data(), pixels)};
+  const std::size_t np_out = near.index.bytes() + near.distance.bytes();
+  const double np_floor1 = floorMs(np_inputs, scratch, np_out, 1);
+  const double np_floor2 = floorMs(np_inputs, scratch, np_out, 2);
+  std::vector<Bytes> npn_inputs = np_inputs;
+  npn_inputs.push_back(bytesOf(normals.x.data(), 3 * pixels));
+  const double npn_floor2 = floorMs(npn_inputs, scratch, np_out + near_n.normal.bytes(), 2);
+
+  std::vector<std::int32_t> kd_index;
+  std::vector<float> kd_distance;
+  const double kd_ms = open3dKdTreeNearest(patch_points, queries, 2, 3, kd_index, kd_distance);
+  // Our recall against the exact answer (the kd-tree's) in the overlap: queries whose exact
+  // nearest point is within 0.3 mm.
+  std::size_t overlap = 0, recalled = 0;
+  for (std::size_t k = 0; k < n_queries; ++k) {
+    if (kd_distance[k] > 0.3f) continue;
+    ++overlap;
+    const std::size_t p = std::size_t(query_pixels[k]);
+    recalled += near.index[p] == patch_pixels[std::size_t(kd_index[k])] ||
+                std::abs(near.distance[p] - kd_distance[k]) < 2e-4f;
+  }
+  // PCL OrganizedNeighbor takes milliseconds per query here (see the notes), so it runs on every
+  // k-th query, and its time is scaled to all of them.
+  const std::size_t stride = std::max<std::size_t>(1, n_queries / 1000);
+  std::vector<float> sampled;
+  std::vector<std::int32_t> sampled_exact, on_pixel;
+  for (std::size_t k = 0; k < n_queries; k += stride) {
+    sampled.insert(sampled.end(), &queries[3 * k], &queries[3 * k + 3]);
+    sampled_exact.push_back(patch_pixels[std::size_t(kd_index[k])]);
+  }
+  const double on_sample_ms = pclOrganizedNeighbor(cloud, sampled, 2, 1, on_pixel);
+  const double on_ms = on_sample_ms * double(n_queries) / double(sampled_exact.size());
+  std::size_t on_same = 0;
+  for (std::size_t k = 0; k < sampled_exact.size(); ++k) on_same += on_pixel[k] == sampled_exact[k];
+  std::printf("nearest point: ours %.2f ms (2 threads), Open3D %.1f ms, PCL %.0f ms (scaled)\n",
+              np2_ms, kd_ms, on_ms);
+  const std::string np_notes = format(
+      "%zu queries (every valid point of a second view, 9.6 deg around the sphere) against the "
+      "first patch; 5x5 window; recall against the kd-tree's exact answer in the overlap (exact "
+      "match within 0.3 mm, %zu queries): %.5f",
+      n_queries, overlap, double(recalled) / double(overlap));
+  report.add({"nearest_point_2_threads", np2_ms, "ms",
+              "Open3D KDTreeFlann, build + 1-NN queries, 2 threads", kd_ms,
+              np_notes + "; ours on 2 threads (row bands); Open3D builds its tree on 1 thread (it has "
+                         "no parallel build) and queries on 2 (std::thread, as ours)"});
+  report.add({"nearest_point_2_threads_vs_pcl", np2_ms, "ms",
+              "PCL OrganizedNeighbor, 1-NN, 2 threads (scaled from a sample)", on_ms,
+              format("timed on every %zu-th query (%zu queries, 2 threads, %.0f ms, projection-matrix "
+                     "fit included) and scaled to all %zu: %.2f ms per query. Its search starts at "
+                     "the projected pixel and only shrinks its bound when a ring of pixels improves "
+                     "the answer; when the projected pixel is already the nearest (the usual case "
+                     "for overlapping views) the bound stays the whole image and it tests every "
+                     "pixel. Its eps is loosened so it accepts a distorted lens (its pinhole fit); "
+                     "its answers equal the exact ones for %.4f of the sample",
+                     stride, sampled_exact.size(), on_sample_ms, n_queries,
+                     on_sample_ms / double(sampled_exact.size()),
+                     double(on_same) / double(sampled_exact.size()))});
+  report.add({"nearest_point_1_thread", np1_ms, "ms", "Open3D KDTreeFlann, build + 1-NN queries, 2 threads",
+              kd_ms, "ours on 1 thread against the peer on 2"});
+  report.add({"nearest_point_1_thread_vs_floor", np1_ms, "ms", "memory floor, 1 thread", np_floor1,
+              format("read both patches' depth and rays (%.1f MB), write index and distance "
+                     "(%.1f MB) once",
+                     2 * (patch.depth().bytes() + ray_bytes) / 1e6, np_out / 1e6)});
+  report.add({"nearest_point_2_threads_vs_floor", np2_ms, "ms", "memory floor, 2 threads",
+              np_floor2, "the same floor on 2 threads"});
+  report.add({"nearest_point_with_normals_2_threads_vs_floor", np2n_ms, "ms",
+              "memory floor, 2 threads", npn_floor2,
+              format("also gathers the match's normal into three planes; floor adds reading the "
+                     "target normals and writing %.1f MB more",
+                     near_n.normal.bytes() / 1e6)});
+
+  // ---- The paper's Table 3: overlap detection on each representation ----
+  // The same template (the GridSurface reference path) on each, 1 thread; a source point overlaps
+  // when its nearest target point is within 0.3 mm.
+  NearestPointOptions overlap_options;
+  overlap_options.max_distance = 0.3f;
+  auto overlapMs = [&](const auto& src, const auto& tgt, std::size_t& count) {
+    return medianMs(5, [&] {
+      const NearestPoints r = nearestPoints(src, second_to_first, tgt, overlap_options);
+      count = 0;
+      for (std::size_t i = 0; i < r.index.size(); ++i) count += r.index[i] >= 0;
+    });
+  };
+  std::size_t c_pa = 0, c_ptr = 0, c_da = 0, c_fp = 0, c_fast = 0;
+  const PointArray pa_s(second), pa_t(patch);
+  const PointerArray ptr_s(second), ptr_t(patch);
+  const DepthArray da_s(second), da_t(patch);
+  const double t_pa = overlapMs(pa_s, pa_t, c_pa);
+  const double t_ptr = overlapMs(ptr_s, ptr_t, c_ptr);
+  const double t_da = overlapMs(da_s, da_t, c_da);
+  const double t_fp = overlapMs(second, patch, c_fp);
+  NearestPointOptions fast_overlap = overlap_options;
+  const double t_fast = medianMs(5, [&] {
+    nearestPoints(second, patch, near, fast_overlap);
+    c_fast = 0;
+    for (std::size_t i = 0; i < near.index.size(); ++i) c_fast += near.index[i] >= 0;
+  });
+  const double e = patch.acquisitionRatio();
+  const std::string memory = format(
+      "memory per pixel at this e = %.2f (paper Table 2 at e = 1 / 0.35; bench_memory counts the "
+      "allocations): point array 24 B, pointer array 4 + 24e = %.1f B, depth array 8 B, float32 "
+      "patch 4 B, plus the camera's shared ray table (8 B per pixel, once per camera)",
+      e, 4 + 24 * e);
+  const std::string t3 = format("overlap detection, %zu queries, 1 thread, same template code on "
+                                "each; overlapping points found: %zu / %zu / %zu / %zu / fast %zu; ",
+                                n_queries, c_pa, c_ptr, c_da, c_fp, c_fast);
+  report.add({"table3_point_array", t_pa / t_pa, "x point array", "paper Table 3 point array", 1.00,
+              t3 + format("%.1f ms; ", t_pa) + memory});
+  report.add({"table3_pointer_array", t_ptr / t_pa, "x point array", "paper Table 3 pointer array",
+              1.38, t3 + format("%.1f ms", t_ptr)});
+  report.add({"table3_depth_array_double", t_da / t_pa, "x point array",
+              "paper Table 3 depth array", 1.34, t3 + format("%.1f ms", t_da)});
+  report.add({"table3_float32_patch", t_fp / t_pa, "x point array", "", std::nullopt,
+              t3 + format("%.1f ms; not in the paper (its depth array is double)", t_fp)});
+  report.add({"table3_float32_patch_fast_path", t_fast / t_pa, "x point array", "", std::nullopt,
+              t3 + format("%.1f ms; the DepthPatch fast path (float, vectorised projection) on the "
+                          "same 1 thread",
+                          t_fast)});
+  report.add({"table3_point_array_ms", t_pa, "ms", "", std::nullopt, "the time behind the ratios"});
+
+  report.write(out_path);
+  return 0;
+}
+
+}  // namespace gridscan::bench
+
+int main(int argc, char** argv) {
+  return gridscan::bench::run(argc > 1 ? argv[1] : "build/bench/grid.json");
+}

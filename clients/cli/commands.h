@@ -1,0 +1,11 @@
+// The `gridscan` subcommands. Each registers itself on the app; main() runs the one chosen.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace gridscan::cli {
+
+void addDemoCommand(CLI::App& app);
+void addSimCommand(CLI::App& app);
+
+}  // namespace gridscan::cli

@@ -1,0 +1,183 @@
+// `gridscan sim render`: one view of a simulated scene, every pattern image as PNG, and the truth
+// (depth as .gsp, projector coordinates and the pixel states as PNG, the rig as a gridscan-rig
+// file, the rest in render.json), for a person to look at and for offline decoding.
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <string>
+
+#include "clients/cli/commands.h"
+#include "pipeline/core/error.h"
+#include "pipeline/io/calibration_file.h"
+#include "pipeline/io/gsp_file.h"
+#include "pipeline/patterns/pattern_sequence.h"
+#include "sim/scene/named_scenes.h"
+#include "sim/view_renderer.h"
+
+namespace gridscan::cli {
+namespace {
+
+struct RenderOptions {
+  std::string scene = "part";
+  int view = 0;
+  std::filesystem::path out = "out/sim";
+  std::string patterns = "het";
+  std::uint64_t seed = 1;
+  int bits = 8;
+  bool no_noise = false;
+  double exposure_us = sim::SimCamera().exposure_us;
+};
+
+// Projector coordinates in 16-bit PNG: value = (c + 1) * 32, so 1/32 px steps and 0 = no value.
+constexpr double kCoordScale = 32;
+
+template <typename Pixel>
+void writePng(const std::filesystem::path& path, const Grid<Pixel>& image) {
+  const int type = sizeof(Pixel) == 1 ? CV_8UC1 : CV_16UC1;
+  const cv::Mat mat(image.height(), image.width(), type, const_cast<Pixel*>(image.data()));
+  if (!cv::imwrite(path.string(), mat)) throw Error(path.string() + ": cannot write the PNG");
+}
+
+Image16 coordinateImage(const Grid<float>& coord) {
+  Image16 out(coord.width(), coord.height(), 0);
+  for (std::size_t i = 0; i < coord.size(); ++i)
+    if (!std::isnan(coord[i])) out[i] = std::uint16_t(std::lround((coord[i] + 1) * kCoordScale));
+  return out;
+}
+
+// Re-throws `body`'s gridscan::Error with the option that caused it in front.
+template <typename Body>
+auto forOption(const char* option, Body body) {
+  try {
+    return body();
+  } catch (const Error& e) {
+    throw Error(std::string(option) + ": " + e.what());
+  }
+}
+
+nlohmann::ordered_json poseJson(const Pose& pose) {
+  nlohmann::ordered_json rotation = nlohmann::ordered_json::array();
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) rotation.push_back(pose.rotation(r, c));
+  return {{"rotation", rotation},
+          {"translation", {pose.translation.x(), pose.translation.y(), pose.translation.z()}}};
+}
+
+void runRender(const RenderOptions& o) {
+  const sim::Scene scene = forOption("--scene", [&] { return sim::namedScene(o.scene); });
+  const Pose camera_to_world = forOption("--view", [&] { return scene.view(o.view); });
+  const PatternSequence sequence =
+      forOption("--patterns", [&] { return PatternSequence::parse(o.patterns); });
+  sim::Rig rig;
+  rig.camera.bit_depth = o.bits;
+  rig.camera.exposure_us = o.exposure_us;
+  if (o.no_noise) rig.camera.shot_noise = false, rig.camera.read_noise_e = 0;
+  forOption("--exposure-us", [&] { rig.validate("sim rig"); });
+  const sim::ViewRenderer renderer(rig, scene, camera_to_world);
+
+  std::filesystem::create_directories(o.out);
+  nlohmann::ordered_json patterns = nlohmann::ordered_json::array();
+  for (int k = 0; k < sequence.count(); ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "pattern_%02d.png", k);
+    std::visit([&](const auto& image) { writePng(o.out / name, image); },
+               renderer.render(sequence, k, o.seed));
+    const PatternInfo& info = sequence.info(k);
+    patterns.push_back({{"file", name},
+                        {"kind", info.kind == PatternKind::kPhase ? "phase" : "gray"},
+                        {"axis", info.axis == PatternAxis::kU ? "u" : "v"},
+                        {"frequency", info.frequency},
+                        {"step", info.step},
+                        {"phase_offset", info.phase_offset},
+                        {"period", info.period},
+                        {"gray_bit", info.gray_bit}});
+  }
+
+  const sim::ViewTruth& truth = renderer.truth();
+  DepthPatch depth(truth.depth.cameraPtr(), Grid<float>(truth.depth.depth()));
+  depth.setPose(camera_to_world);
+  depth.metadata().view = std::uint32_t(o.view);
+  depth.metadata().pattern = sequence.text();
+  depth.metadata().exposure_us = rig.camera.exposure_us;
+  writePatchFile(o.out / "truth_depth.gsp", depth);
+  writePng(o.out / "truth_projector_u.png", coordinateImage(truth.projector_u));
+  writePng(o.out / "truth_projector_v.png", coordinateImage(truth.projector_v));
+  Image8 mask(truth.state.width(), truth.state.height());
+  for (std::size_t i = 0; i < mask.size(); ++i)
+    mask[i] = std::uint8_t(truth.state[i]) * 127 + (truth.state[i] == sim::PixelState::kValid);
+  writePng(o.out / "truth_mask.png", mask);
+  saveRig(o.out / "rig.json", rig.model());
+
+  const nlohmann::ordered_json info = {
+      {"scene", scene.name},
+      {"view", o.view},
+      {"camera_to_world", poseJson(camera_to_world)},
+      {"pattern_sequence", sequence.text()},
+      {"noise_seed", o.seed},
+      {"camera",
+       {{"bit_depth", rig.camera.bit_depth},
+        {"exposure_us", rig.camera.exposure_us},
+        {"gain", rig.camera.gain},
+        {"full_well_e", rig.camera.full_well_e},
+        {"read_noise_e", rig.camera.read_noise_e},
+        {"shot_noise", rig.camera.shot_noise}}},
+      {"projector",
+       {{"gamma", rig.projector.gamma},
+        {"blur_sigma_px", rig.projector.blur_sigma_px},
+        {"black_level", rig.projector.black_level},
+        {"contrast", rig.projector.contrast},
+        {"brightness_e_per_us", rig.projector.brightness_e_per_us},
+        {"reference_distance_mm", rig.projector.reference_distance_mm}}},
+      {"ambient_e_per_us", rig.ambient_e_per_us},
+      {"patterns", patterns},
+      {"truth",
+       {{"rig", "rig.json"},
+        {"depth", "truth_depth.gsp"},
+        {"projector_u", "truth_projector_u.png: 16-bit, u_p = value / 32 - 1, 0 = not valid"},
+        {"projector_v", "truth_projector_v.png: 16-bit, v_p = value / 32 - 1, 0 = not valid"},
+        {"mask", "truth_mask.png: 0 no surface, 127 unlit (shadow), 255 valid"},
+        {"valid_pixels", truth.depth.validCount()}}},
+  };
+  const auto json_path = o.out / "render.json";
+  std::FILE* file = std::fopen(json_path.c_str(), "w");
+  if (!file) throw Error(json_path.string() + ": cannot write");
+  const std::string text = info.dump(2) + "\n";
+  const bool ok = std::fwrite(text.data(), 1, text.size(), file) == text.size();
+  if (std::fclose(file) != 0 || !ok) throw Error(json_path.string() + ": cannot write");
+
+  std::printf("gridscan sim render: scene %s, view %d, %d patterns (%s)\n", scene.name.c_str(),
+              o.view, sequence.count(), sequence.text().c_str());
+  std::printf("  valid pixels %zu of %zu, wrote %s\n", truth.depth.validCount(),
+              truth.depth.depth().size(), o.out.c_str());
+}
+
+}  // namespace
+
+void addSimCommand(CLI::App& app) {
+  auto* sim = app.add_subcommand("sim", "The simulated rig");
+  sim->require_subcommand(1);
+  auto* render = sim->add_subcommand("render", "Render one view's pattern images and its truth");
+  static RenderOptions options;
+  std::string scenes;
+  for (const std::string& name : sim::sceneNames()) scenes += (scenes.empty() ? "" : ", ") + name;
+  render->add_option("--scene", options.scene, "Scene spec NAME[:key=value;...] (" + scenes + ")")
+      ->capture_default_str();
+  render->add_option("--view", options.view, "View index of the scene")->capture_default_str();
+  render->add_option("--out", options.out, "Output directory")->capture_default_str();
+  render
+      ->add_option("--patterns", options.patterns,
+                   "Pattern sequence text, e.g. "
+                   "het:steps=4;periods=20,22,24 (codecs het, nt, gray)")
+      ->capture_default_str();
+  render->add_option("--seed", options.seed, "Noise seed")->capture_default_str();
+  render->add_option("--bits", options.bits, "Camera bit depth")
+      ->check(CLI::IsMember({8, 12}))
+      ->capture_default_str();
+  render->add_option("--exposure-us", options.exposure_us, "Exposure time in microseconds")
+      ->capture_default_str();
+  render->add_flag("--no-noise", options.no_noise, "Turn off shot and read noise");
+  render->callback([] { runRender(options); });
+}
+
+}  // namespace gridscan::cli

@@ -1,0 +1,27 @@
+# Every third-party dependency is found here, once. scripts/install-deps installs them.
+find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(ZLIB REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(GTest REQUIRED)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+
+# Debian ships OpenCV's CMake config only with libopencv-dev, which drags in contrib (a benchmark
+# peer). So the modules we use are found one by one.
+find_path(OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
+add_library(gridscan_opencv INTERFACE)
+target_include_directories(gridscan_opencv SYSTEM INTERFACE ${OPENCV_INCLUDE_DIR})
+foreach(module core imgproc imgcodecs calib3d)
+  find_library(OPENCV_${module}_LIBRARY opencv_${module} REQUIRED)
+  target_link_libraries(gridscan_opencv INTERFACE ${OPENCV_${module}_LIBRARY})
+endforeach()
+
+# Aravis 0.8: the GigE/USB3 Vision client (drivers/camera/aravis) and the fake GigE camera that
+# gridscan-simcam is built on. Its headers and glib's come in as SYSTEM through the imported target.
+pkg_check_modules(ARAVIS REQUIRED IMPORTED_TARGET aravis-0.8)
+# Aravis's own client (aravis-tools), which the driver tests point at gridscan-simcam. When it is
+# missing those tests skip and say so.
+find_program(ARV_CAMERA_TEST_EXECUTABLE arv-camera-test-0.8)

@@ -1,0 +1,406 @@
+#include "drivers/camera/aravis/aravis_camera.h"
+
+#include <arv.h>
+
+#include <algorithm>
+#include <bit>
+#include <cstdio>
+#include <cstring>
+#include <deque>
+#include <string>
+#include <vector>
+
+#include "drivers/camera/aravis/glib_handles.h"
+#include "pipeline/core/error.h"
+
+namespace gridscan::drivers {
+namespace {
+
+// GigE Vision and USB3 Vision carry 16-bit pixels little-endian; frames are copied as they come.
+static_assert(std::endian::native == std::endian::little,
+              "the Aravis backend assumes a little-endian host");
+
+// Frames in flight between the device and grab(): enough to absorb a slow grab, few enough that
+// a stopped consumer shows up as an underrun rather than a long silent queue.
+constexpr int kStreamBuffers = 8;
+
+std::string statusName(ArvBufferStatus status) {
+  switch (status) {
+    case ARV_BUFFER_STATUS_SUCCESS:
+      return "complete";
+    case ARV_BUFFER_STATUS_CLEARED:
+      return "cleared";
+    case ARV_BUFFER_STATUS_TIMEOUT:
+      return "timed out while arriving";
+    case ARV_BUFFER_STATUS_MISSING_PACKETS:
+      return "missing packets";
+    case ARV_BUFFER_STATUS_WRONG_PACKET_ID:
+      return "wrong packet id";
+    case ARV_BUFFER_STATUS_SIZE_MISMATCH:
+      return "larger than its buffer";
+    case ARV_BUFFER_STATUS_FILLING:
+      return "still filling";
+    case ARV_BUFFER_STATUS_ABORTED:
+      return "aborted";
+    default:
+      return "status " + std::to_string(int(status));
+  }
+}
+
+// Aravis's dup_available_* lists are one g_malloc'd array of borrowed strings.
+std::vector<std::string> takeStrings(const char** list, guint n) {
+  GMemoryPtr<const char*> owner(list);
+  std::vector<std::string> out;
+  for (guint i = 0; list && i < n; ++i) out.emplace_back(list[i]);
+  return out;
+}
+
+std::string joined(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& item : items) out += (out.empty() ? "" : ", ") + item;
+  return out.empty() ? "none" : out;
+}
+
+std::string hex32(unsigned value) {
+  char text[16];
+  std::snprintf(text, sizeof text, "0x%08x", value);
+  return text;
+}
+
+std::string regionText(const CameraConfig& c) {
+  return std::to_string(c.width) + "x" + std::to_string(c.height) + " at (" +
+         std::to_string(c.offset_x) + ", " + std::to_string(c.offset_y) + ")";
+}
+
+bool isLoopback(GSocketAddress* address) {
+  return G_IS_INET_SOCKET_ADDRESS(address) &&
+         g_inet_address_get_is_loopback(
+             g_inet_socket_address_get_address(G_INET_SOCKET_ADDRESS(address)));
+}
+
+// A packet socket sees one interface's traffic. Opened by name, a device on loopback (such as
+// gridscan-simcam) may answer discovery through another interface too; Aravis then streams to that
+// interface's address, but the packets travel over lo, where such a socket never looks.
+bool loopbackDeviceFoundElsewhere(ArvCamera* camera) {
+  if (!arv_camera_is_gv_device(camera)) return false;
+  ArvGvDevice* device = ARV_GV_DEVICE(arv_camera_get_device(camera));
+  return isLoopback(arv_gv_device_get_device_address(device)) &&
+         !isLoopback(arv_gv_device_get_interface_address(device));
+}
+
+class AravisCamera final : public Camera {
+ public:
+  explicit AravisCamera(const std::string& device_id);
+  ~AravisCamera() override;
+
+  const std::string& id() const override { return id_; }
+  SensorSize sensor() const override { return sensor_; }
+  const CameraConfig& config() const override { return config_; }
+  void configure(const CameraConfig& config) override;
+  void start() override;
+  void stop() override;
+  bool started() const override { return stream_ != nullptr; }
+  void trigger(int pattern_index) override;
+  std::optional<Frame> grab(std::chrono::milliseconds timeout) override;
+
+ private:
+  void checkRegion(const CameraConfig& c);
+  void checkPixelFormat(const CameraConfig& c);
+  void checkExposureAndGain(const CameraConfig& c);
+  void checkTrigger(const CameraConfig& c);
+  void apply(const CameraConfig& c);
+  Frame copyFrame(ArvBuffer* buffer, int pattern_index) const;
+
+  std::string id_;
+  GObjectPtr<ArvCamera> camera_;
+  GObjectPtr<ArvStream> stream_;  // exists exactly while started
+  SensorSize sensor_;
+  bool has_gain_ = false;
+  CameraConfig config_;
+  // Patterns of the software triggers whose frames grab() has not returned yet, oldest first.
+  std::deque<int> pending_patterns_;
+};
+
+AravisCamera::AravisCamera(const std::string& device_id) : id_("aravis:" + device_id) {
+  GErrorSink err;
+  camera_.reset(arv_camera_new(device_id.empty() ? nullptr : device_id.c_str(), err.out()));
+  err.check(id_, "cannot open the device");
+  if (!camera_) throw Error(id_ + ": cannot open the device: no device answered");
+  if (loopbackDeviceFoundElsewhere(camera_.get()))
+    arv_camera_gv_set_stream_options(camera_.get(), ARV_GV_STREAM_OPTION_PACKET_SOCKET_DISABLED);
+
+  arv_camera_get_sensor_size(camera_.get(), &sensor_.width, &sensor_.height, err.out());
+  err.check(id_, "reading the sensor size");
+  const bool has_exposure = arv_camera_is_exposure_time_available(camera_.get(), err.out());
+  err.check(id_, "looking for the exposure time feature");
+  if (!has_exposure) throw Error(id_ + ": the device has no exposure time feature");
+  has_gain_ = arv_camera_is_gain_available(camera_.get(), err.out());
+  err.check(id_, "looking for the gain feature");
+
+  CameraConfig initial;
+  initial.width = sensor_.width;
+  initial.height = sensor_.height;
+  initial.exposure_us = arv_camera_get_exposure_time(camera_.get(), err.out());
+  err.check(id_, "reading the exposure time");
+  if (has_gain_) {
+    initial.gain = arv_camera_get_gain(camera_.get(), err.out());
+    err.check(id_, "reading the gain");
+  }
+  configure(initial);
+}
+
+AravisCamera::~AravisCamera() {
+  // A destructor cannot report; the device may be gone, and Aravis frees everything regardless.
+  if (stream_) arv_camera_stop_acquisition(camera_.get(), nullptr);
+}
+
+void AravisCamera::checkRegion(const CameraConfig& c) {
+  if (c.width < 1 || c.height < 1 || c.offset_x < 0 || c.offset_y < 0 ||
+      c.offset_x + c.width > sensor_.width || c.offset_y + c.height > sensor_.height)
+    throw Error(id_ + ": region " + regionText(c) + " does not fit the " +
+                std::to_string(sensor_.width) + "x" + std::to_string(sensor_.height) + " sensor");
+  GErrorSink err;
+  const bool has_offset = arv_camera_is_region_offset_available(camera_.get(), err.out());
+  err.check(id_, "looking for the region offset feature");
+  if (!has_offset && (c.offset_x != 0 || c.offset_y != 0))
+    throw Error(id_ + ": region " + regionText(c) + ": the device cannot offset its region");
+  struct Step {
+    const char* name;
+    int value;
+    gint (*increment)(ArvCamera*, GError**);
+  };
+  std::vector<Step> steps{{"width", c.width, arv_camera_get_width_increment},
+                          {"height", c.height, arv_camera_get_height_increment}};
+  if (has_offset) {
+    steps.push_back({"offset x", c.offset_x, arv_camera_get_x_offset_increment});
+    steps.push_back({"offset y", c.offset_y, arv_camera_get_y_offset_increment});
+  }
+  for (const Step& s : steps) {
+    const gint increment = s.increment(camera_.get(), err.out());
+    err.check(id_, std::string("reading the ") + s.name + " increment");
+    if (increment > 1 && s.value % increment != 0)
+      throw Error(id_ + ": " + s.name + " " + std::to_string(s.value) +
+                  " is not a multiple of the device's increment " + std::to_string(increment));
+  }
+}
+
+void AravisCamera::checkPixelFormat(const CameraConfig& c) {
+  GErrorSink err;
+  guint n = 0;
+  const char** list =
+      arv_camera_dup_available_pixel_formats_as_strings(camera_.get(), &n, err.out());
+  const std::vector<std::string> offered = takeStrings(list, n);
+  err.check(id_, "listing pixel formats");
+  const std::string wanted(pixelFormatName(c.pixel_format));
+  if (std::find(offered.begin(), offered.end(), wanted) == offered.end())
+    throw Error(id_ + ": pixel format " + wanted + " is not offered by the device (it offers " +
+                joined(offered) + ")");
+}
+
+void AravisCamera::checkExposureAndGain(const CameraConfig& c) {
+  GErrorSink err;
+  double lo = 0, hi = 0;
+  arv_camera_get_exposure_time_bounds(camera_.get(), &lo, &hi, err.out());
+  err.check(id_, "reading the exposure time bounds");
+  if (!(c.exposure_us >= lo && c.exposure_us <= hi))
+    throw Error(id_ + ": exposure " + std::to_string(c.exposure_us) +
+                " us is outside the device's " + std::to_string(lo) + " .. " + std::to_string(hi) +
+                " us");
+  if (!has_gain_) {
+    if (c.gain != 0) throw Error(id_ + ": the device has no gain feature; gain must be 0");
+    return;
+  }
+  arv_camera_get_gain_bounds(camera_.get(), &lo, &hi, err.out());
+  err.check(id_, "reading the gain bounds");
+  if (!(c.gain >= lo && c.gain <= hi))
+    throw Error(id_ + ": gain " + std::to_string(c.gain) + " is outside the device's " +
+                std::to_string(lo) + " .. " + std::to_string(hi));
+}
+
+void AravisCamera::checkTrigger(const CameraConfig& c) {
+  GErrorSink err;
+  if (c.trigger_mode == TriggerMode::Software) {
+    const bool supported = arv_camera_is_software_trigger_supported(camera_.get(), err.out());
+    err.check(id_, "looking for the software trigger");
+    if (!supported) throw Error(id_ + ": the device has no software trigger");
+  } else if (c.trigger_mode == TriggerMode::Hardware) {
+    guint n = 0;
+    const char** list = arv_camera_dup_available_trigger_sources(camera_.get(), &n, err.out());
+    const std::vector<std::string> sources = takeStrings(list, n);
+    err.check(id_, "listing trigger sources");
+    if (std::find(sources.begin(), sources.end(), c.trigger_line) == sources.end())
+      throw Error(id_ + ": trigger line '" + c.trigger_line +
+                  "' is not offered by the device (it offers " + joined(sources) + ")");
+  }
+}
+
+void AravisCamera::configure(const CameraConfig& config) {
+  if (stream_) throw Error(id_ + ": configure while started (stop first)");
+  checkRegion(config);
+  checkPixelFormat(config);
+  checkExposureAndGain(config);
+  checkTrigger(config);
+  apply(config);
+}
+
+void AravisCamera::apply(const CameraConfig& c) {
+  ArvCamera* cam = camera_.get();
+  GErrorSink err;
+  arv_camera_set_region(cam, c.offset_x, c.offset_y, c.width, c.height, err.out());
+  err.check(id_, "setting region " + regionText(c));
+  arv_camera_set_pixel_format_from_string(cam, std::string(pixelFormatName(c.pixel_format)).c_str(),
+                                          err.out());
+  err.check(id_, "setting the pixel format");
+  arv_camera_set_exposure_time(cam, c.exposure_us, err.out());
+  err.check(id_, "setting the exposure time");
+  if (has_gain_) {
+    arv_camera_set_gain(cam, c.gain, err.out());
+    err.check(id_, "setting the gain");
+  }
+  switch (c.trigger_mode) {
+    case TriggerMode::Software:
+      arv_camera_set_trigger(cam, "Software", err.out());
+      break;
+    case TriggerMode::Hardware:
+      arv_camera_set_trigger(cam, c.trigger_line.c_str(), err.out());
+      break;
+    case TriggerMode::FreeRun:
+      arv_camera_clear_triggers(cam, err.out());
+      break;
+  }
+  err.check(id_, "setting " + std::string(triggerModeName(c.trigger_mode)) + " trigger");
+  arv_camera_set_acquisition_mode(cam, ARV_ACQUISITION_MODE_CONTINUOUS, err.out());
+  err.check(id_, "setting continuous acquisition");
+
+  // What the device made of it: it may round the region, exposure or gain to its own steps.
+  CameraConfig applied = c;
+  arv_camera_get_region(cam, &applied.offset_x, &applied.offset_y, &applied.width, &applied.height,
+                        err.out());
+  err.check(id_, "reading back the region");
+  applied.exposure_us = arv_camera_get_exposure_time(cam, err.out());
+  err.check(id_, "reading back the exposure time");
+  if (has_gain_) {
+    applied.gain = arv_camera_get_gain(cam, err.out());
+    err.check(id_, "reading back the gain");
+  }
+  config_ = applied;
+}
+
+void AravisCamera::start() {
+  if (stream_) return;
+  GErrorSink err;
+  GObjectPtr<ArvStream> stream(
+      arv_camera_create_stream(camera_.get(), nullptr, nullptr, err.out()));
+  err.check(id_, "creating the stream");
+  if (!stream) throw Error(id_ + ": creating the stream failed");
+  const guint payload = arv_camera_get_payload(camera_.get(), err.out());
+  err.check(id_, "reading the payload size");
+  for (int i = 0; i < kStreamBuffers; ++i)
+    arv_stream_push_buffer(stream.get(), arv_buffer_new_allocate(payload));
+  arv_camera_start_acquisition(camera_.get(), err.out());
+  err.check(id_, "starting acquisition");
+  pending_patterns_.clear();
+  stream_ = std::move(stream);
+}
+
+void AravisCamera::stop() {
+  if (!stream_) return;
+  GErrorSink err;
+  arv_camera_stop_acquisition(camera_.get(), err.out());
+  stream_.reset();  // joins the stream thread and frees its buffers
+  pending_patterns_.clear();
+  err.check(id_, "stopping acquisition");
+}
+
+void AravisCamera::trigger(int pattern_index) {
+  if (!stream_) throw Error(id_ + ": trigger while stopped");
+  if (config_.trigger_mode != TriggerMode::Software)
+    throw Error(id_ + ": trigger() needs software trigger mode (configured: " +
+                std::string(triggerModeName(config_.trigger_mode)) + ")");
+  GErrorSink err;
+  arv_camera_software_trigger(camera_.get(), err.out());
+  err.check(id_, "software trigger");
+  pending_patterns_.push_back(pattern_index);
+}
+
+std::optional<Frame> AravisCamera::grab(std::chrono::milliseconds timeout) {
+  if (!stream_) throw Error(id_ + ": grab while stopped");
+  const auto timeout_us = guint64(std::max<std::int64_t>(0, timeout.count())) * 1000;
+  ArvBuffer* buffer = arv_stream_timeout_pop_buffer(stream_.get(), timeout_us);
+  if (!buffer) return std::nullopt;
+  // Back to the stream whatever happens below, so the device never runs out of buffers.
+  struct Requeue {
+    ArvStream* stream;
+    ArvBuffer* buffer;
+    ~Requeue() { arv_stream_push_buffer(stream, buffer); }
+  } requeue{stream_.get(), buffer};
+
+  // A broken frame still answered its trigger, so it takes that trigger's pattern with it.
+  int pattern_index = Frame::kUnknownPattern;
+  if (config_.trigger_mode == TriggerMode::Software && !pending_patterns_.empty()) {
+    pattern_index = pending_patterns_.front();
+    pending_patterns_.pop_front();
+  }
+  return copyFrame(buffer, pattern_index);
+}
+
+Frame AravisCamera::copyFrame(ArvBuffer* buffer, int pattern_index) const {
+  const std::string which = id_ + ": frame " + std::to_string(arv_buffer_get_frame_id(buffer));
+  const ArvBufferStatus status = arv_buffer_get_status(buffer);
+  if (status != ARV_BUFFER_STATUS_SUCCESS) throw Error(which + " is broken: " + statusName(status));
+  if (arv_buffer_get_payload_type(buffer) != ARV_BUFFER_PAYLOAD_TYPE_IMAGE)
+    throw Error(which + " is not an image (payload type " +
+                std::to_string(int(arv_buffer_get_payload_type(buffer))) + ")");
+
+  Frame frame;
+  frame.id = arv_buffer_get_frame_id(buffer);
+  frame.device_timestamp_ns = std::int64_t(arv_buffer_get_timestamp(buffer));
+  frame.host_timestamp_ns = std::int64_t(arv_buffer_get_system_timestamp(buffer));
+  frame.pattern_index = pattern_index;
+  const ArvPixelFormat format = arv_buffer_get_image_pixel_format(buffer);
+  switch (format) {
+    case ARV_PIXEL_FORMAT_MONO_8:
+      frame.pixel_format = PixelFormat::Mono8;
+      break;
+    case ARV_PIXEL_FORMAT_MONO_12:
+      frame.pixel_format = PixelFormat::Mono12;
+      break;
+    case ARV_PIXEL_FORMAT_MONO_16:
+      frame.pixel_format = PixelFormat::Mono16;
+      break;
+    default:
+      throw Error(which + " has pixel format " + hex32(format) + ", not Mono8, Mono12 or Mono16");
+  }
+
+  const int width = arv_buffer_get_image_width(buffer);
+  const int height = arv_buffer_get_image_height(buffer);
+  gint x_padding = 0, y_padding = 0;
+  arv_buffer_get_image_padding(buffer, &x_padding, &y_padding);
+  const std::size_t row_bytes = std::size_t(width) * std::size_t(bytesPerPixel(frame.pixel_format));
+  const std::size_t stride = row_bytes + std::size_t(std::max(0, x_padding));
+  std::size_t size = 0;
+  const auto* data = static_cast<const std::uint8_t*>(arv_buffer_get_image_data(buffer, &size));
+  if (width <= 0 || height <= 0 || !data || size < stride * std::size_t(height - 1) + row_bytes)
+    throw Error(which + " holds " + std::to_string(size) + " bytes, too few for " +
+                std::to_string(width) + "x" + std::to_string(height) + " " +
+                std::string(pixelFormatName(frame.pixel_format)));
+
+  auto copy = [&](auto image) {
+    for (int v = 0; v < height; ++v)
+      std::memcpy(image.row(v), data + stride * std::size_t(v), row_bytes);
+    frame.image = std::move(image);
+  };
+  if (frame.pixel_format == PixelFormat::Mono8)
+    copy(Image8(width, height));
+  else
+    copy(Image16(width, height));
+  return frame;
+}
+
+}  // namespace
+
+std::unique_ptr<Camera> makeAravisCamera(std::string_view device_id, const DeviceContext&) {
+  return std::make_unique<AravisCamera>(std::string(device_id));
+}
+
+}  // namespace gridscan::drivers

@@ -1,0 +1,34 @@
+// Makes cameras and projectors from the URIs configs name them by: "<backend>" or
+// "<backend>:<argument>".
+//
+//   cameras     sim                         the in-process simulated camera (context.sim_rig)
+//               aravis:<device-id>          a GigE Vision or USB3 Vision camera through Aravis,
+//                                           gridscan-simcam included; <device-id> as Aravis takes
+//                                           it (IP address or vendor-model-serial), empty: first
+//   projectors  sim                         the in-process simulated projector (context.sim_rig)
+//               simcam:<address>[:<port>]   the simulated projector of a gridscan-simcam process
+//
+// A backend is a folder under drivers/camera/ or drivers/projector/ with one maker function; the
+// tables in factory.cpp list them, one line each.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "drivers/camera.h"
+#include "drivers/device_context.h"
+#include "drivers/projector.h"
+
+namespace gridscan::drivers {
+
+// Throw gridscan::Error naming the URI: an unknown backend (listing the known ones), a bad
+// argument, or the backend's own failure to open the device.
+std::unique_ptr<Camera> makeCamera(std::string_view uri, const DeviceContext& context = {});
+std::unique_ptr<Projector> makeProjector(std::string_view uri, const DeviceContext& context = {});
+
+std::vector<std::string> cameraBackends();
+std::vector<std::string> projectorBackends();
+
+}  // namespace gridscan::drivers

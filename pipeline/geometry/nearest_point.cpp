@@ -1,0 +1,408 @@
+#include "pipeline/geometry/nearest_point.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "pipeline/core/error.h"
+#include "pipeline/geometry/branchless.h"
+
+namespace gridscan {
+namespace {
+
+void validate(const NearestPointOptions& options) {
+  if (options.window < 1 || options.window % 2 == 0)
+    throw Error("nearest point: window must be odd and at least 1, not " +
+                std::to_string(options.window));
+  if (!(options.max_distance > 0))
+    throw Error("nearest point: max_distance must be positive");
+  if (options.threads < 0) throw Error("nearest point: threads must not be negative");
+}
+
+void requireNormalsOf(const NormalMap* normals, int w, int h) {
+  if (normals && (normals->width() != w || normals->height() != h))
+    throw Error("nearest point: the target normals are " + std::to_string(normals->width()) + "x" +
+                std::to_string(normals->height()) + ", the target " + std::to_string(w) + "x" +
+                std::to_string(h));
+}
+
+// Squared normalised radius beyond which nothing is projected: 1.25 times the largest over the
+// image border. It covers the window's reach past the border, and stays inside the radius where a
+// distortion polynomial can turn back and map far-off-axis points into the image.
+double radiusSquaredLimit(const CameraModel& camera) {
+  const Grid<float>& rx = camera.rayX();
+  const Grid<float>& ry = camera.rayY();
+  double most = 0;
+  auto take = [&](int u, int v) {
+    most = std::max(most, double(rx(u, v)) * rx(u, v) + double(ry(u, v)) * ry(u, v));
+  };
+  for (int u = 0; u < camera.width(); ++u) take(u, 0), take(u, camera.height() - 1);
+  for (int v = 0; v < camera.height(); ++v) take(0, v), take(camera.width() - 1, v);
+  return 1.25 * most;
+}
+
+// Runs body(v_begin, v_end) over `rows` split into `threads` bands, the last on this thread.
+template <typename Body>
+void forRowBands(int rows, int threads, const Body& body) {
+  if (threads == 0) threads = int(std::max(1u, std::thread::hardware_concurrency()));
+  threads = std::max(1, std::min(threads, rows));
+  std::vector<std::jthread> workers;
+  for (int i = 0; i + 1 < threads; ++i)
+    workers.emplace_back(body, int(std::int64_t(rows) * i / threads),
+                         int(std::int64_t(rows) * (i + 1) / threads));
+  body(int(std::int64_t(rows) * (threads - 1) / threads), rows);
+}
+
+void resize(NearestPoints& out, int w, int h, bool with_normals) {
+  if (out.index.width() != w || out.index.height() != h) {
+    out.index = Grid<std::int32_t>(w, h);
+    out.distance = Grid<float>(w, h);
+  }
+  if (!with_normals) {
+    out.normal = NormalMap{};
+  } else if (out.normal.width() != w || out.normal.height() != h) {
+    out.normal = NormalMap{Grid<float>(w, h), Grid<float>(w, h), Grid<float>(w, h)};
+  }
+}
+
+void writeNormal(NearestPoints& out, std::size_t i, const NormalMap* normals, std::int32_t match) {
+  if (!normals) return;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const bool found = match >= 0;
+  out.normal.x[i] = found ? normals->x[std::size_t(match)] : nan;
+  out.normal.y[i] = found ? normals->y[std::size_t(match)] : nan;
+  out.normal.z[i] = found ? normals->z[std::size_t(match)] : nan;
+}
+
+// ---- The reference path, through the GridSurface interface, in the surface's scalar type. ----
+
+template <GridSurface S>
+struct Match {
+  std::int32_t index = -1;
+  typename S::Scalar squared_distance = 0;
+};
+
+// The window search around the projection of camera-frame point q.
+template <GridSurface S>
+Match<S> searchAround(const S& target, const Eigen::Vector3d& q, double r2_limit,
+                      const NearestPointOptions& options) {
+  using T = typename S::Scalar;
+  Match<S> best;
+  if (!(q.z() > 0)) return best;
+  const Eigen::Vector2d n(q.x() / q.z(), q.y() / q.z());
+  if (!(n.squaredNorm() <= r2_limit)) return best;
+  const CameraIntrinsics& in = target.camera().intrinsics();
+  const Eigen::Vector2d d = in.distort(n);
+  const int w = target.width(), h = target.height(), r = options.window / 2;
+  const double pu = in.fx * d.x() + in.cx, pv = in.fy * d.y() + in.cy;
+  if (!(pu > -r - 1 && pu < w + r && pv > -r - 1 && pv < h + r)) return best;
+  const int cu = int(std::floor(pu + 0.5)), cv = int(std::floor(pv + 0.5));
+  const Eigen::Matrix<T, 3, 1> p = q.cast<T>();
+  best.squared_distance = T(options.max_distance) * T(options.max_distance);
+  for (int v = std::max(cv - r, 0); v <= std::min(cv + r, h - 1); ++v)
+    for (int u = std::max(cu - r, 0); u <= std::min(cu + r, w - 1); ++u) {
+      if (!target.valid(u, v)) continue;
+      const T s = (Eigen::Matrix<T, 3, 1>(target.point(u, v)) - p).squaredNorm();
+      if (s < best.squared_distance) best = {v * w + u, s};
+    }
+  return best;
+}
+
+// ---- The fast path on DepthPatch: float, row buffers, loops that vectorise. ----
+
+// The target camera's model in float for the hot loops.
+struct Lens {
+  float fx, fy, cx, cy, k1, k2, k3, p1, p2, r2_limit;
+  explicit Lens(const CameraModel& camera) {
+    const CameraIntrinsics& in = camera.intrinsics();
+    fx = float(in.fx), fy = float(in.fy), cx = float(in.cx), cy = float(in.cy);
+    k1 = float(in.distortion.k1), k2 = float(in.distortion.k2), k3 = float(in.distortion.k3);
+    p1 = float(in.distortion.p1), p2 = float(in.distortion.p2);
+    r2_limit = float(radiusSquaredLimit(camera));
+  }
+};
+
+// Where a query's window is centred; far outside any image when the query projects nowhere.
+constexpr int kNowhere = -(1 << 20);
+
+// One source row moved into the target frame and projected: point (x, y, z) and centre pixel.
+struct ProjectedRow {
+  std::vector<float> x, y, z;
+  std::vector<std::int32_t> cu, cv;
+  explicit ProjectedRow(int w)
+      : x(std::size_t(w)), y(std::size_t(w)), z(std::size_t(w)), cu(std::size_t(w)),
+        cv(std::size_t(w)) {}
+};
+
+// Moves one source row into the target frame and projects it: the row loop, vectorised (the
+// outputs are restrict-qualified so it needs no alias checks; branchless.h for the selects).
+GRIDSCAN_ROW_LOOP
+void projectRow(const float* depth, const float* ray_x, const float* ray_y, int n,
+                const Eigen::Matrix3f& rot, const Eigen::Vector3f& tr, const Lens& lens, int tw,
+                int th, float* __restrict out_x, float* __restrict out_y, float* __restrict out_z,
+                std::int32_t* __restrict out_cu, std::int32_t* __restrict out_cv) {
+  const float r00 = rot(0, 0), r01 = rot(0, 1), r02 = rot(0, 2);
+  const float r10 = rot(1, 0), r11 = rot(1, 1), r12 = rot(1, 2);
+  const float r20 = rot(2, 0), r21 = rot(2, 1), r22 = rot(2, 2);
+  const float t0 = tr.x(), t1 = tr.y(), t2 = tr.z();
+  // Pixel centres are rounded as floor(p + 0.5) by truncating p + 0.5 + kShift, with p clamped
+  // to [-kMargin, size + kMargin] first: that keeps the conversion defined and positive.
+  constexpr float kMargin = 64, kShift = 128;
+  const float u_max = float(tw) + kMargin, v_max = float(th) + kMargin;
+  for (int u = 0; u < n; ++u) {
+    const float d = depth[u], rx = ray_x[u], ry = ray_y[u];
+    const float x = d * (r00 * rx + r01 * ry + r02) + t0;
+    const float y = d * (r10 * rx + r11 * ry + r12) + t1;
+    const float z = d * (r20 * rx + r21 * ry + r22) + t2;
+    const float inv_z = 1.0f / z;
+    const float xn = x * inv_z, yn = y * inv_z;
+    const float xx = xn * xn, yy = yn * yn, xy = xn * yn, r2 = xx + yy;
+    const float radial = 1.0f + r2 * (lens.k1 + r2 * (lens.k2 + r2 * lens.k3));
+    const float xd = xn * radial + 2.0f * lens.p1 * xy + lens.p2 * (r2 + 2.0f * xx);
+    const float yd = yn * radial + lens.p1 * (r2 + 2.0f * yy) + 2.0f * lens.p2 * xy;
+    const float pu = std::min(u_max, std::max(-kMargin, lens.fx * xd + lens.cx));
+    const float pv = std::min(v_max, std::max(-kMargin, lens.fy * yd + lens.cy));
+    // NaN depth makes z NaN, and z > 0 false.
+    const bool ok = (z > 0) & (r2 <= lens.r2_limit);
+    out_x[u] = x;
+    out_y[u] = y;
+    out_z[u] = z;
+    out_cu[u] = detail::select(ok, std::int32_t(pu + (0.5f + kShift)) - std::int32_t(kShift), kNowhere);
+    out_cv[u] = detail::select(ok, std::int32_t(pv + (0.5f + kShift)) - std::int32_t(kShift), kNowhere);
+  }
+}
+
+// The target patch as the search reads it.
+struct TargetView {
+  const float *depth, *ray_x, *ray_y;
+  int width, height;
+};
+
+// The scalar window search, for any window and where it crosses the target's border: the first
+// pixel in row-major order among equal distances.
+inline std::int32_t searchWindow(const TargetView& t, int cu, int cv, int r, float x, float y,
+                                 float z, float& best) {
+  std::int32_t match = -1;
+  const int u_lo = std::max(cu - r, 0), u_hi = std::min(cu + r, t.width - 1);
+  for (int tv = std::max(cv - r, 0); tv <= std::min(cv + r, t.height - 1); ++tv) {
+    const std::ptrdiff_t base = std::ptrdiff_t(tv) * t.width;
+    for (int tu = u_lo; tu <= u_hi; ++tu) {
+      const float d = t.depth[base + tu];
+      const float ex = x - t.ray_x[base + tu] * d, ey = y - t.ray_y[base + tu] * d, ez = z - d;
+      const float s = ex * ex + ey * ey + ez * ez;
+      if (s < best) best = s, match = std::int32_t(base + tu);
+    }
+  }
+  return match;
+}
+
+// The window search for one projected source row, window 2 * kR + 1 (at most 7): for each query
+// the nearest target pixel (-1 when none) and its distance. A window inside the target is searched
+// 8 pixels of a row at once (GCC vector extensions: two SSE registers, or one AVX register in the
+// AVX2 clone) with the lanes past the window masked off; the rows' distances are independent and
+// meet in a tree of minima, and the winner's position is recovered after, so no long dependency
+// chain runs through the rows. It returns what the scalar search does, ties included.
+template <int kR>
+GRIDSCAN_ROW_LOOP void searchRow(const ProjectedRow& row, int n, const TargetView& t,
+                                 float max_d2, std::int32_t* __restrict match_out,
+                                 float* __restrict distance_out) {
+  using Floats8 = float __attribute__((vector_size(32)));
+  using Ints8 = std::int32_t __attribute__((vector_size(32)));
+  using Bits8 = std::uint32_t __attribute__((vector_size(32)));
+  constexpr int kRows = 2 * kR + 1;
+  const Ints8 lane = {0, 1, 2, 3, 4, 5, 6, 7};
+  const Ints8 in_window = lane < kRows;
+  const Floats8 nan = Floats8{} + std::numeric_limits<float>::quiet_NaN();
+  const Floats8 inf = Floats8{} + std::numeric_limits<float>::infinity();
+  const Bits8 lane_bit = {1, 2, 4, 8, 16, 32, 64, 128};
+  // Minimum over the 8 lanes, in every lane: three swap-and-min steps.
+  const Ints8 swaps[3] = {{4, 5, 6, 7, 0, 1, 2, 3}, {2, 3, 0, 1, 6, 7, 4, 5}, {1, 0, 3, 2, 5, 4, 7, 6}};
+  for (int u = 0; u < n; ++u) {
+    const std::size_t i = std::size_t(u);
+    const int cu = row.cu[i], cv = row.cv[i];
+    const float x = row.x[i], y = row.y[i], z = row.z[i];
+    float best = max_d2;
+    std::int32_t match = -1;
+    if (cu - kR >= 0 && cu - kR + 8 <= t.width && cv - kR >= 0 && cv + kR < t.height) {
+      const std::ptrdiff_t corner = std::ptrdiff_t(cv - kR) * t.width + (cu - kR);
+      Floats8 s[kRows];
+      for (int k = 0; k < kRows; ++k) {
+        const std::ptrdiff_t at = corner + std::ptrdiff_t(k) * t.width;
+        Floats8 d, rx, ry;
+        std::memcpy(&d, t.depth + at, sizeof d);
+        std::memcpy(&rx, t.ray_x + at, sizeof rx);
+        std::memcpy(&ry, t.ray_y + at, sizeof ry);
+        const Floats8 ex = x - rx * d, ey = y - ry * d, ez = z - d;
+        s[k] = in_window ? ex * ex + ey * ey + ez * ez : nan;  // NaN: invalid or outside
+      }
+      // The minimum over the rows in a tree (NaN never wins a comparison, so invalid pixels drop
+      // out; `inf` pads the tree), then over the lanes.
+      Floats8 level[8];
+      for (int k = 0; k < 8; ++k) level[k] = k < kRows ? s[k] : inf;
+      for (int width = 4; width >= 1; width /= 2)
+        for (int k = 0; k < width; ++k)
+          level[k] = level[k + width] < level[k] ? level[k + width] : level[k];
+      Floats8 m = level[0];
+      for (const Ints8& swap : swaps) {
+        const Floats8 other = __builtin_shuffle(m, swap);
+        m = other < m ? other : m;
+      }
+      if (m[0] < max_d2) {
+        // Where the minimum is: a 64-bit mask of the window's pixels, whose lowest set bit is the
+        // first in row-major order. Each 32-bit word holds whole rows of kRows bits (lanes past the
+        // window hold NaN and never match): a 5x5 window fits one word, 7x7 needs both.
+        constexpr int kRowsPerWord = 32 / kRows;
+        Bits8 low = {}, high = {};
+        for (int k = 0; k < kRows; ++k) {
+          const Bits8 hit = Bits8(s[k] == m) & (lane_bit << (kRows * (k % kRowsPerWord)));
+          (k < kRowsPerWord ? low : high) |= hit;
+        }
+        for (const Ints8& swap : swaps) {
+          low |= __builtin_shuffle(low, Bits8(swap));
+          if constexpr (kRows > kRowsPerWord) high |= __builtin_shuffle(high, Bits8(swap));
+        }
+        const int at = std::countr_zero(std::uint64_t(low[0]) | std::uint64_t(high[0]) << 32);
+        const int window_row = (at >> 5) * kRowsPerWord + (at & 31) / kRows;
+        best = m[0];
+        match = std::int32_t(corner + std::ptrdiff_t(window_row) * t.width + (at & 31) % kRows);
+      }
+    } else {
+      match = searchWindow(t, cu, cv, kR, x, y, z, best);
+    }
+    match_out[u] = match;
+    distance_out[u] = match >= 0 ? std::sqrt(best) : std::numeric_limits<float>::quiet_NaN();
+  }
+}
+
+// Any window: the scalar search.
+void searchRowScalar(const ProjectedRow& row, int n, const TargetView& t, int r, float max_d2,
+                     std::int32_t* match_out, float* distance_out) {
+  for (int u = 0; u < n; ++u) {
+    const std::size_t i = std::size_t(u);
+    float best = max_d2;
+    const std::int32_t match =
+        searchWindow(t, row.cu[i], row.cv[i], r, row.x[i], row.y[i], row.z[i], best);
+    match_out[u] = match;
+    distance_out[u] = match >= 0 ? std::sqrt(best) : std::numeric_limits<float>::quiet_NaN();
+  }
+}
+
+}  // namespace
+
+void nearestPoints(const DepthPatch& source, const DepthPatch& target, NearestPoints& out,
+                   const NearestPointOptions& options, const NormalMap* target_normals) {
+  validate(options);
+  requireNormalsOf(target_normals, target.width(), target.height());
+  const int w = source.width(), h = source.height();
+  const int tw = target.width(), th = target.height();
+  resize(out, w, h, target_normals != nullptr);
+  const Pose s2t = target.pose().inverse() * source.pose();
+  const Eigen::Matrix3f rot = s2t.rotation.cast<float>();
+  const Eigen::Vector3f tr = s2t.translation.cast<float>();
+  const Lens lens(target.camera());
+  const TargetView view{target.depth().data(), target.camera().rayX().data(),
+                        target.camera().rayY().data(), tw, th};
+  const int r = options.window / 2;
+  const float max_d2 = options.max_distance * options.max_distance;
+
+  forRowBands(h, options.threads, [&](int v_begin, int v_end) {
+    ProjectedRow row(w);
+    for (int v = v_begin; v < v_end; ++v) {
+      projectRow(source.depth().row(v), source.camera().rayX().row(v),
+                 source.camera().rayY().row(v), w, rot, tr, lens, tw, th, row.x.data(),
+                 row.y.data(), row.z.data(), row.cu.data(), row.cv.data());
+      std::int32_t* index = out.index.row(v);
+      float* distance = out.distance.row(v);
+      switch (r) {
+        case 0: searchRow<0>(row, w, view, max_d2, index, distance); break;
+        case 1: searchRow<1>(row, w, view, max_d2, index, distance); break;
+        case 2: searchRow<2>(row, w, view, max_d2, index, distance); break;
+        case 3: searchRow<3>(row, w, view, max_d2, index, distance); break;
+        default: searchRowScalar(row, w, view, r, max_d2, index, distance);
+      }
+      if (target_normals)
+        for (int u = 0; u < w; ++u)
+          writeNormal(out, std::size_t(v) * std::size_t(w) + std::size_t(u), target_normals,
+                      index[u]);
+    }
+  });
+}
+
+NearestPoints nearestPoints(const DepthPatch& source, const DepthPatch& target,
+                            const NearestPointOptions& options, const NormalMap* target_normals) {
+  NearestPoints out;
+  nearestPoints(source, target, out, options, target_normals);
+  return out;
+}
+
+template <GridSurface S>
+NearestPoint nearestPointInCamera(const S& target, const Eigen::Vector3d& camera_point,
+                                  const NearestPointOptions& options,
+                                  const NormalMap* target_normals) {
+  validate(options);
+  requireNormalsOf(target_normals, target.width(), target.height());
+  const Match<S> m =
+      searchAround(target, camera_point, radiusSquaredLimit(target.camera()), options);
+  NearestPoint result;
+  if (m.index < 0) return result;
+  result.u = m.index % target.width();
+  result.v = m.index / target.width();
+  result.distance = float(std::sqrt(m.squared_distance));
+  if (target_normals) result.normal = (*target_normals)(result.u, result.v);
+  return result;
+}
+
+NearestPoint nearestPoint(const DepthPatch& target, const Eigen::Vector3d& world_point,
+                          const NearestPointOptions& options, const NormalMap* target_normals) {
+  return nearestPointInCamera(target, target.pose().inverse() * world_point, options,
+                              target_normals);
+}
+
+template <GridSurface S>
+NearestPoints nearestPoints(const S& source, const Pose& source_to_target, const S& target,
+                            const NearestPointOptions& options, const NormalMap* target_normals) {
+  validate(options);
+  requireNormalsOf(target_normals, target.width(), target.height());
+  const int w = source.width(), h = source.height();
+  NearestPoints out;
+  resize(out, w, h, target_normals != nullptr);
+  const double r2_limit = radiusSquaredLimit(target.camera());
+  forRowBands(h, options.threads, [&](int v_begin, int v_end) {
+    for (int v = v_begin; v < v_end; ++v)
+      for (int u = 0; u < w; ++u) {
+        Match<S> m;
+        if (source.valid(u, v))
+          m = searchAround(target, source_to_target * source.point(u, v).template cast<double>(),
+                           r2_limit, options);
+        const std::size_t i = std::size_t(v) * std::size_t(w) + std::size_t(u);
+        out.index[i] = m.index;
+        out.distance[i] = m.index >= 0 ? float(std::sqrt(m.squared_distance))
+                                       : std::numeric_limits<float>::quiet_NaN();
+        writeNormal(out, i, target_normals, m.index);
+      }
+  });
+  return out;
+}
+
+template NearestPoint nearestPointInCamera(const PointArray&, const Eigen::Vector3d&,
+                                           const NearestPointOptions&, const NormalMap*);
+template NearestPoint nearestPointInCamera(const PointerArray&, const Eigen::Vector3d&,
+                                           const NearestPointOptions&, const NormalMap*);
+template NearestPoint nearestPointInCamera(const DepthArray&, const Eigen::Vector3d&,
+                                           const NearestPointOptions&, const NormalMap*);
+template NearestPoint nearestPointInCamera(const DepthPatch&, const Eigen::Vector3d&,
+                                           const NearestPointOptions&, const NormalMap*);
+template NearestPoints nearestPoints(const PointArray&, const Pose&, const PointArray&,
+                                     const NearestPointOptions&, const NormalMap*);
+template NearestPoints nearestPoints(const PointerArray&, const Pose&, const PointerArray&,
+                                     const NearestPointOptions&, const NormalMap*);
+template NearestPoints nearestPoints(const DepthArray&, const Pose&, const DepthArray&,
+                                     const NearestPointOptions&, const NormalMap*);
+template NearestPoints nearestPoints(const DepthPatch&, const Pose&, const DepthPatch&,
+                                     const NearestPointOptions&, const NormalMap*);
+
+}  // namespace gridscan

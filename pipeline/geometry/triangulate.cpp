@@ -1,0 +1,180 @@
+#include "pipeline/geometry/triangulate.h"
+
+#include <array>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <vector>
+
+#include "pipeline/geometry/branchless.h"
+
+namespace gridscan {
+namespace {
+
+using Triangle = std::array<std::uint32_t, 3>;
+
+// A cell's code: bit 0 = first triangle made, bit 1 = second, bit 2 = diagonal a-d (else b-c),
+// 0 for a cell with no triangle.
+// Every test is computed and combined with & and |, without branches or selects, so the row loop
+// vectorises (see branchless.h for why selects would stop it).
+template <typename T>
+inline std::int32_t cellCode(T a, T b, T c, T d, T row, T column, T diagonal) {
+  const bool ab = connected(a, b, row), cd = connected(c, d, row);
+  const bool ac = connected(a, c, column), bd = connected(b, d, column);
+  const bool ad = connected(a, d, diagonal), bc = connected(b, c, diagonal);
+  const T diff_ad = std::abs(a - d), diff_bc = std::abs(b - c);
+  // A NaN difference (a missing end) loses; with both present the smaller wins, a-d on a tie.
+  const bool use_ad = (diff_ad <= diff_bc) | (diff_bc != diff_bc);
+  const bool first = ab & ((use_ad & bd & ad) | (!use_ad & ac & bc));
+  const bool second = cd & ((use_ad & ac & ad) | (!use_ad & bd & bc));
+  return first | second << 1 | (use_ad & (first | second)) << 2;  // 0 when empty
+}
+
+// For each code, its triangles packed to the front as vertex offsets from pixel a (b = 1, c = W,
+// d = W + 1), padded to 8 values so one fixed-size store emits a cell; and how many triangles.
+struct CellTable {
+  std::array<std::array<std::uint32_t, 8>, 8> offsets{};
+  std::array<std::uint8_t, 8> count{};
+
+  explicit CellTable(std::uint32_t w) {
+    for (unsigned code = 0; code < 8; ++code) {
+      const bool ad = code & 4;
+      const Triangle first = ad ? Triangle{0, w + 1, 1} : Triangle{0, w, 1};
+      const Triangle second = ad ? Triangle{0, w, w + 1} : Triangle{1, w, w + 1};
+      unsigned n = 0;
+      for (const auto& [made, tri] : {std::pair{code & 1, first}, std::pair{code & 2, second}})
+        if (made) {
+          for (int k = 0; k < 3; ++k) offsets[code][3 * n + k] = tri[k];
+          ++n;
+        }
+      count[code] = std::uint8_t(n);
+    }
+  }
+};
+
+// Two neighbouring cells at once: codes c0 | c1 << 3 index both cells' triangles packed together
+// (the second cell's offsets one pixel on), padded to 16 values.
+struct PairTable {
+  std::array<std::array<std::uint32_t, 16>, 64> offsets{};
+  std::array<std::uint8_t, 64> count{};
+
+  explicit PairTable(const CellTable& cell) {
+    for (unsigned pair = 0; pair < 64; ++pair) {
+      const unsigned c0 = pair & 7, c1 = pair >> 3, n0 = 3u * cell.count[c0];
+      for (unsigned k = 0; k < n0; ++k) offsets[pair][k] = cell.offsets[c0][k];
+      for (unsigned k = 0; k < 3u * cell.count[c1]; ++k)
+        offsets[pair][n0 + k] = cell.offsets[c1][k] + 1;
+      count[pair] = std::uint8_t(cell.count[c0] + cell.count[c1]);
+    }
+  }
+};
+
+// The codes of the cells between rows `top` and `bottom`.
+GRIDSCAN_ROW_LOOP
+void cellCodes(const float* top, const float* bottom, int cells, const EdgeThresholds& t,
+               std::int32_t* __restrict code) {
+  for (int u = 0; u < cells; ++u)
+    code[u] = cellCode(top[u], top[u + 1], bottom[u], bottom[u + 1], t.row, t.column, t.diagonal);
+}
+
+// Writes the triangles of one row of cells, whose first pixel a is `row_start`, to `out` and
+// returns their count. Each pair of cells stores its 16 table values in one go and advances by its
+// count, so `out` needs 16 values of slack; runs of 8 empty cells (the background) are skipped.
+GRIDSCAN_ROW_LOOP
+std::size_t emitRow(const std::int32_t* code, int cells, std::uint32_t row_start,
+                    const CellTable& cell, const PairTable& pair, unsigned char* out) {
+  using Values = std::uint32_t __attribute__((vector_size(32)));
+  std::size_t n = 0;
+  int u = 0;
+  for (; u + 1 < cells; u += 2) {
+    if (u + 8 <= cells && (code[u] | code[u + 1] | code[u + 2] | code[u + 3] | code[u + 4] |
+                           code[u + 5] | code[u + 6] | code[u + 7]) == 0) {
+      u += 6;
+      continue;
+    }
+    const unsigned p = unsigned(code[u] | code[u + 1] << 3);
+    Values low, high;
+    std::memcpy(&low, pair.offsets[p].data(), sizeof low);
+    std::memcpy(&high, pair.offsets[p].data() + 8, sizeof high);
+    const std::uint32_t a = row_start + std::uint32_t(u);
+    low += a;
+    high += a;
+    std::memcpy(out + n * sizeof(Triangle), &low, sizeof low);
+    std::memcpy(out + n * sizeof(Triangle) + sizeof low, &high, sizeof high);
+    n += pair.count[p];
+  }
+  if (u < cells) {  // an odd cell left over
+    const unsigned c = unsigned(code[u]);
+    Values values;
+    std::memcpy(&values, cell.offsets[c].data(), sizeof values);
+    values += row_start + std::uint32_t(u);
+    std::memcpy(out + n * sizeof(Triangle), &values, sizeof values);
+    n += cell.count[c];
+  }
+  return n;
+}
+
+}  // namespace
+
+void triangulate(const DepthPatch& patch, GridMesh& mesh, const ConnectivityOptions& options) {
+  const EdgeThresholds t(patch.camera().intrinsics(), options);
+  const int w = patch.width(), h = patch.height();
+  mesh.width = w;
+  mesh.height = h;
+  mesh.triangles.clear();
+  if (w < 2 || h < 2) return;
+  const int cells = w - 1;
+  // The bound on the count; pages past what is written are never touched, so cost no memory.
+  mesh.triangles.reserve(2 * std::size_t(cells) * std::size_t(h - 1));
+
+  const CellTable table{std::uint32_t(w)};
+  const PairTable pairs(table);
+  std::vector<std::int32_t> codes(static_cast<std::size_t>(cells));
+  // One row's triangles, built here (it stays in L1) with slack for the last 16-value store, then
+  // appended: writing straight into the vector would mean zero-filling it first.
+  std::vector<Triangle> staged(2 * std::size_t(cells) + 6);
+  const float* depth = patch.depth().data();
+  for (int v = 0; v + 1 < h; ++v) {
+    const float* top = depth + std::ptrdiff_t(v) * w;
+    cellCodes(top, top + w, cells, t, codes.data());
+    const std::size_t n = emitRow(codes.data(), cells, std::uint32_t(v) * std::uint32_t(w), table,
+                                  pairs, reinterpret_cast<unsigned char*>(staged.data()));
+    mesh.triangles.insert(mesh.triangles.end(), staged.begin(), staged.begin() + std::ptrdiff_t(n));
+  }
+}
+
+GridMesh triangulate(const DepthPatch& patch, const ConnectivityOptions& options) {
+  GridMesh mesh;
+  triangulate(patch, mesh, options);
+  return mesh;
+}
+
+template <GridSurface S>
+GridMesh triangulate(const S& surface, const ConnectivityOptions& options) {
+  using T = typename S::Scalar;
+  const EdgeThresholds t(surface.camera().intrinsics(), options);
+  const int w = surface.width(), h = surface.height();
+  auto depth = [&](int u, int v) {
+    return surface.valid(u, v) ? T(surface.point(u, v).z()) : std::numeric_limits<T>::quiet_NaN();
+  };
+  GridMesh mesh{w, h, {}};
+  if (w < 2 || h < 2) return mesh;
+  const CellTable table{std::uint32_t(w)};
+  for (int v = 0; v + 1 < h; ++v)
+    for (int u = 0; u + 1 < w; ++u) {
+      const unsigned c = cellCode(depth(u, v), depth(u + 1, v), depth(u, v + 1),
+                                  depth(u + 1, v + 1), T(t.row), T(t.column), T(t.diagonal));
+      const std::uint32_t a = std::uint32_t(v) * std::uint32_t(w) + std::uint32_t(u);
+      for (unsigned i = 0; i < table.count[c]; ++i)
+        mesh.triangles.push_back({a + table.offsets[c][3 * i], a + table.offsets[c][3 * i + 1],
+                                  a + table.offsets[c][3 * i + 2]});
+    }
+  return mesh;
+}
+
+template GridMesh triangulate(const PointArray&, const ConnectivityOptions&);
+template GridMesh triangulate(const PointerArray&, const ConnectivityOptions&);
+template GridMesh triangulate(const DepthArray&, const ConnectivityOptions&);
+template GridMesh triangulate(const DepthPatch&, const ConnectivityOptions&);
+
+}  // namespace gridscan

@@ -1,0 +1,38 @@
+// Triangulation of a grid patch (paper 4.1, Fig. 12): each 2x2 cell of pixels
+//
+//     a b        a = (u, v)      b = (u + 1, v)
+//     c d        c = (u, v + 1)  d = (u + 1, v + 1)
+//
+// is split along the diagonal whose ends differ less in depth (a-d on a tie, as PCL does), giving
+// the triangles (a, d, b) and (a, c, d), or (a, c, b) and (b, c, d). A triangle is made only when
+// all three of its edges are connected (connectivity.h). That one rule gives the paper's cases:
+// four valid corners make two triangles, or one or none where a depth jump cuts their edges; one
+// missing corner leaves one triangle (the chosen diagonal is then the one that avoids it); two or
+// more missing leave none. A depth jump across the chosen diagonal removes both triangles: the
+// other diagonal is not tried, since its ends differ even more.
+//
+// Triangles are counter-clockwise seen from the camera (their normal, by the right-hand rule,
+// points towards it), and are emitted row by row, cell by cell, first triangle first.
+#pragma once
+
+#include "pipeline/core/depth_patch.h"
+#include "pipeline/core/representations.h"
+#include "pipeline/geometry/connectivity.h"
+#include "pipeline/geometry/grid_mesh.h"
+
+namespace gridscan {
+
+// The mesh of `patch`. Throws gridscan::Error on invalid options.
+GridMesh triangulate(const DepthPatch& patch, const ConnectivityOptions& options = {});
+
+// The same into `mesh`, reusing its storage: after the first patch of a stream, no allocation.
+void triangulate(const DepthPatch& patch, GridMesh& mesh, const ConnectivityOptions& options = {});
+
+// The same rule through the GridSurface interface (depth = point(u, v).z()), for the paper's other
+// representations. Instantiated for PointArray, PointerArray, DepthArray and DepthPatch (call it as
+// triangulate<DepthPatch>(patch) to run this reference path on a patch); it gives the same mesh as
+// the fast overload above, at a fraction of its speed.
+template <GridSurface S>
+GridMesh triangulate(const S& surface, const ConnectivityOptions& options = {});
+
+}  // namespace gridscan

@@ -1,0 +1,64 @@
+// Binary little-endian PLY exports: a patch's points, a GridMesh over a patch, and a general
+// triangle mesh; plus readPly, enough to read these files back (tests and verification).
+// Coordinates are millimetres, float32. Every write goes to a temporary file beside the destination
+// and is renamed over it, so no reader ever sees a half-written file.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <span>
+#include <vector>
+
+#include "pipeline/core/depth_patch.h"
+#include "pipeline/geometry/grid_mesh.h"
+#include "pipeline/geometry/normals.h"
+
+namespace gridscan {
+
+// What is written for each point of a patch, as a point cloud or as the vertices of a GridMesh.
+struct PlyPointOptions {
+  // Points (and normals) in the world frame through the patch pose; else in the camera frame.
+  bool world_frame = false;
+  // Unit normals in the camera frame (pointNormals), the patch's size; NaN where unknown. When
+  // given, each point gets `float nx, ny, nz`.
+  const NormalMap* normals = nullptr;
+  // The patch texture as `float intensity`, when the patch has one.
+  bool texture = true;
+};
+
+// Vertex element of every valid pixel, in row-major pixel order: float x y z [nx ny nz]
+// [intensity]. Throws gridscan::Error when the normals grid has the wrong size or the file cannot
+// be written.
+void writePlyPoints(const std::filesystem::path& path, const DepthPatch& patch,
+                    const PlyPointOptions& options = {});
+
+// The pixels the triangles use become vertices, in ascending pixel order; faces are
+// `property list uchar int vertex_indices`. Throws gridscan::Error when the mesh size differs from
+// the patch, a triangle refers to a pixel out of range or without a point, or as writePlyPoints.
+void writePlyMesh(const std::filesystem::path& path, const DepthPatch& patch, const GridMesh& mesh,
+                  const PlyPointOptions& options = {});
+
+// A general mesh (e.g. the merged one). `normals` is empty or one per vertex. Throws
+// gridscan::Error when a face refers to a vertex out of range or with a non-finite coordinate,
+// when there are more vertices than an `int` index can address, or when the normals count differs.
+void writePlyMesh(const std::filesystem::path& path, std::span<const Eigen::Vector3f> vertices,
+                  std::span<const std::array<std::uint32_t, 3>> faces,
+                  std::span<const Eigen::Vector3f> normals = {});
+
+struct PlyData {
+  std::vector<Eigen::Vector3f> vertices;
+  std::vector<Eigen::Vector3f> normals;             // empty when the file has no nx ny nz
+  std::vector<float> intensity;                     // empty when the file has no intensity
+  std::vector<std::array<std::uint32_t, 3>> faces;  // empty when the file has no face element
+};
+
+// Reads a binary little-endian PLY with a vertex element (x y z of any numeric type, optional
+// nx ny nz and intensity; other scalar properties are skipped) and an optional face element of
+// triangles. Throws gridscan::Error naming the file and the problem for anything else: another
+// format, a count the file is too short for, a polygon that is not a triangle, an index out of
+// range, trailing bytes.
+PlyData readPly(const std::filesystem::path& path);
+
+}  // namespace gridscan

@@ -1,0 +1,323 @@
+// PLY exports: points and meshes written from patches and general meshes, read back by readPly.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "pipeline/core/error.h"
+#include "pipeline/io/ply_export.h"
+#include "sim/default_rig.h"
+#include "sim/sphere_on_plane.h"
+
+namespace gridscan {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+// A fresh directory per test, so a leftover temporary file is easy to spot.
+fs::path testDir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path dir = fs::path(GRIDSCAN_TEST_TMP) / "ply" /
+                       (std::string(info->test_suite_name()) + "." + info->name());
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::vector<std::string> filesIn(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(dir)) names.push_back(entry.path().filename());
+  return names;
+}
+
+// 16x12, depth 300 + u + 10 v, no point where (u + v) % 5 == 0.
+DepthPatch smallPatch() {
+  DepthPatch patch(CameraModel::shared(CameraIntrinsics{16, 12, 20, 20, 7.5, 5.5, {}}));
+  for (int v = 0; v < patch.height(); ++v)
+    for (int u = 0; u < patch.width(); ++u)
+      patch.depth()(u, v) = (u + v) % 5 == 0 ? kNaN : float(300 + u + 10 * v);
+  return patch;
+}
+
+// Rendered once per binary run: the ray table and the render dominate a sanitizer build's time.
+const DepthPatch& spherePatch() {
+  static const DepthPatch patch =
+      sim::renderDepth(sim::SphereOnPlane{}, CameraModel::shared(sim::defaultCameraIntrinsics()));
+  return patch;
+}
+
+std::uint32_t pixel(const DepthPatch& patch, int u, int v) {
+  return std::uint32_t(v * patch.width() + u);
+}
+
+TEST(PlyPoints, RoundTripEqualsPatchPoints) {
+  const DepthPatch& patch = spherePatch();
+  const fs::path path = testDir() / "points.ply";
+  writePlyPoints(path, patch);
+
+  const PlyData ply = readPly(path);
+  ASSERT_EQ(ply.vertices.size(), patch.validCount());
+  EXPECT_TRUE(ply.normals.empty());
+  EXPECT_TRUE(ply.intensity.empty());
+  EXPECT_TRUE(ply.faces.empty());
+  std::size_t i = 0;
+  float worst = 0;
+  for (int v = 0; v < patch.height(); ++v)
+    for (int u = 0; u < patch.width(); ++u)
+      if (patch.valid(u, v))
+        worst = std::max(worst, (ply.vertices[i++] - patch.point(u, v)).norm());
+  // The floats are copied, so the round trip is exact; float eps is the brief's bound.
+  EXPECT_LE(worst, 450 * std::numeric_limits<float>::epsilon());
+  EXPECT_EQ(filesIn(path.parent_path()), std::vector<std::string>{"points.ply"});
+}
+
+TEST(PlyPoints, WorldFrameCarriesNormalsAndTexture) {
+  DepthPatch patch = smallPatch();
+  const Pose pose = Pose::fromAxisAngle({0.2, -0.1, 0.3}, {100, -50, 20});
+  patch.setPose(pose);
+  Grid<float> texture(patch.width(), patch.height());
+  NormalMap normals{Grid<float>(patch.width(), patch.height()),
+                    Grid<float>(patch.width(), patch.height()),
+                    Grid<float>(patch.width(), patch.height())};
+  for (int v = 0; v < patch.height(); ++v)
+    for (int u = 0; u < patch.width(); ++u) {
+      texture(u, v) = float(u * 100 + v);
+      const Eigen::Vector3f n =
+          u == 3 ? Eigen::Vector3f(kNaN, kNaN, kNaN)
+                 : Eigen::Vector3f(0.1f * float(u), -0.05f * float(v), -1).normalized();
+      normals.x(u, v) = n.x();
+      normals.y(u, v) = n.y();
+      normals.z(u, v) = n.z();
+    }
+  patch.setTexture(texture);
+  const fs::path path = testDir() / "world.ply";
+  writePlyPoints(path, patch, {.world_frame = true, .normals = &normals});
+
+  const PlyData ply = readPly(path);
+  ASSERT_EQ(ply.vertices.size(), patch.validCount());
+  ASSERT_EQ(ply.normals.size(), patch.validCount());
+  ASSERT_EQ(ply.intensity.size(), patch.validCount());
+  std::size_t i = 0;
+  for (int v = 0; v < patch.height(); ++v)
+    for (int u = 0; u < patch.width(); ++u) {
+      if (!patch.valid(u, v)) continue;
+      const Eigen::Vector3f world = patch.worldPoint(u, v).cast<float>();
+      EXPECT_LE((ply.vertices[i] - world).norm(), 1e-4f);
+      const Eigen::Vector3f rotated = pose.rotation.cast<float>() * normals(u, v);
+      for (int k = 0; k < 3; ++k) {
+        if (u == 3)
+          EXPECT_TRUE(std::isnan(ply.normals[i][k]));
+        else
+          EXPECT_NEAR(ply.normals[i][k], rotated[k], 1e-6f);
+      }
+      EXPECT_EQ(ply.intensity[i], texture(u, v));
+      ++i;
+    }
+
+  writePlyPoints(path, patch, {.texture = false});
+  EXPECT_TRUE(readPly(path).intensity.empty());
+}
+
+TEST(PlyPoints, NormalsOfAnotherSizeThrow) {
+  const DepthPatch patch = smallPatch();
+  const NormalMap normals{Grid<float>(8, 6), Grid<float>(8, 6), Grid<float>(8, 6)};
+  const fs::path dir = testDir();
+  EXPECT_THROW(writePlyPoints(dir / "n.ply", patch, {.normals = &normals}), Error);
+  EXPECT_TRUE(filesIn(dir).empty());
+}
+
+TEST(PlyMesh, GridMeshBecomesTheUsedPixelsOnly) {
+  const DepthPatch patch = smallPatch();
+  GridMesh mesh{patch.width(), patch.height(), {}};
+  // Out of pixel order on purpose; pixel (2, 1) is shared; (1, 1) is valid but unused.
+  mesh.triangles.push_back({pixel(patch, 7, 5), pixel(patch, 8, 5), pixel(patch, 7, 6)});
+  mesh.triangles.push_back({pixel(patch, 2, 1), pixel(patch, 3, 1), pixel(patch, 2, 2)});
+  mesh.triangles.push_back({pixel(patch, 3, 1), pixel(patch, 4, 2), pixel(patch, 2, 2)});
+  const fs::path path = testDir() / "mesh.ply";
+  writePlyMesh(path, patch, mesh);
+
+  const PlyData ply = readPly(path);
+  std::set<std::uint32_t> used;
+  for (const auto& t : mesh.triangles) used.insert(t.begin(), t.end());
+  ASSERT_EQ(ply.vertices.size(), used.size());
+  // Vertices come in ascending pixel order.
+  std::size_t i = 0;
+  for (const std::uint32_t p : used) {
+    EXPECT_EQ(ply.vertices[i], patch.point(int(p % 16), int(p / 16))) << "pixel " << p;
+    ++i;
+  }
+  ASSERT_EQ(ply.faces.size(), mesh.triangles.size());
+  for (std::size_t t = 0; t < ply.faces.size(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t p = mesh.triangles[t][k];
+      EXPECT_EQ(ply.vertices[ply.faces[t][k]], patch.point(int(p % 16), int(p / 16)));
+    }
+  // Used pixels 18 19 34 36 87 88 103 become vertices 0..6.
+  EXPECT_EQ(ply.faces[0], (std::array<std::uint32_t, 3>{4, 5, 6}));
+  EXPECT_EQ(ply.faces[2], (std::array<std::uint32_t, 3>{1, 3, 2}));
+}
+
+TEST(PlyMesh, SphereMeshRoundTrips) {
+  const DepthPatch& patch = spherePatch();
+  // Two triangles per 2x2 block of valid pixels, every other block.
+  GridMesh mesh{patch.width(), patch.height(), {}};
+  for (int v = 0; v + 1 < patch.height(); v += 2)
+    for (int u = 0; u + 1 < patch.width(); u += 2)
+      if (patch.valid(u, v) && patch.valid(u + 1, v) && patch.valid(u, v + 1) &&
+          patch.valid(u + 1, v + 1)) {
+        mesh.triangles.push_back(
+            {pixel(patch, u, v), pixel(patch, u, v + 1), pixel(patch, u + 1, v)});
+        mesh.triangles.push_back(
+            {pixel(patch, u + 1, v), pixel(patch, u, v + 1), pixel(patch, u + 1, v + 1)});
+      }
+  const fs::path path = testDir() / "sphere.ply";
+  writePlyMesh(path, patch, mesh);
+  const PlyData ply = readPly(path);
+  ASSERT_EQ(ply.faces.size(), mesh.triangles.size());
+  EXPECT_EQ(ply.vertices.size(), 2 * mesh.triangles.size());
+  for (std::size_t t = 0; t < ply.faces.size(); t += 997)
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t p = mesh.triangles[t][k];
+      EXPECT_EQ(ply.vertices[ply.faces[t][k]], patch.point(int(p % 1280), int(p / 1280)));
+    }
+}
+
+TEST(PlyMesh, BadTrianglesThrowAndLeaveTheOldFile) {
+  const DepthPatch patch = smallPatch();
+  const fs::path dir = testDir();
+  const fs::path path = dir / "mesh.ply";
+  GridMesh mesh{patch.width(),
+                patch.height(),
+                {{pixel(patch, 1, 1), pixel(patch, 2, 1), pixel(patch, 1, 2)}}};
+  writePlyMesh(path, patch, mesh);
+  const auto size = fs::file_size(path);
+
+  GridMesh nan_pixel = mesh;
+  nan_pixel.triangles.push_back({pixel(patch, 1, 1), pixel(patch, 2, 3), pixel(patch, 1, 2)});
+  try {
+    writePlyMesh(path, patch, nan_pixel);
+    ADD_FAILURE() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("triangle 1 refers to pixel (2, 3), which has no point"),
+              std::string::npos)
+        << e.what();
+  }
+  GridMesh out_of_range = mesh;
+  out_of_range.triangles[0][2] = 16 * 12;
+  EXPECT_THROW(writePlyMesh(path, patch, out_of_range), Error);
+  GridMesh other_size = mesh;
+  other_size.width = 12;
+  EXPECT_THROW(writePlyMesh(path, patch, other_size), Error);
+
+  EXPECT_EQ(fs::file_size(path), size);
+  EXPECT_EQ(filesIn(dir), std::vector<std::string>{"mesh.ply"});
+  EXPECT_THROW(writePlyMesh(dir / "missing" / "mesh.ply", patch, mesh), Error);
+}
+
+TEST(PlyMesh, GeneralMeshRoundTrips) {
+  const std::vector<Eigen::Vector3f> vertices{
+      {0, 0, 400}, {10, 0, 400}, {0, 10, 401}, {10, 10, 402}};
+  const std::vector<std::array<std::uint32_t, 3>> faces{{0, 2, 1}, {1, 2, 3}};
+  const std::vector<Eigen::Vector3f> normals{
+      {0, 0, -1}, {0, 0.6f, -0.8f}, {0, 0, -1}, {0.6f, 0, -0.8f}};
+  const fs::path dir = testDir();
+  writePlyMesh(dir / "general.ply", vertices, faces, normals);
+  const PlyData ply = readPly(dir / "general.ply");
+  EXPECT_EQ(ply.vertices, vertices);
+  EXPECT_EQ(ply.normals, normals);
+  EXPECT_EQ(ply.faces, faces);
+  EXPECT_TRUE(ply.intensity.empty());
+
+  writePlyMesh(dir / "plain.ply", vertices, faces);
+  EXPECT_TRUE(readPly(dir / "plain.ply").normals.empty());
+
+  const std::vector<std::array<std::uint32_t, 3>> out_of_range{{0, 1, 4}};
+  EXPECT_THROW(writePlyMesh(dir / "bad.ply", vertices, out_of_range), Error);
+  EXPECT_THROW(writePlyMesh(dir / "bad.ply", vertices, faces, std::span(normals).first(3)), Error);
+  std::vector<Eigen::Vector3f> with_nan = vertices;
+  with_nan[3].y() = kNaN;
+  EXPECT_THROW(writePlyMesh(dir / "bad.ply", with_nan, faces), Error);
+  EXPECT_FALSE(fs::exists(dir / "bad.ply"));
+}
+
+std::string readBytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+void writeBytes(const fs::path& path, const std::string& bytes) {
+  std::ofstream(path, std::ios::binary) << bytes;
+}
+
+TEST(PlyRead, TruncatedOrPaddedFilesThrow) {
+  const DepthPatch patch = smallPatch();
+  GridMesh mesh{patch.width(),
+                patch.height(),
+                {{pixel(patch, 1, 1), pixel(patch, 2, 1), pixel(patch, 1, 2)},
+                 {pixel(patch, 2, 1), pixel(patch, 2, 2), pixel(patch, 1, 2)}}};
+  const fs::path dir = testDir();
+  writePlyMesh(dir / "mesh.ply", patch, mesh);
+  const std::string bytes = readBytes(dir / "mesh.ply");
+  ASSERT_NO_THROW(readPly(dir / "mesh.ply"));
+  // Cut inside the header, the vertices and the faces; then one byte too many.
+  for (const std::size_t keep : {std::size_t(10), bytes.size() - 2 * 13 - 5, bytes.size() - 1}) {
+    writeBytes(dir / "cut.ply", bytes.substr(0, keep));
+    EXPECT_THROW(readPly(dir / "cut.ply"), Error) << "kept " << keep;
+  }
+  writeBytes(dir / "long.ply", bytes + "x");
+  EXPECT_THROW(readPly(dir / "long.ply"), Error);
+}
+
+TEST(PlyRead, MalformedHeadersThrow) {
+  const fs::path dir = testDir();
+  const std::string body(24, '\0');
+  const std::vector<std::string> headers{
+      "not a ply\n",
+      "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+      "property float z\nend_header\n",
+      "ply\nformat binary_big_endian 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+      "property float z\nend_header\n",
+      // A count far beyond the file: must fail before allocating.
+      "ply\nformat binary_little_endian 1.0\nelement vertex 100000000000000\nproperty float x\n"
+      "property float y\nproperty float z\nend_header\n",
+      "ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty float x\n"
+      "property float y\nend_header\n",
+      "ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+      "property float z\n",
+      "ply\nformat binary_little_endian 1.0\nelement vertex two\nproperty float x\n"
+      "property float y\nproperty float z\nend_header\n",
+      "ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty half x\nproperty float y\n"
+      "property float z\nend_header\n",
+  };
+  for (const std::string& header : headers) {
+    writeBytes(dir / "bad.ply", header + body);
+    EXPECT_THROW(readPly(dir / "bad.ply"), Error) << header;
+  }
+  EXPECT_THROW(readPly(dir / "missing.ply"), Error);
+
+  // A quad face, and a triangle pointing past the vertices.
+  const std::string face_header =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  const std::string vertices(36, '\0');
+  std::string quad = face_header + vertices + '\4' + std::string(16, '\0');
+  writeBytes(dir / "quad.ply", quad);
+  EXPECT_THROW(readPly(dir / "quad.ply"), Error);
+  std::string past = face_header + vertices + '\3';
+  for (const std::int32_t index : {0, 1, 2}) past.append(reinterpret_cast<const char*>(&index), 4);
+  writeBytes(dir / "triangle.ply", past);
+  EXPECT_EQ(readPly(dir / "triangle.ply").faces.size(), 1u) << "the hand-made file itself is fine";
+  past[past.size() - 4] = 5;
+  writeBytes(dir / "past.ply", past);
+  EXPECT_THROW(readPly(dir / "past.ply"), Error);
+}
+
+}  // namespace
+}  // namespace gridscan
