@@ -77,7 +77,8 @@ OrganizedCloud organized(const DepthPatch& patch) {
   for (int v = 0; v < patch.height(); ++v)
     for (int u = 0; u < patch.width(); ++u) {
       const Eigen::Vector3f p = patch.point(u, v);
-      std::copy(p.data(), p.data() + 3, cloud.xyz.begin() + 3 * (std::ptrdiff_t(v) * patch.width() + u));
+      std::copy(p.data(), p.data() + 3,
+                cloud.xyz.begin() + 3 * (std::ptrdiff_t(v) * patch.width() + u));
     }
   return cloud;
 }
@@ -222,10 +223,10 @@ int run(const char* out_path) {
   const ConnectivityOptions connectivity;
   GridMesh mesh;
   const double tri_ms = medianMs(kReps, [&] { triangulate(patch, mesh, connectivity); });
-  const double tri_fresh_ms = medianMs(kReps, [&] { GridMesh m = triangulate(patch, connectivity); });
+  const double tri_fresh_ms =
+      medianMs(kReps, [&] { GridMesh m = triangulate(patch, connectivity); });
   const std::size_t tri_bytes = mesh.triangles.size() * sizeof(mesh.triangles[0]);
-  const double tri_floor =
-      floorMs({bytesOf(patch.depth().data(), pixels)}, scratch, tri_bytes, 1);
+  const double tri_floor = floorMs({bytesOf(patch.depth().data(), pixels)}, scratch, tri_bytes, 1);
   const OrganizedCloud cloud = organized(patch);
   const float angle_tolerance = float(std::atan(1.0 / connectivity.max_slope));
   Triangles pcl_triangles;
@@ -237,7 +238,8 @@ int run(const char* out_path) {
   const std::string tri_notes = format(
       "%s; 1 thread; output reused (no allocation after the first patch); %zu triangles. PCL with "
       "the equivalent cut: angle tolerance atan(1/max_slope) = %.2f deg, no distance tolerance, no "
-      "max edge length, viewpoint at the camera; PCL's diagonal rule is ours (smaller |dz|, a-d on a "
+      "max edge length, viewpoint at the camera; PCL's diagonal rule is ours (smaller |dz|, a-d on "
+      "a "
       "tie) and so is its winding",
       input.c_str(), angle_tolerance * 180 / kPi, mesh.triangles.size());
   report.add({"triangulate", tri_ms, "ms", "PCL OrganizedFastMesh TRIANGLE_ADAPTIVE_CUT",
@@ -245,26 +247,29 @@ int run(const char* out_path) {
   report.add({"triangulate_vs_floor", tri_ms, "ms", "memory floor", tri_floor,
               format("read the depth (%.1f MB) and write the triangles (%.1f MB) once, 1 thread",
                      patch.depth().bytes() / 1e6, tri_bytes / 1e6)});
-  report.add({"triangulate_fresh_output", tri_fresh_ms, "ms", "PCL OrganizedFastMesh TRIANGLE_ADAPTIVE_CUT",
-              pcl_mesh_ms,
+  report.add({"triangulate_fresh_output", tri_fresh_ms, "ms",
+              "PCL OrganizedFastMesh TRIANGLE_ADAPTIVE_CUT", pcl_mesh_ms,
               "a new GridMesh per call: its first-touch page faults are inside the clock"});
-  report.add({"triangulate_triangles", double(mesh.triangles.size()), "triangles",
-              "PCL OrganizedFastMesh TRIANGLE_ADAPTIVE_CUT", double(pcl_triangles.size()),
-              format("the sets compared as oriented triangles: %zu equal, %zu ours only, %zu PCL "
-                     "only; of the %zu that differ, %zu have an edge within 25%% of the cut (slope "
-                     "%.1f), where PCL tests the 3D angle between the edge and the viewing ray and we "
-                     "the depth step over the nominal footprint (no distortion, ray not along z "
-                     "off-axis); the rest differ through such an edge's neighbours",
-                     sets.equal, sets.ours_only, sets.peer_only, sets.ours_only + sets.peer_only,
-                     sets.near_threshold, double(connectivity.max_slope))});
+  report.add(
+      {"triangulate_triangles", double(mesh.triangles.size()), "triangles",
+       "PCL OrganizedFastMesh TRIANGLE_ADAPTIVE_CUT", double(pcl_triangles.size()),
+       format("the sets compared as oriented triangles: %zu equal, %zu ours only, %zu PCL "
+              "only; of the %zu that differ, %zu have an edge within 25%% of the cut (slope "
+              "%.1f), where PCL tests the 3D angle between the edge and the viewing ray and we "
+              "the depth step over the nominal footprint (no distortion, ray not along z "
+              "off-axis); the rest differ through such an edge's neighbours",
+              sets.equal, sets.ours_only, sets.peer_only, sets.ours_only + sets.peer_only,
+              sets.near_threshold, double(connectivity.max_slope))});
 
   // ---- Normals ----
   NormalMap normals;
   const double nrm_ms = medianMs(kReps, [&] { pointNormals(patch, normals, connectivity); });
-  const double nrm_floor = floorMs({bytesOf(patch.depth().data(), pixels),
-                                    bytesOf(camera->rayX().data(), pixels),
-                                    bytesOf(camera->rayY().data(), pixels)},
-                                   scratch, normals.bytes(), 1);
+  const double nrm2_ms = medianMs(kReps, [&] { pointNormals(patch, normals, connectivity, 2); });
+  const std::vector<Bytes> nrm_inputs = {bytesOf(patch.depth().data(), pixels),
+                                         bytesOf(camera->rayX().data(), pixels),
+                                         bytesOf(camera->rayY().data(), pixels)};
+  const double nrm_floor = floorMs(nrm_inputs, scratch, normals.bytes(), 1);
+  const double nrm_floor2 = floorMs(nrm_inputs, scratch, normals.bytes(), 2);
   const std::vector<std::size_t> interior = accuracyPixels(patch, scene);
   const Accuracy ours_acc = accuracy(patch, scene, interior, [&](std::size_t i) {
     return Eigen::Vector3d(normals.x[i], normals.y[i], normals.z[i]);
@@ -276,7 +281,8 @@ int run(const char* out_path) {
   const double pcl_avg_ms = pclIntegralImageNormals(cloud, false, kPeerReps, pcl_avg);
   const double pcl_cov_ms = pclIntegralImageNormals(cloud, true, kPeerReps, pcl_cov);
   int fals_threads = 0, o3d_threads = 0;
-  const double fals_ms = opencvFalsNormals(cloud, camera->intrinsics(), kPeerReps, fals, fals_threads);
+  const double fals_ms =
+      opencvFalsNormals(cloud, camera->intrinsics(), kPeerReps, fals, fals_threads);
   std::vector<std::int32_t> patch_pixels;
   const std::vector<float> patch_points = validPoints(patch, Pose::identity(), patch_pixels);
   const double o3d_nrm_ms = open3dEstimateNormals(patch_points, 3, o3d_sparse, o3d_threads);
@@ -284,43 +290,50 @@ int run(const char* out_path) {
   for (std::size_t k = 0; k < patch_pixels.size(); ++k)
     std::copy_n(o3d_sparse.begin() + std::ptrdiff_t(3 * k), 3,
                 o3d.begin() + std::ptrdiff_t(3 * std::size_t(patch_pixels[k])));
-  std::printf("normals: ours %.2f ms, floor %.2f ms, FALS %.1f, PCL %.1f / %.1f, Open3D %.0f ms\n",
-              nrm_ms, nrm_floor, fals_ms, pcl_avg_ms, pcl_cov_ms, o3d_nrm_ms);
+  std::printf(
+      "normals: ours %.2f / %.2f ms (1 / 2 threads), floor %.2f ms, FALS %.1f, PCL %.1f / "
+      "%.1f, Open3D %.0f ms\n",
+      nrm_ms, nrm2_ms, nrm_floor, fals_ms, pcl_avg_ms, pcl_cov_ms, o3d_nrm_ms);
   const std::string nrm_notes =
-      format("%s; ours: 4-neighbour central differences of ray * depth, 1 thread, %s", input.c_str(),
+      format("%s; ours: 4-neighbour central differences of ray * depth, %s", input.c_str(),
              describe(ours_acc).c_str());
-  report.add({"point_normals", nrm_ms, "ms",
-              format("OpenCV rgbd RgbdNormals FALS (window 5, %d threads)", fals_threads), fals_ms,
-              nrm_notes + format("; FALS (pinhole K, no distortion): %s",
-                                 describe(accuracy(patch, scene, interior, packed(fals))).c_str())});
-  report.add({"point_normals_vs_pcl_average_3d_gradient", nrm_ms, "ms",
-              "PCL IntegralImageNormalEstimation AVERAGE_3D_GRADIENT", pcl_avg_ms,
-              format("PCL defaults (smoothing 10, max depth change 0.02), 1 thread: %s",
-                     describe(accuracy(patch, scene, interior, packed(pcl_avg))).c_str())});
-  report.add({"point_normals_vs_pcl_covariance_matrix", nrm_ms, "ms",
-              "PCL IntegralImageNormalEstimation COVARIANCE_MATRIX", pcl_cov_ms,
-              format("PCL defaults, 1 thread: %s",
-                     describe(accuracy(patch, scene, interior, packed(pcl_cov))).c_str())});
-  report.add({"point_normals_vs_open3d", nrm_ms, "ms",
+  report.add(
+      {"point_normals_2_threads", nrm2_ms, "ms",
+       format("OpenCV rgbd RgbdNormals FALS (window 5, %d threads)", fals_threads), fals_ms,
+       nrm_notes + format("; ours on 2 threads (row bands), as OpenCV's parallel_for; FALS "
+                          "(pinhole K, no distortion): %s",
+                          describe(accuracy(patch, scene, interior, packed(fals))).c_str())});
+  report.add({"point_normals_2_threads_vs_open3d", nrm2_ms, "ms",
               format("Open3D EstimateNormals (knn 30, %d OpenMP threads)", o3d_threads), o3d_nrm_ms,
               format("on the %zu valid points; unoriented; %s", patch_points.size() / 3,
                      describe(accuracy(patch, scene, interior, packed(o3d))).c_str())});
-  report.add({"point_normals_vs_floor", nrm_ms, "ms", "memory floor", nrm_floor,
+  report.add({"point_normals", nrm_ms, "ms",
+              "PCL IntegralImageNormalEstimation AVERAGE_3D_GRADIENT", pcl_avg_ms,
+              format("ours and PCL on 1 thread; PCL defaults (smoothing 10, max depth change "
+                     "0.02): %s",
+                     describe(accuracy(patch, scene, interior, packed(pcl_avg))).c_str())});
+  report.add({"point_normals_vs_pcl_covariance_matrix", nrm_ms, "ms",
+              "PCL IntegralImageNormalEstimation COVARIANCE_MATRIX", pcl_cov_ms,
+              format("both on 1 thread, PCL defaults: %s",
+                     describe(accuracy(patch, scene, interior, packed(pcl_cov))).c_str())});
+  report.add({"point_normals_vs_floor", nrm_ms, "ms", "memory floor, 1 thread", nrm_floor,
               format("read depth and both ray tables (%.1f MB) and write the three normal planes "
-                     "(%.1f MB) once, 1 thread",
+                     "(%.1f MB) once",
                      (patch.depth().bytes() + ray_bytes) / 1e6, normals.bytes() / 1e6)});
+  report.add({"point_normals_2_threads_vs_floor", nrm2_ms, "ms", "memory floor, 2 threads",
+              nrm_floor2, "the same floor on 2 threads"});
   std::vector<Eigen::Vector3f> tri_normals;
   const double trin_ms = medianMs(kReps, [&] { tri_normals = triangleNormals(patch, mesh); });
   const std::size_t trin_out = tri_normals.size() * sizeof(tri_normals[0]);
-  const double trin_floor = floorMs({bytesOf(mesh.triangles.data(), mesh.triangles.size()),
-                                     bytesOf(patch.depth().data(), pixels),
-                                     bytesOf(camera->rayX().data(), pixels),
-                                     bytesOf(camera->rayY().data(), pixels)},
-                                    scratch, trin_out, 1);
-  report.add({"triangle_normals_vs_floor", trin_ms, "ms", "memory floor", trin_floor,
-              format("%zu triangles, 1 thread; floor: read the triangles, depth and rays, write the "
-                     "normals (%.1f MB) once",
-                     tri_normals.size(), trin_out / 1e6)});
+  const double trin_floor = floorMs(
+      {bytesOf(mesh.triangles.data(), mesh.triangles.size()), bytesOf(patch.depth().data(), pixels),
+       bytesOf(camera->rayX().data(), pixels), bytesOf(camera->rayY().data(), pixels)},
+      scratch, trin_out, 1);
+  report.add(
+      {"triangle_normals_vs_floor", trin_ms, "ms", "memory floor", trin_floor,
+       format("%zu triangles, 1 thread; floor: read the triangles, depth and rays, write the "
+              "normals (%.1f MB) once",
+              tri_normals.size(), trin_out / 1e6)});
 
   // ---- Nearest point: every valid point of the second view against the first ----
   const Pose second_to_first = patch.pose().inverse() * second.pose();
@@ -372,8 +385,18 @@ int run(const char* out_path) {
   const double on_ms = on_sample_ms * double(n_queries) / double(sampled_exact.size());
   std::size_t on_same = 0;
   for (std::size_t k = 0; k < sampled_exact.size(); ++k) on_same += on_pixel[k] == sampled_exact[k];
-  std::printf("nearest point: ours %.2f ms (2 threads), Open3D %.1f ms, PCL %.0f ms (scaled)\n",
-              np2_ms, kd_ms, on_ms);
+  std::vector<std::int32_t> radius_pixel;
+  const double radius_ms = pclOrganizedRadius(cloud, queries, 0.3f, 2, 3, radius_pixel);
+  std::size_t radius_same = 0, radius_overlap = 0;
+  for (std::size_t k = 0; k < n_queries; ++k) {
+    if (kd_distance[k] > 0.3f) continue;
+    ++radius_overlap;
+    radius_same += radius_pixel[k] == patch_pixels[std::size_t(kd_index[k])];
+  }
+  std::printf(
+      "nearest point: ours %.2f ms (2 threads), Open3D %.1f ms, PCL %.0f ms (scaled), PCL "
+      "radius %.1f ms\n",
+      np2_ms, kd_ms, on_ms, radius_ms);
   const std::string np_notes = format(
       "%zu queries (every valid point of a second view, 9.6 deg around the sphere) against the "
       "first patch; 5x5 window; recall against the kd-tree's exact answer in the overlap (exact "
@@ -381,22 +404,34 @@ int run(const char* out_path) {
       n_queries, overlap, double(recalled) / double(overlap));
   report.add({"nearest_point_2_threads", np2_ms, "ms",
               "Open3D KDTreeFlann, build + 1-NN queries, 2 threads", kd_ms,
-              np_notes + "; ours on 2 threads (row bands); Open3D builds its tree on 1 thread (it has "
-                         "no parallel build) and queries on 2 (std::thread, as ours)"});
-  report.add({"nearest_point_2_threads_vs_pcl", np2_ms, "ms",
-              "PCL OrganizedNeighbor, 1-NN, 2 threads (scaled from a sample)", on_ms,
-              format("timed on every %zu-th query (%zu queries, 2 threads, %.0f ms, projection-matrix "
-                     "fit included) and scaled to all %zu: %.2f ms per query. Its search starts at "
-                     "the projected pixel and only shrinks its bound when a ring of pixels improves "
-                     "the answer; when the projected pixel is already the nearest (the usual case "
-                     "for overlapping views) the bound stays the whole image and it tests every "
-                     "pixel. Its eps is loosened so it accepts a distorted lens (its pinhole fit); "
-                     "its answers equal the exact ones for %.4f of the sample",
-                     stride, sampled_exact.size(), on_sample_ms, n_queries,
-                     on_sample_ms / double(sampled_exact.size()),
-                     double(on_same) / double(sampled_exact.size()))});
-  report.add({"nearest_point_1_thread", np1_ms, "ms", "Open3D KDTreeFlann, build + 1-NN queries, 2 threads",
-              kd_ms, "ours on 1 thread against the peer on 2"});
+              np_notes +
+                  "; ours on 2 threads (row bands); Open3D builds its tree on 1 thread (it has "
+                  "no parallel build) and queries on 2 (std::thread, as ours)"});
+  report.add(
+      {"nearest_point_2_threads_vs_pcl", np2_ms, "ms",
+       "PCL OrganizedNeighbor, 1-NN, 2 threads (scaled from a sample)", on_ms,
+       format("timed on every %zu-th query (%zu queries, 2 threads, %.0f ms, projection-matrix "
+              "fit included) and scaled to all %zu: %.2f ms per query. Its search starts at "
+              "the projected pixel and only shrinks its bound when a ring of pixels improves "
+              "the answer; when the projected pixel is already the nearest (the usual case "
+              "for overlapping views) the bound stays the whole image and it tests every "
+              "pixel. Its eps is loosened so it accepts a distorted lens (its pinhole fit); "
+              "its answers equal the exact ones for %.4f of the sample",
+              stride, sampled_exact.size(), on_sample_ms, n_queries,
+              on_sample_ms / double(sampled_exact.size()),
+              double(on_same) / double(sampled_exact.size()))});
+  report.add(
+      {"nearest_point_2_threads_vs_pcl_radius", np2_ms, "ms",
+       "PCL OrganizedNeighbor radiusSearch 0.3 mm + nearest, 2 threads", radius_ms,
+       format("the same PCL search object (fit inside the clock) answering 'nearest within "
+              "0.3 mm' (the overlap test) by radiusSearch, which scans only the projected "
+              "box of the sphere; all %zu queries on 2 threads. Its pinhole fit misplaces the "
+              "box where the lens distorts, so it finds the exact answer for %.4f of the "
+              "%zu overlap queries (ours: the recall above)",
+              n_queries, double(radius_same) / double(radius_overlap), radius_overlap)});
+  report.add({"nearest_point_1_thread", np1_ms, "ms",
+              "Open3D KDTreeFlann, build + 1-NN queries, 2 threads", kd_ms,
+              "ours on 1 thread against the peer on 2"});
   report.add({"nearest_point_1_thread_vs_floor", np1_ms, "ms", "memory floor, 1 thread", np_floor1,
               format("read both patches' depth and rays (%.1f MB), write index and distance "
                      "(%.1f MB) once",
@@ -441,9 +476,10 @@ int run(const char* out_path) {
       "allocations): point array 24 B, pointer array 4 + 24e = %.1f B, depth array 8 B, float32 "
       "patch 4 B, plus the camera's shared ray table (8 B per pixel, once per camera)",
       e, 4 + 24 * e);
-  const std::string t3 = format("overlap detection, %zu queries, 1 thread, same template code on "
-                                "each; overlapping points found: %zu / %zu / %zu / %zu / fast %zu; ",
-                                n_queries, c_pa, c_ptr, c_da, c_fp, c_fast);
+  const std::string t3 = format(
+      "overlap detection, %zu queries, 1 thread, same template code on "
+      "each; overlapping points found: %zu / %zu / %zu / %zu / fast %zu; ",
+      n_queries, c_pa, c_ptr, c_da, c_fp, c_fast);
   report.add({"table3_point_array", t_pa / t_pa, "x point array", "paper Table 3 point array", 1.00,
               t3 + format("%.1f ms; ", t_pa) + memory});
   report.add({"table3_pointer_array", t_ptr / t_pa, "x point array", "paper Table 3 pointer array",

@@ -35,11 +35,16 @@ double pclIntegralImageNormals(const OrganizedCloud& cloud, bool covariance, int
 double pclOrganizedNeighbor(const OrganizedCloud& target, const std::vector<float>& queries,
                             int threads, int reps, std::vector<std::int32_t>& pixel);
 
+// The same search object's radiusSearch within `radius` (mm), keeping the nearest result: what
+// overlap detection needs, searched only inside the projected bounding box of the sphere.
+double pclOrganizedRadius(const OrganizedCloud& target, const std::vector<float>& queries,
+                          float radius, int threads, int reps, std::vector<std::int32_t>& pixel);
+
 // Open3D PointCloud::EstimateNormals with its default search (30 nearest neighbours), on the valid
 // points (3 floats each), which is OpenMP-parallel; returns the thread count it may use in
 // `threads`.
-double open3dEstimateNormals(const std::vector<float>& points, int reps, std::vector<float>& normals,
-                             int& threads);
+double open3dEstimateNormals(const std::vector<float>& points, int reps,
+                             std::vector<float>& normals, int& threads);
 
 // Open3D KDTreeFlann over `points`, built (single-threaded, as Open3D does) and then queried for
 // the nearest neighbour of each query on `threads` threads; both inside the clock. The index into

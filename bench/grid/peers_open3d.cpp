@@ -27,8 +27,8 @@ int openmpThreads() {
 
 }  // namespace
 
-double open3dEstimateNormals(const std::vector<float>& points, int reps, std::vector<float>& normals,
-                             int& threads) {
+double open3dEstimateNormals(const std::vector<float>& points, int reps,
+                             std::vector<float>& normals, int& threads) {
   open3d::geometry::PointCloud cloud(toEigen(points));
   threads = openmpThreads();
   const double ms = medianMs(reps, [&] {

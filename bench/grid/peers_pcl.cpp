@@ -5,6 +5,7 @@
 #include <pcl/search/organized.h>
 #include <pcl/surface/organized_fast_mesh.h>
 
+#include <algorithm>
 #include <thread>
 
 #include "bench/grid/peers.h"
@@ -15,7 +16,7 @@ namespace {
 
 pcl::PointCloud<pcl::PointXYZ>::Ptr toPcl(const OrganizedCloud& cloud) {
   auto out = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>(std::uint32_t(cloud.width),
-                                                               std::uint32_t(cloud.height));
+                                                              std::uint32_t(cloud.height));
   out->is_dense = false;
   for (std::size_t i = 0; i < out->size(); ++i)
     (*out)[i] = pcl::PointXYZ(cloud.xyz[3 * i], cloud.xyz[3 * i + 1], cloud.xyz[3 * i + 2]);
@@ -49,8 +50,8 @@ double pclOrganizedFastMesh(const OrganizedCloud& cloud, float angle_tolerance, 
   const double ms = medianMs(reps, [&] { mesher.reconstruct(polygons); });
   triangles.clear();
   for (const pcl::Vertices& p : polygons)
-    triangles.push_back({std::uint32_t(p.vertices[0]), std::uint32_t(p.vertices[1]),
-                         std::uint32_t(p.vertices[2])});
+    triangles.push_back(
+        {std::uint32_t(p.vertices[0]), std::uint32_t(p.vertices[1]), std::uint32_t(p.vertices[2])});
   return ms;
 }
 
@@ -91,6 +92,27 @@ double pclOrganizedNeighbor(const OrganizedCloud& target, const std::vector<floa
     });
   });
   return ms;
+}
+
+double pclOrganizedRadius(const OrganizedCloud& target, const std::vector<float>& queries,
+                          float radius, int threads, int reps, std::vector<std::int32_t>& pixel) {
+  const auto input = toPcl(target);
+  const std::size_t n = queries.size() / 3;
+  pixel.assign(n, -1);
+  return medianMs(reps, [&] {
+    pcl::search::OrganizedNeighbor<pcl::PointXYZ> search(false, 1e6f);
+    search.setInputCloud(input);
+    parallelRanges(n, threads, [&](std::size_t begin, std::size_t end) {
+      pcl::Indices index;
+      std::vector<float> distance;
+      for (std::size_t i = begin; i < end; ++i) {
+        const pcl::PointXYZ q(queries[3 * i], queries[3 * i + 1], queries[3 * i + 2]);
+        search.radiusSearch(q, radius, index, distance);
+        const auto nearest = std::min_element(distance.begin(), distance.end());
+        pixel[i] = nearest == distance.end() ? -1 : index[std::size_t(nearest - distance.begin())];
+      }
+    });
+  });
 }
 
 }  // namespace gridscan::bench

@@ -6,8 +6,8 @@
 // then stays a branch and the whole loop stays scalar. These helpers select through the bits and
 // take inverse square roots by Newton steps, so every operation runs unconditionally.
 //
-// GRIDSCAN_ROW_LOOP marks a hot row function for GCC's function multi-versioning: it is compiled for
-// the x86-64 baseline (SSE2, 4 floats a register) and for AVX2 (8 floats), and the loader picks
+// GRIDSCAN_ROW_LOOP marks a hot row function for GCC's function multi-versioning: it is compiled
+// for the x86-64 baseline (SSE2, 4 floats a register) and for AVX2 (8 floats), and the loader picks
 // what the CPU runs. The clone is AVX2 without FMA on purpose: GCC contracts a * b + c into an FMA
 // whenever the target has one, which rounds differently, and a mesh or a match must not depend on
 // the machine. Without FMA both clones round every operation the same way and give the same bits.
@@ -36,7 +36,9 @@ inline std::int32_t select(bool c, std::int32_t a, std::int32_t b) {
   return (a & mask) | (b & ~mask);
 }
 // The scalar reference paths (double) need no vectorising.
-inline double select(bool c, double a, double b) { return c ? a : b; }
+inline double select(bool c, double a, double b) {
+  return c ? a : b;
+}
 
 // 1 / sqrt(x) for finite x > 0, to within 2 float ulps: the classic bit-level first guess (3.4%
 // off at worst) and three Newton steps, which square the error each time. NaN stays NaN.
@@ -45,6 +47,8 @@ inline float inverseSqrt(float x) {
   for (int i = 0; i < 3; ++i) y *= 1.5f - 0.5f * x * y * y;
   return y;
 }
-inline double inverseSqrt(double x) { return 1 / std::sqrt(x); }
+inline double inverseSqrt(double x) {
+  return 1 / std::sqrt(x);
+}
 
 }  // namespace gridscan::detail

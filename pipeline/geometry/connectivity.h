@@ -10,11 +10,11 @@
 // where s is the angular size of the step: 1/fx along a row, 1/fy along a column and
 // sqrt(1/fx^2 + 1/fy^2) along a diagonal. s * max(d_p, d_q) is the step's footprint on a surface
 // facing the camera, and |d_p - d_q| / footprint is the tangent of the surface's tilt away from
-// facing the camera. So the rule keeps surfaces tilted by less than atan(max_slope) (78.7 degrees for
-// the default 5) and cuts steeper ones, which in a scan are almost always jumps at silhouettes and
-// occlusions. An edge at angle a from the viewing ray has slope about 1 / tan(a), so the rule matches
-// PCL OrganizedFastMesh's angle tolerance atan(1 / max_slope). The footprint ignores the lens
-// distortion's change of pixel size across the image (a few percent for real lenses).
+// facing the camera. So the rule keeps surfaces tilted by less than atan(max_slope) (78.7 degrees
+// for the default 5) and cuts steeper ones, which in a scan are almost always jumps at silhouettes
+// and occlusions. An edge at angle a from the viewing ray has slope about 1 / tan(a), so the rule
+// matches PCL OrganizedFastMesh's angle tolerance atan(1 / max_slope). The footprint ignores the
+// lens distortion's change of pixel size across the image (a few percent for real lenses).
 #pragma once
 
 #include <algorithm>
@@ -40,8 +40,8 @@ struct EdgeThresholds {
   EdgeThresholds(const CameraIntrinsics& camera, const ConnectivityOptions& options)
       : row(float(options.max_slope / camera.fx)),
         column(float(options.max_slope / camera.fy)),
-        diagonal(float(options.max_slope * std::sqrt(1 / (camera.fx * camera.fx) +
-                                                     1 / (camera.fy * camera.fy)))) {
+        diagonal(float(options.max_slope *
+                       std::sqrt(1 / (camera.fx * camera.fx) + 1 / (camera.fy * camera.fy)))) {
     if (!(options.max_slope > 0)) throw Error("connectivity: max_slope must be a positive number");
   }
 };

@@ -5,11 +5,11 @@
 #include <cmath>
 #include <cstring>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "pipeline/core/error.h"
 #include "pipeline/geometry/branchless.h"
+#include "pipeline/geometry/row_bands.h"
 
 namespace gridscan {
 namespace {
@@ -18,8 +18,7 @@ void validate(const NearestPointOptions& options) {
   if (options.window < 1 || options.window % 2 == 0)
     throw Error("nearest point: window must be odd and at least 1, not " +
                 std::to_string(options.window));
-  if (!(options.max_distance > 0))
-    throw Error("nearest point: max_distance must be positive");
+  if (!(options.max_distance > 0)) throw Error("nearest point: max_distance must be positive");
   if (options.threads < 0) throw Error("nearest point: threads must not be negative");
 }
 
@@ -43,18 +42,6 @@ double radiusSquaredLimit(const CameraModel& camera) {
   for (int u = 0; u < camera.width(); ++u) take(u, 0), take(u, camera.height() - 1);
   for (int v = 0; v < camera.height(); ++v) take(0, v), take(camera.width() - 1, v);
   return 1.25 * most;
-}
-
-// Runs body(v_begin, v_end) over `rows` split into `threads` bands, the last on this thread.
-template <typename Body>
-void forRowBands(int rows, int threads, const Body& body) {
-  if (threads == 0) threads = int(std::max(1u, std::thread::hardware_concurrency()));
-  threads = std::max(1, std::min(threads, rows));
-  std::vector<std::jthread> workers;
-  for (int i = 0; i + 1 < threads; ++i)
-    workers.emplace_back(body, int(std::int64_t(rows) * i / threads),
-                         int(std::int64_t(rows) * (i + 1) / threads));
-  body(int(std::int64_t(rows) * (threads - 1) / threads), rows);
 }
 
 void resize(NearestPoints& out, int w, int h, bool with_normals) {
@@ -134,7 +121,10 @@ struct ProjectedRow {
   std::vector<float> x, y, z;
   std::vector<std::int32_t> cu, cv;
   explicit ProjectedRow(int w)
-      : x(std::size_t(w)), y(std::size_t(w)), z(std::size_t(w)), cu(std::size_t(w)),
+      : x(std::size_t(w)),
+        y(std::size_t(w)),
+        z(std::size_t(w)),
+        cu(std::size_t(w)),
         cv(std::size_t(w)) {}
 };
 
@@ -171,8 +161,10 @@ void projectRow(const float* depth, const float* ray_x, const float* ray_y, int 
     out_x[u] = x;
     out_y[u] = y;
     out_z[u] = z;
-    out_cu[u] = detail::select(ok, std::int32_t(pu + (0.5f + kShift)) - std::int32_t(kShift), kNowhere);
-    out_cv[u] = detail::select(ok, std::int32_t(pv + (0.5f + kShift)) - std::int32_t(kShift), kNowhere);
+    out_cu[u] =
+        detail::select(ok, std::int32_t(pu + (0.5f + kShift)) - std::int32_t(kShift), kNowhere);
+    out_cv[u] =
+        detail::select(ok, std::int32_t(pv + (0.5f + kShift)) - std::int32_t(kShift), kNowhere);
   }
 }
 
@@ -203,78 +195,100 @@ inline std::int32_t searchWindow(const TargetView& t, int cu, int cv, int r, flo
 // The window search for one projected source row, window 2 * kR + 1 (at most 7): for each query
 // the nearest target pixel (-1 when none) and its distance. A window inside the target is searched
 // 8 pixels of a row at once (GCC vector extensions: two SSE registers, or one AVX register in the
-// AVX2 clone) with the lanes past the window masked off; the rows' distances are independent and
-// meet in a tree of minima, and the winner's position is recovered after, so no long dependency
-// chain runs through the rows. It returns what the scalar search does, ties included.
+// AVX2 clone) with the lanes past the window masked off; windows crossing the target's border take
+// the scalar search. A query's work is one long dependency chain (distances, minimum over rows and
+// lanes, position of the minimum), so queries are taken two at a time in straight-line code, which
+// lets the out-of-order core run both chains at once. It returns what the scalar search does,
+// ties included.
 template <int kR>
-GRIDSCAN_ROW_LOOP void searchRow(const ProjectedRow& row, int n, const TargetView& t,
-                                 float max_d2, std::int32_t* __restrict match_out,
+GRIDSCAN_ROW_LOOP void searchRow(const ProjectedRow& row, int n, const TargetView& t, float max_d2,
+                                 std::int32_t* __restrict match_out,
                                  float* __restrict distance_out) {
   using Floats8 = float __attribute__((vector_size(32)));
   using Ints8 = std::int32_t __attribute__((vector_size(32)));
   using Bits8 = std::uint32_t __attribute__((vector_size(32)));
   constexpr int kRows = 2 * kR + 1;
+  // The window's position bits: each 32-bit word holds whole rows of kRows bits (a 5x5 window
+  // fits one word, 7x7 needs both).
+  constexpr int kRowsPerWord = 32 / kRows;
   const Ints8 lane = {0, 1, 2, 3, 4, 5, 6, 7};
   const Ints8 in_window = lane < kRows;
-  const Floats8 nan = Floats8{} + std::numeric_limits<float>::quiet_NaN();
   const Floats8 inf = Floats8{} + std::numeric_limits<float>::infinity();
   const Bits8 lane_bit = {1, 2, 4, 8, 16, 32, 64, 128};
-  // Minimum over the 8 lanes, in every lane: three swap-and-min steps.
-  const Ints8 swaps[3] = {{4, 5, 6, 7, 0, 1, 2, 3}, {2, 3, 0, 1, 6, 7, 4, 5}, {1, 0, 3, 2, 5, 4, 7, 6}};
-  for (int u = 0; u < n; ++u) {
-    const std::size_t i = std::size_t(u);
-    const int cu = row.cu[i], cv = row.cv[i];
+  // Minimum (or union) over the 8 lanes, into every lane: three swap-and-combine steps.
+  const Ints8 swaps[3] = {
+      {4, 5, 6, 7, 0, 1, 2, 3}, {2, 3, 0, 1, 6, 7, 4, 5}, {1, 0, 3, 2, 5, 4, 7, 6}};
+
+  auto inside = [&](std::size_t i) {
+    return (row.cu[i] - kR >= 0) & (row.cu[i] - kR + 8 <= t.width) & (row.cv[i] - kR >= 0) &
+           (row.cv[i] + kR < t.height);
+  };
+  // Query i, whose window is inside: the match (-1 when none) and its squared distance in `best`.
+  auto vectorSearch = [&](std::size_t i, float& best) __attribute__((always_inline)) {
+    const std::ptrdiff_t corner = std::ptrdiff_t(row.cv[i] - kR) * t.width + (row.cu[i] - kR);
     const float x = row.x[i], y = row.y[i], z = row.z[i];
-    float best = max_d2;
-    std::int32_t match = -1;
-    if (cu - kR >= 0 && cu - kR + 8 <= t.width && cv - kR >= 0 && cv + kR < t.height) {
-      const std::ptrdiff_t corner = std::ptrdiff_t(cv - kR) * t.width + (cu - kR);
-      Floats8 s[kRows];
-      for (int k = 0; k < kRows; ++k) {
-        const std::ptrdiff_t at = corner + std::ptrdiff_t(k) * t.width;
-        Floats8 d, rx, ry;
-        std::memcpy(&d, t.depth + at, sizeof d);
-        std::memcpy(&rx, t.ray_x + at, sizeof rx);
-        std::memcpy(&ry, t.ray_y + at, sizeof ry);
-        const Floats8 ex = x - rx * d, ey = y - ry * d, ez = z - d;
-        s[k] = in_window ? ex * ex + ey * ey + ez * ez : nan;  // NaN: invalid or outside
-      }
-      // The minimum over the rows in a tree (NaN never wins a comparison, so invalid pixels drop
-      // out; `inf` pads the tree), then over the lanes.
-      Floats8 level[8];
-      for (int k = 0; k < 8; ++k) level[k] = k < kRows ? s[k] : inf;
-      for (int width = 4; width >= 1; width /= 2)
-        for (int k = 0; k < width; ++k)
-          level[k] = level[k + width] < level[k] ? level[k + width] : level[k];
-      Floats8 m = level[0];
-      for (const Ints8& swap : swaps) {
-        const Floats8 other = __builtin_shuffle(m, swap);
-        m = other < m ? other : m;
-      }
-      if (m[0] < max_d2) {
-        // Where the minimum is: a 64-bit mask of the window's pixels, whose lowest set bit is the
-        // first in row-major order. Each 32-bit word holds whole rows of kRows bits (lanes past the
-        // window hold NaN and never match): a 5x5 window fits one word, 7x7 needs both.
-        constexpr int kRowsPerWord = 32 / kRows;
-        Bits8 low = {}, high = {};
-        for (int k = 0; k < kRows; ++k) {
-          const Bits8 hit = Bits8(s[k] == m) & (lane_bit << (kRows * (k % kRowsPerWord)));
-          (k < kRowsPerWord ? low : high) |= hit;
-        }
-        for (const Ints8& swap : swaps) {
-          low |= __builtin_shuffle(low, Bits8(swap));
-          if constexpr (kRows > kRowsPerWord) high |= __builtin_shuffle(high, Bits8(swap));
-        }
-        const int at = std::countr_zero(std::uint64_t(low[0]) | std::uint64_t(high[0]) << 32);
-        const int window_row = (at >> 5) * kRowsPerWord + (at & 31) / kRows;
-        best = m[0];
-        match = std::int32_t(corner + std::ptrdiff_t(window_row) * t.width + (at & 31) % kRows);
-      }
-    } else {
-      match = searchWindow(t, cu, cv, kR, x, y, z, best);
+    Floats8 s[kRows];
+    for (int k = 0; k < kRows; ++k) {
+      const std::ptrdiff_t at = corner + std::ptrdiff_t(k) * t.width;
+      Floats8 d, rx, ry;
+      std::memcpy(&d, t.depth + at, sizeof d);
+      std::memcpy(&rx, t.ray_x + at, sizeof rx);
+      std::memcpy(&ry, t.ray_y + at, sizeof ry);
+      const Floats8 ex = x - rx * d, ey = y - ry * d, ez = z - d;
+      const Floats8 squared = ex * ex + ey * ey + ez * ez;  // NaN where the pixel is invalid
+      s[k] = (squared == squared) & in_window ? squared : inf;
     }
+    // The minimum over the rows in a tree (`inf` pads it), then over the lanes.
+    Floats8 level[8];
+    for (int k = 0; k < 8; ++k) level[k] = k < kRows ? s[k] : inf;
+    for (int width = 4; width >= 1; width /= 2)
+      for (int k = 0; k < width; ++k)
+        level[k] = level[k + width] < level[k] ? level[k + width] : level[k];
+    Floats8 m = level[0];
+    for (const Ints8& swap : swaps) {
+      const Floats8 other = __builtin_shuffle(m, swap);
+      m = other < m ? other : m;
+    }
+    // Where it is: the lowest set bit of the window's 64-bit mask is the first pixel in row-major
+    // order that holds the minimum (when nothing is valid the minimum is infinite: no match).
+    Bits8 low = {}, high = {};
+    for (int k = 0; k < kRows; ++k) {
+      const Bits8 hit = Bits8(s[k] == m) & (lane_bit << (kRows * (k % kRowsPerWord)));
+      (k < kRowsPerWord ? low : high) |= hit;
+    }
+    for (const Ints8& swap : swaps) {
+      low |= __builtin_shuffle(low, Bits8(swap));
+      if constexpr (kRows > kRowsPerWord) high |= __builtin_shuffle(high, Bits8(swap));
+    }
+    const int bit = std::countr_zero(std::uint64_t(low[0]) | std::uint64_t(high[0]) << 32);
+    const int window_row = (bit >> 5) * kRowsPerWord + (bit & 31) / kRows;
+    const bool found = m[0] < max_d2;
+    best = found ? m[0] : max_d2;
+    return found ? std::int32_t(corner + std::ptrdiff_t(window_row) * t.width + (bit & 31) % kRows)
+                 : std::int32_t(-1);
+  };
+  auto finish = [&](int u, std::int32_t match, float best) {
     match_out[u] = match;
     distance_out[u] = match >= 0 ? std::sqrt(best) : std::numeric_limits<float>::quiet_NaN();
+  };
+
+  int u = 0;
+  while (u < n) {
+    const std::size_t i = std::size_t(u);
+    if (u + 1 < n && inside(i) && inside(i + 1)) {
+      float best0, best1;
+      const std::int32_t match0 = vectorSearch(i, best0), match1 = vectorSearch(i + 1, best1);
+      finish(u, match0, best0);
+      finish(u + 1, match1, best1);
+      u += 2;
+    } else {
+      float best = max_d2;
+      const std::int32_t match =
+          inside(i) ? vectorSearch(i, best)
+                    : searchWindow(t, row.cu[i], row.cv[i], kR, row.x[i], row.y[i], row.z[i], best);
+      finish(u, match, best);
+      u += 1;
+    }
   }
 }
 
@@ -309,7 +323,7 @@ void nearestPoints(const DepthPatch& source, const DepthPatch& target, NearestPo
   const int r = options.window / 2;
   const float max_d2 = options.max_distance * options.max_distance;
 
-  forRowBands(h, options.threads, [&](int v_begin, int v_end) {
+  detail::forRowBands(h, options.threads, [&](int v_begin, int v_end) {
     ProjectedRow row(w);
     for (int v = v_begin; v < v_end; ++v) {
       projectRow(source.depth().row(v), source.camera().rayX().row(v),
@@ -318,11 +332,20 @@ void nearestPoints(const DepthPatch& source, const DepthPatch& target, NearestPo
       std::int32_t* index = out.index.row(v);
       float* distance = out.distance.row(v);
       switch (r) {
-        case 0: searchRow<0>(row, w, view, max_d2, index, distance); break;
-        case 1: searchRow<1>(row, w, view, max_d2, index, distance); break;
-        case 2: searchRow<2>(row, w, view, max_d2, index, distance); break;
-        case 3: searchRow<3>(row, w, view, max_d2, index, distance); break;
-        default: searchRowScalar(row, w, view, r, max_d2, index, distance);
+        case 0:
+          searchRow<0>(row, w, view, max_d2, index, distance);
+          break;
+        case 1:
+          searchRow<1>(row, w, view, max_d2, index, distance);
+          break;
+        case 2:
+          searchRow<2>(row, w, view, max_d2, index, distance);
+          break;
+        case 3:
+          searchRow<3>(row, w, view, max_d2, index, distance);
+          break;
+        default:
+          searchRowScalar(row, w, view, r, max_d2, index, distance);
       }
       if (target_normals)
         for (int u = 0; u < w; ++u)
@@ -371,7 +394,7 @@ NearestPoints nearestPoints(const S& source, const Pose& source_to_target, const
   NearestPoints out;
   resize(out, w, h, target_normals != nullptr);
   const double r2_limit = radiusSquaredLimit(target.camera());
-  forRowBands(h, options.threads, [&](int v_begin, int v_end) {
+  detail::forRowBands(h, options.threads, [&](int v_begin, int v_end) {
     for (int v = v_begin; v < v_end; ++v)
       for (int u = 0; u < w; ++u) {
         Match<S> m;

@@ -5,6 +5,7 @@
 
 #include "pipeline/core/error.h"
 #include "pipeline/geometry/branchless.h"
+#include "pipeline/geometry/row_bands.h"
 
 namespace gridscan {
 namespace {
@@ -110,29 +111,33 @@ void requireMeshOf(const GridMesh& mesh, int w, int h) {
 
 }  // namespace
 
-void pointNormals(const DepthPatch& patch, NormalMap& normals, const ConnectivityOptions& options) {
+void pointNormals(const DepthPatch& patch, NormalMap& normals, const ConnectivityOptions& options,
+                  int threads) {
   const EdgeThresholds t(patch.camera().intrinsics(), options);
+  if (threads < 0) throw Error("point normals: threads must not be negative");
   const int w = patch.width(), h = patch.height();
   resize(normals, w, h);
-  for (int v = 0; v < h; ++v) {
-    const float* d = patch.depth().row(v);
-    const float* rx = patch.camera().rayX().row(v);
-    const float* ry = patch.camera().rayY().row(v);
-    float *nx = normals.x.row(v), *ny = normals.y.row(v), *nz = normals.z.row(v);
-    if (h == 1)
-      normalsOfRow<false, false>(d, rx, ry, w, nx, ny, nz, t);
-    else if (v == 0)
-      normalsOfRow<false, true>(d, rx, ry, w, nx, ny, nz, t);
-    else if (v + 1 < h)
-      normalsOfRow<true, true>(d, rx, ry, w, nx, ny, nz, t);
-    else
-      normalsOfRow<true, false>(d, rx, ry, w, nx, ny, nz, t);
-  }
+  detail::forRowBands(h, threads, [&](int v_begin, int v_end) {
+    for (int v = v_begin; v < v_end; ++v) {
+      const float* d = patch.depth().row(v);
+      const float* rx = patch.camera().rayX().row(v);
+      const float* ry = patch.camera().rayY().row(v);
+      float *nx = normals.x.row(v), *ny = normals.y.row(v), *nz = normals.z.row(v);
+      if (h == 1)
+        normalsOfRow<false, false>(d, rx, ry, w, nx, ny, nz, t);
+      else if (v == 0)
+        normalsOfRow<false, true>(d, rx, ry, w, nx, ny, nz, t);
+      else if (v + 1 < h)
+        normalsOfRow<true, true>(d, rx, ry, w, nx, ny, nz, t);
+      else
+        normalsOfRow<true, false>(d, rx, ry, w, nx, ny, nz, t);
+    }
+  });
 }
 
-NormalMap pointNormals(const DepthPatch& patch, const ConnectivityOptions& options) {
+NormalMap pointNormals(const DepthPatch& patch, const ConnectivityOptions& options, int threads) {
   NormalMap normals;
-  pointNormals(patch, normals, options);
+  pointNormals(patch, normals, options, threads);
   return normals;
 }
 

@@ -36,12 +36,14 @@ struct NormalMap {
   std::size_t bytes() const { return x.bytes() + y.bytes() + z.bytes(); }
 };
 
-// Per-point normals of `patch`. Throws gridscan::Error on invalid options.
-NormalMap pointNormals(const DepthPatch& patch, const ConnectivityOptions& options = {});
+// Per-point normals of `patch`, its rows split into `threads` bands run in parallel (0 = one per
+// hardware thread). Throws gridscan::Error on invalid options or a negative thread count.
+NormalMap pointNormals(const DepthPatch& patch, const ConnectivityOptions& options = {},
+                       int threads = 1);
 
 // The same into `normals`, reusing its grids when they have the patch's size.
 void pointNormals(const DepthPatch& patch, NormalMap& normals,
-                  const ConnectivityOptions& options = {});
+                  const ConnectivityOptions& options = {}, int threads = 1);
 
 // The same rule through the GridSurface interface, for the paper's other representations.
 // Instantiated for PointArray, PointerArray, DepthArray and DepthPatch (pointNormals<DepthPatch>

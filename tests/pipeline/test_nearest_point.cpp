@@ -98,7 +98,8 @@ class NearestPointScene : public ::testing::Test {
 
 // The fraction of overlap queries (source points with a target point within 0.3 mm, about 2.5
 // pixel footprints) whose match is the exact nearest point.
-double recall(const DepthPatch& source, const DepthPatch& target, const char* what, int window = 5) {
+double recall(const DepthPatch& source, const DepthPatch& target, const char* what,
+              int window = 5) {
   const double overlap_radius = 0.3;
   const ExactSearch exact(target, overlap_radius);
   NearestPointOptions options;
@@ -114,11 +115,13 @@ double recall(const DepthPatch& source, const DepthPatch& target, const char* wh
       ++overlap;
       const std::int32_t ours = found.index(u, v);
       // A different pixel at the same distance (within float rounding) is a tie, not a miss.
-      hits += ours == truth || (ours >= 0 && std::abs(found.distance(u, v) - truth_distance) < 2e-4);
+      hits +=
+          ours == truth || (ours >= 0 && std::abs(found.distance(u, v) - truth_distance) < 2e-4);
     }
   const double r = double(hits) / double(overlap);
-  std::printf("nearest point, %dx%d window, %s: recall %.5f (%zu of %zu overlap queries; %zu queries)\n",
-              window, window, what, r, hits, overlap, queries);
+  std::printf(
+      "nearest point, %dx%d window, %s: recall %.5f (%zu of %zu overlap queries; %zu queries)\n",
+      window, window, what, r, hits, overlap, queries);
   EXPECT_GT(overlap, 300000u);
   return r;
 }

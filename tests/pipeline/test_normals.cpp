@@ -77,13 +77,13 @@ class Normals : public ::testing::Test {
 
 TEST_F(Normals, TiltedPlaneEverywhereIncludingTheBorderWithOneSidedDifferences) {
   // A plane through (0, 0, 400) tilted 35 degrees about x and 20 about y.
-  const Eigen::Vector3d n = (Eigen::AngleAxisd(35 * kPi / 180, Eigen::Vector3d::UnitX()) *
-                             Eigen::AngleAxisd(20 * kPi / 180, Eigen::Vector3d::UnitY()) *
-                             Eigen::Vector3d(0, 0, -1))
-                                .normalized();
+  const Eigen::Vector3d n =
+      (Eigen::AngleAxisd(35 * kPi / 180, Eigen::Vector3d::UnitX()) *
+       Eigen::AngleAxisd(20 * kPi / 180, Eigen::Vector3d::UnitY()) * Eigen::Vector3d(0, 0, -1))
+          .normalized();
   const Eigen::Vector3d p0(0, 0, 400);
-  const DepthPatch patch =
-      render(camera, [&](double x, double y) { return n.dot(p0) / n.dot(Eigen::Vector3d(x, y, 1)); });
+  const DepthPatch patch = render(
+      camera, [&](double x, double y) { return n.dot(p0) / n.dot(Eigen::Vector3d(x, y, 1)); });
   const NormalMap normals = pointNormals(patch);
   const Errors e = compare(
       patch, normals, [](int, int) { return true; }, [&](const Eigen::Vector3d&) { return n; });
@@ -103,9 +103,8 @@ TEST_F(Normals, SphereAwayFromTheSilhouette) {
     const Eigen::Vector3d p = patch.point(u, v).cast<double>();
     return degreesBetween(-p, scene.normalAt(p)) < 75;
   };
-  const Errors e = compare(patch, normals, use, [&](const Eigen::Vector3d& p) {
-    return scene.normalAt(p);
-  });
+  const Errors e =
+      compare(patch, normals, use, [&](const Eigen::Vector3d& p) { return scene.normalAt(p); });
   std::printf("sphere: worst normal error %.5f degrees over %zu pixels\n", e.worst, e.count);
   EXPECT_GT(e.count, 100000u);
   EXPECT_LT(e.worst, 0.1);
@@ -194,6 +193,7 @@ TEST(NormalsRules, NormalsFaceTheCameraAndOptionsAreChecked) {
   ASSERT_TRUE(steep.valid(1, 1));
   EXPECT_LT(steep(1, 1).cast<double>().dot(patch.point(1, 1).cast<double>()), 0);
   EXPECT_THROW(pointNormals(patch, {-1.0f}), Error);
+  EXPECT_THROW(pointNormals(patch, {}, -1), Error);
 }
 
 TEST_F(Normals, ReferencePathsAndTriangleNormalsAgree) {
@@ -203,8 +203,11 @@ TEST_F(Normals, ReferencePathsAndTriangleNormalsAgree) {
   NormalMap reused = pointNormals(patch);
   reused.x.fill(0);
   pointNormals(patch, reused);
-  const NormalMap reference[] = {reused, pointNormals<DepthPatch>(patch),
-                                 pointNormals(PointArray(patch)), pointNormals(PointerArray(patch)),
+  const NormalMap reference[] = {reused,
+                                 pointNormals(patch, {}, 2),
+                                 pointNormals<DepthPatch>(patch),
+                                 pointNormals(PointArray(patch)),
+                                 pointNormals(PointerArray(patch)),
                                  pointNormals(DepthArray(patch))};
   for (const NormalMap& other : reference) {
     double worst = 0;
@@ -220,7 +223,8 @@ TEST_F(Normals, ReferencePathsAndTriangleNormalsAgree) {
 
   // Triangle normals: unit, facing the camera, and where the sphere is seen at less than 45 degrees
   // within 0.1 degree of the true normal at the centroid (a flat triangle's normal is the sphere's
-  // at its circumcentre, up to 0.03 mm from the centroid here, which turns it by up to 0.05 degree).
+  // at its circumcentre, up to 0.03 mm from the centroid here, which turns it by up to 0.05
+  // degree).
   const GridMesh mesh = triangulate(patch);
   const std::vector<Eigen::Vector3f> tri = triangleNormals(patch, mesh);
   ASSERT_EQ(tri.size(), mesh.triangles.size());

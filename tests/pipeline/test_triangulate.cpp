@@ -176,8 +176,7 @@ TEST_F(TriangulateScene, NoTriangleJoinsTheSphereToThePlane) {
   const GridMesh mesh = triangulate(patch);
   for (const Triangle& tri : mesh.triangles) {
     int on_plane = 0;
-    for (const std::uint32_t i : tri)
-      on_plane += patch.depth()[i] == float(scene.plane_z);
+    for (const std::uint32_t i : tri) on_plane += patch.depth()[i] == float(scene.plane_z);
     ASSERT_TRUE(on_plane == 0 || on_plane == 3);
   }
 }
