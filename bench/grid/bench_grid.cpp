@@ -2,11 +2,14 @@
 // at e ~ 0.65 from the default camera, against PCL, Open3D and OpenCV on the same data in the same
 // run, and against the memory floor of each operation (reading its inputs and writing its outputs
 // once). Then the paper's Table 3: overlap detection by nearest-point search on each of the
-// paper's representations.
+// paper's representations. Last, the three operations on two views of the simulator's `part`.
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <functional>
 #include <span>
 #include <string>
 #include <thread>
@@ -20,10 +23,31 @@
 #include "pipeline/geometry/normals.h"
 #include "pipeline/geometry/triangulate.h"
 #include "sim/default_rig.h"
+#include "sim/rig.h"
+#include "sim/scene/named_scenes.h"
 #include "sim/sphere_on_plane.h"
+#include "sim/view_renderer.h"
 
 namespace gridscan::bench {
 namespace {
+
+// What the compiler makes of the hot loops (GCC 12 -O3, checked with -fopt-info-vec and objdump).
+// Every hot row function is built twice (target_clones): x86-64 baseline SSE2 and AVX2 without FMA,
+// which this CPU runs; both give bit-identical results (checked on all three operations).
+constexpr const char* kTriangulateSimd =
+    "SIMD: the cell-code loop is auto-vectorised (8 cells per AVX2 instruction, branch-free "
+    "connectivity tests); triangles are emitted two cells at a time by one 16-value table store "
+    "(GCC vector extensions), empty pairs skipped, into an L1-resident row buffer appended to the "
+    "mesh";
+constexpr const char* kNormalsSimd =
+    "SIMD: the row loop is auto-vectorised, 8 pixels per iteration in the AVX2 clone (135 "
+    "instructions); selects are bit masks and 1/sqrt is 3 Newton steps, because GCC's default "
+    "-ftrapping-math and -fmath-errno keep a float select or std::sqrt as a branch";
+constexpr const char* kNearestSimd =
+    "SIMD: projection of a source row auto-vectorised; the 5x5 window is searched one window row "
+    "per 8-lane vector (GCC vector extensions), minimum by a tree and 3 lane swaps, position by a "
+    "bit mask; built with -march=native (AVX-512 and FMA) it was only 10% faster (measured apart), "
+    "so the vector width is not what bounds it";
 
 constexpr int kReps = 21;     // our operations and the floors: a few ms each
 constexpr int kPeerReps = 5;  // the peers: 20 ms to seconds each
@@ -47,7 +71,7 @@ Bytes bytesOf(const T* data, std::size_t count) {
 // `out` once, split over `threads` threads: what no implementation of the operation can beat.
 double floorMs(const std::vector<Bytes>& inputs, std::vector<std::byte>& out, std::size_t out_bytes,
                int threads) {
-  static volatile std::uint64_t sink;
+  static std::atomic<std::uint64_t> sink;
   auto part = [&](int t) {
     std::uint64_t sum = 0;
     for (const Bytes in : inputs) {
@@ -60,7 +84,7 @@ double floorMs(const std::vector<Bytes>& inputs, std::vector<std::byte>& out, st
     const std::size_t begin = out_bytes * std::size_t(t) / std::size_t(threads);
     const std::size_t end = out_bytes * std::size_t(t + 1) / std::size_t(threads);
     std::memset(out.data() + begin, int(sum & 0x7f), end - begin);
-    sink = sink + sum;
+    sink += sum;
   };
   out.resize(std::max(out.size(), out_bytes));
   return medianMs(kReps, [&] {
@@ -68,6 +92,21 @@ double floorMs(const std::vector<Bytes>& inputs, std::vector<std::byte>& out, st
     for (int t = 1; t < threads; ++t) workers.emplace_back(part, t);
     part(0);
   });
+}
+
+// How much a second thread adds on this machine: the speed-up of two threads each spinning as long
+// as one does alone (2 on two free cores; less when the cores are shared, as in a busy VM).
+double twoThreadSpeedup() {
+  auto spin = [] {
+    volatile std::uint64_t x = 0;
+    for (int i = 0; i < 100'000'000; ++i) x = x + 1;
+  };
+  const double one = medianMs(3, spin);
+  const double two = medianMs(3, [&] {
+    std::jthread other(spin);
+    spin();
+  });
+  return 2 * one / two;
 }
 
 // ---- Data for the peers ----
@@ -149,7 +188,9 @@ SetComparison compareTriangles(const Triangles& ours, const Triangles& peer,
 // ---- Normal accuracy ----
 
 // Pixels whose 21x21 neighbourhood (the widest peer window) lies on one surface of the scene and
-// which see it at less than 75 degrees of incidence: where every method should be right.
+// which see it at less than 75 degrees of incidence: where every method should be right. The
+// neighbourhood is checked at its centre, corners and edge midpoints; the scene's boundaries (a
+// circle of 300 pixels and straight lines) cannot slip between those.
 std::vector<std::size_t> accuracyPixels(const DepthPatch& patch, const sim::SphereOnPlane& scene) {
   const int w = patch.width(), h = patch.height(), r = 10;
   auto label = [&](int u, int v) {
@@ -218,6 +259,10 @@ int run(const char* out_path) {
   std::printf("%s; second view e = %.3f, %zu valid points\n", input.c_str(),
               second.acquisitionRatio(), second.validCount());
   std::vector<std::byte> scratch;
+  const double speedup = twoThreadSpeedup();
+  report.add({"machine_two_thread_speedup", speedup, "x", "", std::nullopt,
+              "two threads spinning vs one, measured at the start of this run: the most any "
+              "2-thread row below can gain over 1 thread here"});
 
   // ---- Triangulation ----
   const ConnectivityOptions connectivity;
@@ -239,9 +284,8 @@ int run(const char* out_path) {
       "%s; 1 thread; output reused (no allocation after the first patch); %zu triangles. PCL with "
       "the equivalent cut: angle tolerance atan(1/max_slope) = %.2f deg, no distance tolerance, no "
       "max edge length, viewpoint at the camera; PCL's diagonal rule is ours (smaller |dz|, a-d on "
-      "a "
-      "tie) and so is its winding",
-      input.c_str(), angle_tolerance * 180 / kPi, mesh.triangles.size());
+      "a tie) and so is its winding. %s",
+      input.c_str(), angle_tolerance * 180 / kPi, mesh.triangles.size(), kTriangulateSimd);
   report.add({"triangulate", tri_ms, "ms", "PCL OrganizedFastMesh TRIANGLE_ADAPTIVE_CUT",
               pcl_mesh_ms, tri_notes});
   report.add({"triangulate_vs_floor", tri_ms, "ms", "memory floor", tri_floor,
@@ -249,15 +293,16 @@ int run(const char* out_path) {
                      patch.depth().bytes() / 1e6, tri_bytes / 1e6)});
   report.add({"triangulate_fresh_output", tri_fresh_ms, "ms",
               "PCL OrganizedFastMesh TRIANGLE_ADAPTIVE_CUT", pcl_mesh_ms,
-              "a new GridMesh per call: its first-touch page faults are inside the clock"});
+              "a new GridMesh per call, its allocation inside the clock (glibc hands freed memory "
+              "back, so first-touch page faults mostly are not)"});
   report.add(
       {"triangulate_triangles", double(mesh.triangles.size()), "triangles",
        "PCL OrganizedFastMesh TRIANGLE_ADAPTIVE_CUT", double(pcl_triangles.size()),
        format("the sets compared as oriented triangles: %zu equal, %zu ours only, %zu PCL "
               "only; of the %zu that differ, %zu have an edge within 25%% of the cut (slope "
-              "%.1f), where PCL tests the 3D angle between the edge and the viewing ray and we "
-              "the depth step over the nominal footprint (no distortion, ray not along z "
-              "off-axis); the rest differ through such an edge's neighbours",
+              "%.1f), where the two tests can disagree: PCL measures the 3D angle between the "
+              "edge and the viewing ray, we the depth step over the nominal footprint (which "
+              "ignores the distortion, and the ray's tilt off the axis)",
               sets.equal, sets.ours_only, sets.peer_only, sets.ours_only + sets.peer_only,
               sets.near_threshold, double(connectivity.max_slope))});
 
@@ -295,8 +340,8 @@ int run(const char* out_path) {
       "%.1f, Open3D %.0f ms\n",
       nrm_ms, nrm2_ms, nrm_floor, fals_ms, pcl_avg_ms, pcl_cov_ms, o3d_nrm_ms);
   const std::string nrm_notes =
-      format("%s; ours: 4-neighbour central differences of ray * depth, %s", input.c_str(),
-             describe(ours_acc).c_str());
+      format("%s; ours: 4-neighbour central differences of ray * depth, %s. %s", input.c_str(),
+             describe(ours_acc).c_str(), kNormalsSimd);
   report.add(
       {"point_normals_2_threads", nrm2_ms, "ms",
        format("OpenCV rgbd RgbdNormals FALS (window 5, %d threads)", fals_threads), fals_ms,
@@ -400,8 +445,8 @@ int run(const char* out_path) {
   const std::string np_notes = format(
       "%zu queries (every valid point of a second view, 9.6 deg around the sphere) against the "
       "first patch; 5x5 window; recall against the kd-tree's exact answer in the overlap (exact "
-      "match within 0.3 mm, %zu queries): %.5f",
-      n_queries, overlap, double(recalled) / double(overlap));
+      "match within 0.3 mm, %zu queries): %.5f. %s",
+      n_queries, overlap, double(recalled) / double(overlap), kNearestSimd);
   report.add({"nearest_point_2_threads", np2_ms, "ms",
               "Open3D KDTreeFlann, build + 1-NN queries, 2 threads", kd_ms,
               np_notes +
@@ -423,11 +468,11 @@ int run(const char* out_path) {
   report.add(
       {"nearest_point_2_threads_vs_pcl_radius", np2_ms, "ms",
        "PCL OrganizedNeighbor radiusSearch 0.3 mm + nearest, 2 threads", radius_ms,
-       format("the same PCL search object (fit inside the clock) answering 'nearest within "
-              "0.3 mm' (the overlap test) by radiusSearch, which scans only the projected "
-              "box of the sphere; all %zu queries on 2 threads. Its pinhole fit misplaces the "
-              "box where the lens distorts, so it finds the exact answer for %.4f of the "
-              "%zu overlap queries (ours: the recall above)",
+       format("not the 1-NN query the suite asks for, but the fair fast use of PCL's organized "
+              "search for overlap: the same search object (fit inside the clock) answering "
+              "'nearest within 0.3 mm' by radiusSearch, which scans only the box the sphere "
+              "projects to; all %zu queries on 2 threads; with its pinhole fit it finds the exact "
+              "answer for %.4f of the %zu overlap queries (ours: the recall above)",
               n_queries, double(radius_same) / double(radius_overlap), radius_overlap)});
   report.add({"nearest_point_1_thread", np1_ms, "ms",
               "Open3D KDTreeFlann, build + 1-NN queries, 2 threads", kd_ms,
@@ -447,29 +492,46 @@ int run(const char* out_path) {
   // ---- The paper's Table 3: overlap detection on each representation ----
   // The same template (the GridSurface reference path) on each, 1 thread; a source point overlaps
   // when its nearest target point is within 0.3 mm.
+  // The five runs take turns, round after round, so that a slow spell of a shared machine falls on
+  // all of them alike; each gets the median of its rounds.
   NearestPointOptions overlap_options;
   overlap_options.max_distance = 0.3f;
-  auto overlapMs = [&](const auto& src, const auto& tgt, std::size_t& count) {
-    return medianMs(5, [&] {
-      const NearestPoints r = nearestPoints(src, second_to_first, tgt, overlap_options);
-      count = 0;
-      for (std::size_t i = 0; i < r.index.size(); ++i) count += r.index[i] >= 0;
-    });
-  };
-  std::size_t c_pa = 0, c_ptr = 0, c_da = 0, c_fp = 0, c_fast = 0;
   const PointArray pa_s(second), pa_t(patch);
   const PointerArray ptr_s(second), ptr_t(patch);
   const DepthArray da_s(second), da_t(patch);
-  const double t_pa = overlapMs(pa_s, pa_t, c_pa);
-  const double t_ptr = overlapMs(ptr_s, ptr_t, c_ptr);
-  const double t_da = overlapMs(da_s, da_t, c_da);
-  const double t_fp = overlapMs(second, patch, c_fp);
-  NearestPointOptions fast_overlap = overlap_options;
-  const double t_fast = medianMs(5, [&] {
-    nearestPoints(second, patch, near, fast_overlap);
-    c_fast = 0;
-    for (std::size_t i = 0; i < near.index.size(); ++i) c_fast += near.index[i] >= 0;
-  });
+  auto count = [](const NearestPoints& r) {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < r.index.size(); ++i) n += r.index[i] >= 0;
+    return n;
+  };
+  std::size_t found[5] = {};
+  const std::function<void()> runs[5] = {
+      [&] { found[0] = count(nearestPoints(pa_s, second_to_first, pa_t, overlap_options)); },
+      [&] { found[1] = count(nearestPoints(ptr_s, second_to_first, ptr_t, overlap_options)); },
+      [&] { found[2] = count(nearestPoints(da_s, second_to_first, da_t, overlap_options)); },
+      [&] { found[3] = count(nearestPoints(second, second_to_first, patch, overlap_options)); },
+      [&] {
+        nearestPoints(second, patch, near, overlap_options);
+        found[4] = count(near);
+      }};
+  std::vector<double> rounds[5];
+  for (int round = 0; round < 10; ++round)
+    for (int k = 0; k < 5; ++k) {
+      const auto start = std::chrono::steady_clock::now();
+      runs[k]();
+      rounds[k].push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+              .count());
+    }
+  double t3_ms[5];
+  for (int k = 0; k < 5; ++k) {
+    std::sort(rounds[k].begin() + 1, rounds[k].end());  // the first round is the warm-up
+    t3_ms[k] = rounds[k][1 + (rounds[k].size() - 1) / 2];
+  }
+  const double t_pa = t3_ms[0], t_ptr = t3_ms[1], t_da = t3_ms[2], t_fp = t3_ms[3],
+               t_fast = t3_ms[4];
+  const std::size_t c_pa = found[0], c_ptr = found[1], c_da = found[2], c_fp = found[3],
+                    c_fast = found[4];
   const double e = patch.acquisitionRatio();
   const std::string memory = format(
       "memory per pixel at this e = %.2f (paper Table 2 at e = 1 / 0.35; bench_memory counts the "
@@ -493,6 +555,63 @@ int run(const char* out_path) {
                           "same 1 thread",
                           t_fast)});
   report.add({"table3_point_array_ms", t_pa, "ms", "", std::nullopt, "the time behind the ratios"});
+
+  // ---- The `part` scene: views 0 and 1 of its turntable (45 degrees apart), true depth ----
+  const sim::Scene part = sim::namedScene("part");
+  const sim::Rig rig;
+  const DepthPatch part0 = sim::ViewRenderer(rig, part, 0).truth().depth;
+  const DepthPatch part1 = sim::ViewRenderer(rig, part, 1).truth().depth;
+  const std::string part_input =
+      format("input: the part scene, view 0 (e = %.3f), true depth from the simulator",
+             part0.acquisitionRatio());
+  GridMesh part_mesh;
+  const double part_tri_ms = medianMs(kReps, [&] { triangulate(part0, part_mesh, connectivity); });
+  Triangles part_pcl;
+  const double part_pcl_ms =
+      pclOrganizedFastMesh(organized(part0), angle_tolerance, kPeerReps, part_pcl);
+  const SetComparison part_sets =
+      compareTriangles(part_mesh.triangles, part_pcl, part0, connectivity.max_slope);
+  report.add({"part_triangulate", part_tri_ms, "ms", "PCL OrganizedFastMesh TRIANGLE_ADAPTIVE_CUT",
+              part_pcl_ms,
+              format("%s; 1 thread; %zu triangles: %zu equal to PCL's, %zu ours only, %zu PCL "
+                     "only, %zu of those with an edge within 25%% of the cut",
+                     part_input.c_str(), part_mesh.triangles.size(), part_sets.equal,
+                     part_sets.ours_only, part_sets.peer_only, part_sets.near_threshold)});
+  NormalMap part_normals;
+  const double part_nrm_ms =
+      medianMs(kReps, [&] { pointNormals(part0, part_normals, connectivity, 2); });
+  std::vector<float> part_fals;
+  int part_fals_threads = 0;
+  const double part_fals_ms = opencvFalsNormals(organized(part0), camera->intrinsics(), kPeerReps,
+                                                part_fals, part_fals_threads);
+  report.add({"part_point_normals_2_threads", part_nrm_ms, "ms",
+              format("OpenCV rgbd RgbdNormals FALS (window 5, %d threads)", part_fals_threads),
+              part_fals_ms, part_input + "; ours on 2 threads"});
+  NearestPoints part_near;
+  const double part_np_ms =
+      medianMs(kReps, [&] { nearestPoints(part1, part0, part_near, two_threads); });
+  std::vector<std::int32_t> part_pixels, part_query_pixels, part_kd;
+  const std::vector<float> part_points = validPoints(part0, Pose::identity(), part_pixels);
+  const std::vector<float> part_queries =
+      validPoints(part1, part0.pose().inverse() * part1.pose(), part_query_pixels);
+  std::vector<float> part_kd_distance;
+  const double part_kd_ms =
+      open3dKdTreeNearest(part_points, part_queries, 2, 3, part_kd, part_kd_distance);
+  std::size_t part_overlap = 0, part_recalled = 0;
+  for (std::size_t k = 0; k < part_query_pixels.size(); ++k) {
+    if (part_kd_distance[k] > 0.3f) continue;
+    ++part_overlap;
+    const std::size_t q = std::size_t(part_query_pixels[k]);
+    part_recalled += part_near.index[q] == part_pixels[std::size_t(part_kd[k])] ||
+                     std::abs(part_near.distance[q] - part_kd_distance[k]) < 2e-4f;
+  }
+  report.add({"part_nearest_point_2_threads", part_np_ms, "ms",
+              "Open3D KDTreeFlann, build + 1-NN queries, 2 threads", part_kd_ms,
+              format("%zu queries (every valid point of view 1) against view 0; 5x5 window; "
+                     "recall against the kd-tree in the overlap (exact match within 0.3 mm, %zu "
+                     "queries): %.5f",
+                     part_query_pixels.size(), part_overlap,
+                     double(part_recalled) / double(part_overlap))});
 
   report.write(out_path);
   return 0;

@@ -196,10 +196,9 @@ inline std::int32_t searchWindow(const TargetView& t, int cu, int cv, int r, flo
 // the nearest target pixel (-1 when none) and its distance. A window inside the target is searched
 // 8 pixels of a row at once (GCC vector extensions: two SSE registers, or one AVX register in the
 // AVX2 clone) with the lanes past the window masked off; windows crossing the target's border take
-// the scalar search. A query's work is one long dependency chain (distances, minimum over rows and
-// lanes, position of the minimum), so queries are taken two at a time in straight-line code, which
-// lets the out-of-order core run both chains at once. It returns what the scalar search does,
-// ties included.
+// the scalar search. The rows' distances meet in a tree of minima, then the lanes', and the
+// winner's position comes from a bit mask, so no chain of selects runs through the window. It
+// returns what the scalar search does, ties included.
 template <int kR>
 GRIDSCAN_ROW_LOOP void searchRow(const ProjectedRow& row, int n, const TargetView& t, float max_d2,
                                  std::int32_t* __restrict match_out,
@@ -224,7 +223,7 @@ GRIDSCAN_ROW_LOOP void searchRow(const ProjectedRow& row, int n, const TargetVie
            (row.cv[i] + kR < t.height);
   };
   // Query i, whose window is inside: the match (-1 when none) and its squared distance in `best`.
-  auto vectorSearch = [&](std::size_t i, float& best) __attribute__((always_inline)) {
+  auto vectorSearch = [&](std::size_t i, float& best) {
     const std::ptrdiff_t corner = std::ptrdiff_t(row.cv[i] - kR) * t.width + (row.cu[i] - kR);
     const float x = row.x[i], y = row.y[i], z = row.z[i];
     Floats8 s[kRows];
@@ -267,28 +266,14 @@ GRIDSCAN_ROW_LOOP void searchRow(const ProjectedRow& row, int n, const TargetVie
     return found ? std::int32_t(corner + std::ptrdiff_t(window_row) * t.width + (bit & 31) % kRows)
                  : std::int32_t(-1);
   };
-  auto finish = [&](int u, std::int32_t match, float best) {
+  for (int u = 0; u < n; ++u) {
+    const std::size_t i = std::size_t(u);
+    float best = max_d2;
+    const std::int32_t match =
+        inside(i) ? vectorSearch(i, best)
+                  : searchWindow(t, row.cu[i], row.cv[i], kR, row.x[i], row.y[i], row.z[i], best);
     match_out[u] = match;
     distance_out[u] = match >= 0 ? std::sqrt(best) : std::numeric_limits<float>::quiet_NaN();
-  };
-
-  int u = 0;
-  while (u < n) {
-    const std::size_t i = std::size_t(u);
-    if (u + 1 < n && inside(i) && inside(i + 1)) {
-      float best0, best1;
-      const std::int32_t match0 = vectorSearch(i, best0), match1 = vectorSearch(i + 1, best1);
-      finish(u, match0, best0);
-      finish(u + 1, match1, best1);
-      u += 2;
-    } else {
-      float best = max_d2;
-      const std::int32_t match =
-          inside(i) ? vectorSearch(i, best)
-                    : searchWindow(t, row.cu[i], row.cv[i], kR, row.x[i], row.y[i], row.z[i], best);
-      finish(u, match, best);
-      u += 1;
-    }
   }
 }
 

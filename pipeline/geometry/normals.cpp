@@ -96,8 +96,7 @@ inline V3<T> cross(const V3<T>& a, const V3<T>& b) {
 
 template <typename T>
 inline Eigen::Vector3f triangleNormal(const V3<T>& p0, const V3<T>& p1, const V3<T>& p2) {
-  const V3<T> n = cross(V3<T>{p1.x - p0.x, p1.y - p0.y, p1.z - p0.z},
-                        V3<T>{p2.x - p0.x, p2.y - p0.y, p2.z - p0.z});
+  const V3<T> n = cross(difference(p1, p0), difference(p2, p0));
   const T inv = T(1) / std::sqrt(n.x * n.x + n.y * n.y + n.z * n.z);
   return {float(n.x * inv), float(n.y * inv), float(n.z * inv)};
 }

@@ -51,8 +51,8 @@ void pointNormals(const DepthPatch& patch, NormalMap& normals,
 template <GridSurface S>
 NormalMap pointNormals(const S& surface, const ConnectivityOptions& options = {});
 
-// One unit normal per triangle of `mesh`, which must have been made from `patch` (same size):
-// (p1 - p0) x (p2 - p0) normalised, so it faces the camera for triangulate()'s winding.
+// One unit normal per triangle of `mesh`, which must have been made from `patch` (same size, else
+// gridscan::Error): (p1 - p0) x (p2 - p0) normalised, which faces the camera.
 std::vector<Eigen::Vector3f> triangleNormals(const DepthPatch& patch, const GridMesh& mesh);
 
 // The same for the paper's representations; instantiated as pointNormals is.

@@ -13,10 +13,9 @@ namespace {
 
 using Triangle = std::array<std::uint32_t, 3>;
 
-// A cell's code: bit 0 = first triangle made, bit 1 = second, bit 2 = diagonal a-d (else b-c),
-// 0 for a cell with no triangle.
-// Every test is computed and combined with & and |, without branches or selects, so the row loop
-// vectorises (see branchless.h for why selects would stop it).
+// A cell's code: bit 0 = first triangle made, bit 1 = second, bit 2 = diagonal a-d (else b-c); 0
+// for a cell with no triangle. Every test is computed and combined with & and |, with no branch or
+// select, so the row loop vectorises (branchless.h says why a select would stop it).
 template <typename T>
 inline std::int32_t cellCode(T a, T b, T c, T d, T row, T column, T diagonal) {
   const bool ab = connected(a, b, row), cd = connected(c, d, row);
@@ -69,17 +68,18 @@ struct PairTable {
   }
 };
 
-// The codes of the cells between rows `top` and `bottom`.
+// The codes of the cells between rows `top` and `bottom` (thresholds by value: they stay in
+// registers).
 GRIDSCAN_ROW_LOOP
-void cellCodes(const float* top, const float* bottom, int cells, const EdgeThresholds& t,
-               std::int32_t* __restrict code) {
+void cellCodes(const float* top, const float* bottom, int cells, float row, float column,
+               float diagonal, std::int32_t* __restrict code) {
   for (int u = 0; u < cells; ++u)
-    code[u] = cellCode(top[u], top[u + 1], bottom[u], bottom[u + 1], t.row, t.column, t.diagonal);
+    code[u] = cellCode(top[u], top[u + 1], bottom[u], bottom[u + 1], row, column, diagonal);
 }
 
 // Writes the triangles of one row of cells, whose first pixel a is `row_start`, to `out` and
 // returns their count. Each pair of cells stores its 16 table values in one go and advances by its
-// count, so `out` needs 16 values of slack; runs of 8 empty cells (the background) are skipped.
+// count, so `out` needs 16 values of slack; empty pairs are skipped.
 GRIDSCAN_ROW_LOOP
 std::size_t emitRow(const std::int32_t* code, int cells, std::uint32_t row_start,
                     const CellTable& cell, const PairTable& pair, unsigned char* out) {
@@ -87,12 +87,8 @@ std::size_t emitRow(const std::int32_t* code, int cells, std::uint32_t row_start
   std::size_t n = 0;
   int u = 0;
   for (; u + 1 < cells; u += 2) {
-    if (u + 8 <= cells && (code[u] | code[u + 1] | code[u + 2] | code[u + 3] | code[u + 4] |
-                           code[u + 5] | code[u + 6] | code[u + 7]) == 0) {
-      u += 6;
-      continue;
-    }
     const unsigned p = unsigned(code[u] | code[u + 1] << 3);
+    if (p == 0) continue;  // the background: predictable, it comes in long runs
     Values low, high;
     std::memcpy(&low, pair.offsets[p].data(), sizeof low);
     std::memcpy(&high, pair.offsets[p].data() + 8, sizeof high);
@@ -136,7 +132,7 @@ void triangulate(const DepthPatch& patch, GridMesh& mesh, const ConnectivityOpti
   const float* depth = patch.depth().data();
   for (int v = 0; v + 1 < h; ++v) {
     const float* top = depth + std::ptrdiff_t(v) * w;
-    cellCodes(top, top + w, cells, t, codes.data());
+    cellCodes(top, top + w, cells, t.row, t.column, t.diagonal, codes.data());
     const std::size_t n = emitRow(codes.data(), cells, std::uint32_t(v) * std::uint32_t(w), table,
                                   pairs, reinterpret_cast<unsigned char*>(staged.data()));
     mesh.triangles.insert(mesh.triangles.end(), staged.begin(), staged.begin() + std::ptrdiff_t(n));

@@ -91,10 +91,24 @@ class NearestPointScene : public ::testing::Test {
   std::shared_ptr<const CameraModel> camera = CameraModel::shared(sim::defaultCameraIntrinsics());
   sim::SphereOnPlane scene;
   DepthPatch target = sim::renderDepth(scene, camera);
-  // About 9 degrees around the vertical and 3 around the horizontal, orbiting the sphere.
+  // About 9.2 degrees around the vertical and 2.9 around the horizontal (9.6 in all), orbiting
+  // the sphere.
   DepthPatch source =
       sim::renderDepth(scene, camera, sim::orbitPose(scene.sphere_centre, {0.05, 0.16, 0.0}));
 };
+
+TEST_F(NearestPointScene, TheSecondViewSeesTheSameSceneThroughItsPose) {
+  ASSERT_GT(source.validCount(), 700000u);
+  double worst = 0;
+  for (int v = 0; v < source.height(); v += 3)
+    for (int u = 0; u < source.width(); u += 3) {
+      if (!source.valid(u, v)) continue;
+      const Eigen::Vector3d p = source.worldPoint(u, v);
+      const double sphere = std::abs((p - scene.sphere_centre).norm() - scene.sphere_radius);
+      worst = std::max(worst, std::min(sphere, std::abs(p.z() - scene.plane_z)));
+    }
+  EXPECT_LT(worst, 1e-3);
+}
 
 // The fraction of overlap queries (source points with a target point within 0.3 mm, about 2.5
 // pixel footprints) whose match is the exact nearest point.
@@ -127,7 +141,7 @@ double recall(const DepthPatch& source, const DepthPatch& target, const char* wh
 }
 
 TEST_F(NearestPointScene, RecallAgainstAnExactSearchInTheOverlap) {
-  EXPECT_GE(recall(source, target, "views 9.5 degrees apart"), 0.995);
+  EXPECT_GE(recall(source, target, "views 9.6 degrees apart"), 0.995);
   const DepthPatch far =
       sim::renderDepth(scene, camera, sim::orbitPose(scene.sphere_centre, {-0.2, 0.35, 0.0}));
   EXPECT_GE(recall(far, target, "views 23 degrees apart"), 0.995);
