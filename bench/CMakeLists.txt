@@ -23,3 +23,17 @@ endif()
 
 add_executable(bench_sim sim/bench_sim.cpp)
 target_link_libraries(bench_sim PRIVATE gridscan_pipeline gridscan_sim gridscan_bench_report)
+
+# Suite `decode`: FringeDecoder against the memory floor and a plain scalar decoder built into the
+# benchmark, and with the peers also against OpenCV contrib's structured_light (its own source
+# file; without the peers that row is absent).
+add_executable(bench_decode decode/bench_decode.cpp decode/scalar_decoder.cpp)
+target_link_libraries(bench_decode PRIVATE gridscan_pipeline gridscan_sim gridscan_bench_report)
+if(GRIDSCAN_BENCH_PEERS)
+  find_library(OPENCV_structured_light_LIBRARY opencv_structured_light REQUIRED)
+  find_library(OPENCV_phase_unwrapping_LIBRARY opencv_phase_unwrapping REQUIRED)
+  target_sources(bench_decode PRIVATE decode/peer_opencv_structured_light.cpp)
+  target_compile_definitions(bench_decode PRIVATE GRIDSCAN_BENCH_PEERS)
+  target_link_libraries(bench_decode PRIVATE gridscan_opencv ${OPENCV_structured_light_LIBRARY}
+                        ${OPENCV_phase_unwrapping_LIBRARY})
+endif()

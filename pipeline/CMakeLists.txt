@@ -5,3 +5,12 @@ target_include_directories(gridscan_pipeline PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gridscan_pipeline
   PUBLIC Eigen3::Eigen gridscan_options
   PRIVATE PkgConfig::ZSTD ZLIB::ZLIB nlohmann_json::nlohmann_json gridscan_opencv)
+
+# The decoder's row loops hold conditionals and square roots: without the first two flags GCC
+# keeps them scalar (a select of a trapping operation, or sqrt setting errno, cannot run
+# unconditionally). A phase loop reads N frame rows through loaded pointers and writes four rows;
+# GCC cannot prove them apart and checks each pair at run time, 32 pairs for N = 8, beyond its
+# default limit of 10, past which it gives up vectorising.
+file(GLOB decode_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/decode/*.cpp)
+set_source_files_properties(${decode_sources} PROPERTIES
+  COMPILE_OPTIONS "-fno-trapping-math;-fno-math-errno;--param=vect-max-version-for-alias-checks=64")

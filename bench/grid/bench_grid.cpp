@@ -37,17 +37,17 @@ namespace {
 constexpr const char* kTriangulateSimd =
     "SIMD: the cell-code loop is auto-vectorised (8 cells per AVX2 instruction, branch-free "
     "connectivity tests); triangles are emitted two cells at a time by one 16-value table store "
-    "(GCC vector extensions), empty pairs skipped, into an L1-resident row buffer appended to the "
-    "mesh";
+    "(GCC vector extensions), empty pairs skipped, into an L1-resident row buffer copied whole "
+    "into the mesh's uninitialised storage (no zero-fill)";
 constexpr const char* kNormalsSimd =
     "SIMD: the row loop is auto-vectorised, 8 pixels per iteration in the AVX2 clone (135 "
     "instructions); selects are bit masks and 1/sqrt is 3 Newton steps, because GCC's default "
     "-ftrapping-math and -fmath-errno keep a float select or std::sqrt as a branch";
 constexpr const char* kNearestSimd =
-    "SIMD: projection of a source row auto-vectorised; the 5x5 window is searched one window row "
-    "per 8-lane vector (GCC vector extensions), minimum by a tree and 3 lane swaps, position by a "
-    "bit mask; built with -march=native (AVX-512 and FMA) it was only 10% faster (measured apart), "
-    "so the vector width is not what bounds it";
+    "SIMD: projection of a source row and the window-inside test auto-vectorised; the 5x5 window "
+    "is searched one window row per 8-lane vector (GCC vector extensions), the minimum by a MINPS "
+    "down the rows (which skips invalid pixels' NaN by itself) and 3 lane swaps, its first "
+    "position by the same on integers; rows in chunks of 8 that the threads take in turn";
 
 constexpr int kReps = 21;     // our operations and the floors: a few ms each
 constexpr int kPeerReps = 5;  // the peers: 20 ms to seconds each
@@ -139,7 +139,7 @@ std::vector<float> validPoints(const DepthPatch& patch, const Pose& to_frame,
 
 // ---- Triangle sets ----
 
-Triangles canonical(const Triangles& in) {
+Triangles canonical(std::span<const Triangles::value_type> in) {
   Triangles out;
   out.reserve(in.size());
   for (auto t : in) {  // rotate the smallest index first, keeping the winding
@@ -157,7 +157,7 @@ struct SetComparison {
 // Counts the triangles in both sets and in one only; and of those in one only, how many have an
 // edge whose slope (connectivity.h) is within 25% of max_slope, where our depth-step test and
 // PCL's 3D angle test can fall on different sides.
-SetComparison compareTriangles(const Triangles& ours, const Triangles& peer,
+SetComparison compareTriangles(std::span<const Triangles::value_type> ours, const Triangles& peer,
                                const DepthPatch& patch, float max_slope) {
   const Triangles a = canonical(ours), b = canonical(peer);
   Triangles only_a, only_b;
@@ -272,14 +272,17 @@ int run(const char* out_path) {
       medianMs(kReps, [&] { GridMesh m = triangulate(patch, connectivity); });
   const std::size_t tri_bytes = mesh.triangles.size() * sizeof(mesh.triangles[0]);
   const double tri_floor = floorMs({bytesOf(patch.depth().data(), pixels)}, scratch, tri_bytes, 1);
+  const double tri2_ms = medianMs(kReps, [&] { triangulate(patch, mesh, connectivity, 2); });
+  const double tri_floor2 = floorMs({bytesOf(patch.depth().data(), pixels)}, scratch, tri_bytes, 2);
   const OrganizedCloud cloud = organized(patch);
   const float angle_tolerance = float(std::atan(1.0 / connectivity.max_slope));
   Triangles pcl_triangles;
   const double pcl_mesh_ms = pclOrganizedFastMesh(cloud, angle_tolerance, kPeerReps, pcl_triangles);
   const SetComparison sets =
       compareTriangles(mesh.triangles, pcl_triangles, patch, connectivity.max_slope);
-  std::printf("triangulation: ours %.2f ms, floor %.2f ms, PCL %.1f ms\n", tri_ms, tri_floor,
-              pcl_mesh_ms);
+  std::printf(
+      "triangulation: ours %.2f / %.2f ms (1 / 2 threads), floor %.2f / %.2f ms, PCL %.1f ms\n",
+      tri_ms, tri2_ms, tri_floor, tri_floor2, pcl_mesh_ms);
   const std::string tri_notes = format(
       "%s; 1 thread; output reused (no allocation after the first patch); %zu triangles. PCL with "
       "the equivalent cut: angle tolerance atan(1/max_slope) = %.2f deg, no distance tolerance, no "
@@ -291,6 +294,13 @@ int run(const char* out_path) {
   report.add({"triangulate_vs_floor", tri_ms, "ms", "memory floor", tri_floor,
               format("read the depth (%.1f MB) and write the triangles (%.1f MB) once, 1 thread",
                      patch.depth().bytes() / 1e6, tri_bytes / 1e6)});
+  report.add({"triangulate_2_threads", tri2_ms, "ms", "PCL OrganizedFastMesh TRIANGLE_ADAPTIVE_CUT",
+              pcl_mesh_ms,
+              "ours on 2 threads (row bands: the triangles of the first band's rows counted first, "
+              "split over both threads, then each band writes its rows in place); PCL on 1 (it "
+              "has no parallel mesher); the mesh is the same"});
+  report.add({"triangulate_2_threads_vs_floor", tri2_ms, "ms", "memory floor, 2 threads",
+              tri_floor2, "the same floor on 2 threads"});
   report.add({"triangulate_fresh_output", tri_fresh_ms, "ms",
               "PCL OrganizedFastMesh TRIANGLE_ADAPTIVE_CUT", pcl_mesh_ms,
               "a new GridMesh per call, its allocation inside the clock (glibc hands freed memory "
@@ -449,9 +459,8 @@ int run(const char* out_path) {
       n_queries, overlap, double(recalled) / double(overlap), kNearestSimd);
   report.add({"nearest_point_2_threads", np2_ms, "ms",
               "Open3D KDTreeFlann, build + 1-NN queries, 2 threads", kd_ms,
-              np_notes +
-                  "; ours on 2 threads (row bands); Open3D builds its tree on 1 thread (it has "
-                  "no parallel build) and queries on 2 (std::thread, as ours)"});
+              np_notes + "; ours on 2 threads; Open3D builds its tree on 1 thread (it has "
+                         "no parallel build) and queries on 2 (std::thread, as ours)"});
   report.add(
       {"nearest_point_2_threads_vs_pcl", np2_ms, "ms",
        "PCL OrganizedNeighbor, 1-NN, 2 threads (scaled from a sample)", on_ms,
@@ -577,6 +586,19 @@ int run(const char* out_path) {
                      "only, %zu of those with an edge within 25%% of the cut",
                      part_input.c_str(), part_mesh.triangles.size(), part_sets.equal,
                      part_sets.ours_only, part_sets.peer_only, part_sets.near_threshold)});
+  const double part_tri2_ms =
+      medianMs(kReps, [&] { triangulate(part0, part_mesh, connectivity, 2); });
+  report.add({"part_triangulate_2_threads", part_tri2_ms, "ms",
+              "PCL OrganizedFastMesh TRIANGLE_ADAPTIVE_CUT", part_pcl_ms,
+              part_input + "; ours on 2 threads, PCL on 1"});
+  const std::size_t part_tri_bytes = part_mesh.triangles.size() * sizeof(part_mesh.triangles[0]);
+  report.add(
+      {"part_triangulate_vs_floor", part_tri_ms, "ms", "memory floor",
+       floorMs({bytesOf(part0.depth().data(), part0.depth().size())}, scratch, part_tri_bytes, 1),
+       format("read the depth and write the triangles (%.1f MB, %.2f per pixel; the "
+              "sphere-on-plane's %.2f) once, 1 thread",
+              part_tri_bytes / 1e6, double(part_mesh.triangles.size()) / double(pixels),
+              double(mesh.triangles.size()) / double(pixels))});
   NormalMap part_normals;
   const double part_nrm_ms =
       medianMs(kReps, [&] { pointNormals(part0, part_normals, connectivity, 2); });

@@ -5,6 +5,7 @@
 
 namespace gridscan::cli {
 
+void addDecodeCommand(CLI::App& app);
 void addDemoCommand(CLI::App& app);
 void addSimCommand(CLI::App& app);
 

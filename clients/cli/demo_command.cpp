@@ -1,72 +1,166 @@
-// `gridscan demo`: a synthetic patch (a sphere in front of a plane, seen by the default camera),
-// written as .gsp and .ply, with a summary. It stands in for the real scan until decoding exists.
+// `gridscan demo`: one measurement on the simulated rig. The projector's gamma is measured from
+// flat frames, the `part` scene's view 0 is rendered for every pattern of a heterodyne sequence
+// that pre-compensates it, the frames are decoded with the rig's true model, the patch is
+// triangulated on its grid, and out/part.gsp and out/part.ply are written. It prints the
+// acquisition ratio, the depth error against the simulator's truth and the time of each stage.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <limits>
+#include <system_error>
+#include <vector>
 
 #include "clients/cli/commands.h"
+#include "clients/cli/decode_summary.h"
+#include "pipeline/core/error.h"
+#include "pipeline/decode/fringe_decoder.h"
+#include "pipeline/decode/projector_gamma.h"
+#include "pipeline/geometry/triangulate.h"
 #include "pipeline/io/gsp_file.h"
 #include "pipeline/io/ply_export.h"
-#include "sim/default_rig.h"
-#include "sim/sphere_on_plane.h"
+#include "sim/frame_set_render.h"
+#include "sim/rig.h"
+#include "sim/scene/named_scenes.h"
+#include "sim/view_renderer.h"
 
 namespace gridscan::cli {
 namespace {
+
+constexpr int kView = 0;
+constexpr std::uint64_t kNoiseSeed = 1;
 
 double secondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+struct DepthError {
+  std::size_t both = 0;          // valid in the decode and the truth
+  std::size_t decoded_only = 0;  // valid in the decode, not in the truth
+  std::size_t truth_only = 0;    // valid in the truth, not decoded
+  double rms_um = 0;             // over `both`
+  double p99_um = 0;             // 99th percentile of |decoded - truth|
+  double max_um = 0;
+};
+
+DepthError depthError(const Grid<float>& decoded, const Grid<float>& truth) {
+  DepthError e;
+  std::vector<double> errors;
+  double sum2 = 0;
+  for (std::size_t i = 0; i < decoded.size(); ++i) {
+    const bool d = !std::isnan(decoded[i]), t = !std::isnan(truth[i]);
+    if (d && t) {
+      const double error = 1e3 * std::abs(double(decoded[i]) - double(truth[i]));
+      errors.push_back(error);
+      sum2 += error * error;
+    }
+    e.decoded_only += d && !t;
+    e.truth_only += t && !d;
+  }
+  e.both = errors.size();
+  if (errors.empty()) return e;
+  e.rms_um = std::sqrt(sum2 / double(errors.size()));
+  const std::size_t at = std::min(errors.size() - 1, std::size_t(0.99 * double(errors.size())));
+  std::nth_element(errors.begin(), errors.begin() + std::ptrdiff_t(at), errors.end());
+  e.p99_um = errors[at];
+  e.max_um = *std::max_element(errors.begin() + std::ptrdiff_t(at), errors.end());
+  return e;
+}
+
 void runDemo(const std::filesystem::path& out_dir) {
-  std::filesystem::create_directories(out_dir);
+  const sim::Rig rig;  // the default rig: 1280x1024 8-bit camera, 912x1140 projector, gamma 2.2
+  const sim::Scene scene = sim::namedScene("part");
   auto start = std::chrono::steady_clock::now();
-  const auto camera = CameraModel::shared(sim::defaultCameraIntrinsics());
-  const double t_camera = secondsSince(start);
+  const sim::ViewRenderer renderer(rig, scene, kView);
+  const double t_cast = secondsSince(start);
+
+  // The projector's gamma, measured as a scanner would: flat frames at 9 drive levels.
+  start = std::chrono::steady_clock::now();
+  std::vector<double> drives;
+  std::vector<FrameImage> flats;
+  for (int k = 0; k <= 8; ++k) {
+    drives.push_back(k / 8.0);
+    flats.push_back(renderer.renderFlat(k / 8.0, kNoiseSeed + 1000 + std::uint64_t(k)));
+  }
+  const ProjectorResponse response = measureProjectorResponse(drives, flats, rig.camera.bit_depth);
+  const double t_gamma = secondsSince(start);
+
+  PatternSpec spec;  // het, 4 steps, periods 20,22,24, vertical fringes, 8-bit
+  spec.width = rig.projector.intrinsics.width;
+  spec.height = rig.projector.intrinsics.height;
+  spec.gamma = response.gamma;  // pre-compensated with the measured gamma
+  const PatternSequence sequence(spec);
 
   start = std::chrono::steady_clock::now();
-  const sim::SphereOnPlane scene;
-  const DepthPatch patch = sim::renderDepth(scene, camera);
+  FrameSet frames = sim::renderFrameSet(renderer, sequence, kNoiseSeed);
+  frames.metadata.view = kView;
   const double t_render = secondsSince(start);
 
-  float lo = std::numeric_limits<float>::infinity(), hi = -lo;
-  for (std::size_t i = 0; i < patch.depth().size(); ++i)
-    if (!std::isnan(patch.depth()[i])) {
-      lo = std::min(lo, patch.depth()[i]);
-      hi = std::max(hi, patch.depth()[i]);
-    }
+  start = std::chrono::steady_clock::now();
+  DecodeOptions options;
+  options.threads = 0;
+  const FringeDecoder decoder(rig.model(), sequence, options);
+  const double t_setup = secondsSince(start);
+  start = std::chrono::steady_clock::now();
+  DecodeMaps maps;
+  DepthPatch patch = decoder.decode(frames, &maps);
+  patch.setPose(renderer.cameraToWorld());
+  const double t_decode = secondsSince(start);
 
-  const auto gsp = out_dir / "demo.gsp";
-  const auto ply = out_dir / "demo.ply";
+  start = std::chrono::steady_clock::now();
+  const GridMesh mesh = triangulate(patch);
+  const double t_mesh = secondsSince(start);
+
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) throw Error(out_dir.string() + ": cannot create the output directory: " + ec.message());
+  const auto gsp = out_dir / "part.gsp";
+  const auto ply = out_dir / "part.ply";
   start = std::chrono::steady_clock::now();
   writePatchFile(gsp, patch);
-  const double t_gsp = secondsSince(start);
-  start = std::chrono::steady_clock::now();
-  writePlyPoints(ply, patch);
-  const double t_ply = secondsSince(start);
+  writePlyMesh(ply, patch, mesh);
+  const double t_write = secondsSince(start);
 
-  const auto& c = camera->intrinsics();
-  std::printf("gridscan demo: synthetic sphere-on-plane patch\n");
-  std::printf("  camera       %dx%d, fx %.1f fy %.1f, centre (%.1f, %.1f), k1 %.3f k2 %.3f\n",
-              c.width, c.height, c.fx, c.fy, c.cx, c.cy, c.distortion.k1, c.distortion.k2);
-  std::printf("  scene        sphere r %.0f mm at z %.0f mm, plane %.0fx%.0f mm at z %.0f mm\n",
-              scene.sphere_radius, scene.sphere_centre.z(), 2 * scene.plane_half_width,
-              2 * scene.plane_half_height, scene.plane_z);
-  std::printf("  points       %zu valid of %zu pixels, acquisition ratio e = %.3f\n",
-              patch.validCount(), patch.depth().size(), patch.acquisitionRatio());
-  std::printf("  depth        %.3f .. %.3f mm\n", lo, hi);
+  const sim::ViewTruth& truth = renderer.truth();
+  const DepthError error = depthError(patch.depth(), truth.depth.depth());
+  const std::size_t pixels = patch.depth().size();
+  const std::size_t truth_valid = truth.depth.validCount();
+
+  std::printf("gridscan demo: the part scene, view %d, measured on the simulated rig\n", kView);
+  std::printf("  patterns     %s, %d frames\n", sequence.text().c_str(), sequence.count());
+  std::printf(
+      "  gamma        %.3f measured from 9 flat frames over %zu pixels (the simulator's is %.2f); "
+      "the patterns pre-compensate it\n",
+      response.gamma, response.pixels, rig.projector.gamma);
+  std::printf("  decoded with the rig's true model (rig.model()), %d-bit camera, noise seed %ju\n",
+              rig.camera.bit_depth, std::uintmax_t(kNoiseSeed));
+  printDecodeSummary(patch, maps);
+  std::printf("  truth        %zu valid pixels (e = %.3f); decoded %.1f%% of them, missed %zu\n",
+              truth_valid, double(truth_valid) / double(pixels),
+              truth_valid ? 100.0 * double(error.both) / double(truth_valid) : 0.0,
+              error.truth_only);
+  std::printf(
+      "  depth error  over %zu pixels valid in both: RMS %.1f um, 99th percentile %.1f um, max "
+      "%.1f um\n",
+      error.both, error.rms_um, error.p99_um, error.max_um);
+  std::printf("               %zu pixels decoded where the truth has no valid surface\n",
+              error.decoded_only);
+  std::printf("  mesh         %zu triangles\n", mesh.triangles.size());
   std::printf("  wrote        %s (%ju bytes), %s (%ju bytes)\n", gsp.c_str(),
               std::uintmax_t(std::filesystem::file_size(gsp)), ply.c_str(),
               std::uintmax_t(std::filesystem::file_size(ply)));
-  std::printf("  time         ray table %.1f ms, render %.1f ms, gsp %.1f ms, ply %.1f ms\n",
-              1e3 * t_camera, 1e3 * t_render, 1e3 * t_gsp, 1e3 * t_ply);
+  std::printf(
+      "  time         ray cast %.0f ms, gamma %.0f ms, render %.0f ms, decoder setup %.0f ms, "
+      "decode %.0f ms, triangulate %.0f ms, write %.0f ms\n",
+      1e3 * t_cast, 1e3 * t_gamma, 1e3 * t_render, 1e3 * t_setup, 1e3 * t_decode, 1e3 * t_mesh,
+      1e3 * t_write);
 }
 
 }  // namespace
 
 void addDemoCommand(CLI::App& app) {
-  auto* demo = app.add_subcommand("demo", "Make a synthetic patch and write it as .gsp and .ply");
+  auto* demo = app.add_subcommand(
+      "demo", "Measure the simulated part: render, decode, triangulate, write .gsp and .ply");
   static std::filesystem::path out_dir = "out";
   demo->add_option("--out", out_dir, "Output directory")->capture_default_str();
   demo->callback([] { runDemo(out_dir); });

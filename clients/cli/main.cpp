@@ -9,6 +9,7 @@
 int main(int argc, char** argv) {
   CLI::App app{"gridscan: areal 3D scanner tools"};
   app.require_subcommand(1);
+  gridscan::cli::addDecodeCommand(app);
   gridscan::cli::addDemoCommand(app);
   gridscan::cli::addSimCommand(app);
   try {

@@ -1,17 +1,25 @@
-// `gridscan sim render`: one view of a simulated scene, every pattern image as PNG, and the truth
-// (depth as .gsp, projector coordinates and the pixel states as PNG, the rig as a gridscan-rig
-// file, the rest in render.json), for a person to look at and for offline decoding.
+// `gridscan sim render`: one view of a simulated scene as a frame set (frames.json and one PNG per
+// pattern, pipeline/io/frame_set_file.h, so `gridscan decode DIR --calib DIR/rig.json` reads it),
+// and beside the frames the truth (depth as .gsp, projector coordinates and the pixel states as
+// PNG, the rig as a gridscan-rig file, the rest in render.json). Everything appears at once: the
+// directory is staged beside its destination and renamed into place.
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <span>
 #include <string>
+#include <vector>
 
 #include "clients/cli/commands.h"
 #include "pipeline/core/error.h"
+#include "pipeline/decode/frame_set.h"
 #include "pipeline/io/calibration_file.h"
+#include "pipeline/io/file_io.h"
+#include "pipeline/io/frame_set_file.h"
 #include "pipeline/io/gsp_file.h"
 #include "pipeline/patterns/pattern_sequence.h"
+#include "sim/frame_set_render.h"
 #include "sim/scene/named_scenes.h"
 #include "sim/view_renderer.h"
 
@@ -36,7 +44,16 @@ template <typename Pixel>
 void writePng(const std::filesystem::path& path, const Grid<Pixel>& image) {
   const int type = sizeof(Pixel) == 1 ? CV_8UC1 : CV_16UC1;
   const cv::Mat mat(image.height(), image.width(), type, const_cast<Pixel*>(image.data()));
-  if (!cv::imwrite(path.string(), mat)) throw Error(path.string() + ": cannot write the PNG");
+  std::vector<std::uint8_t> encoded;
+  if (!cv::imencode(".png", mat, encoded)) throw Error(path.string() + ": cannot encode the PNG");
+  const std::span<const std::uint8_t> part(encoded);
+  writeFileAtomically(path, {&part, 1});
+}
+
+void writeText(const std::filesystem::path& path, const std::string& text) {
+  const std::span<const std::uint8_t> part(reinterpret_cast<const std::uint8_t*>(text.data()),
+                                           text.size());
+  writeFileAtomically(path, {&part, 1});
 }
 
 Image16 coordinateImage(const Grid<float>& coord) {
@@ -76,13 +93,12 @@ void runRender(const RenderOptions& o) {
   forOption("--exposure-us", [&] { rig.validate("sim rig"); });
   const sim::ViewRenderer renderer(rig, scene, camera_to_world);
 
-  std::filesystem::create_directories(o.out);
+  FrameSet frames = sim::renderFrameSet(renderer, sequence, o.seed);
+  frames.metadata.view = std::uint32_t(o.view);
   nlohmann::ordered_json patterns = nlohmann::ordered_json::array();
   for (int k = 0; k < sequence.count(); ++k) {
     char name[32];
-    std::snprintf(name, sizeof name, "pattern_%02d.png", k);
-    std::visit([&](const auto& image) { writePng(o.out / name, image); },
-               renderer.render(sequence, k, o.seed));
+    std::snprintf(name, sizeof name, "frame_%02d.png", k);
     const PatternInfo& info = sequence.info(k);
     patterns.push_back({{"file", name},
                         {"kind", info.kind == PatternKind::kPhase ? "phase" : "gray"},
@@ -95,26 +111,13 @@ void runRender(const RenderOptions& o) {
   }
 
   const sim::ViewTruth& truth = renderer.truth();
-  DepthPatch depth(truth.depth.cameraPtr(), Grid<float>(truth.depth.depth()));
-  depth.setPose(camera_to_world);
-  depth.metadata().view = std::uint32_t(o.view);
-  depth.metadata().pattern = sequence.text();
-  depth.metadata().exposure_us = rig.camera.exposure_us;
-  writePatchFile(o.out / "truth_depth.gsp", depth);
-  writePng(o.out / "truth_projector_u.png", coordinateImage(truth.projector_u));
-  writePng(o.out / "truth_projector_v.png", coordinateImage(truth.projector_v));
-  Image8 mask(truth.state.width(), truth.state.height());
-  for (std::size_t i = 0; i < mask.size(); ++i)
-    mask[i] = std::uint8_t(truth.state[i]) * 127 + (truth.state[i] == sim::PixelState::kValid);
-  writePng(o.out / "truth_mask.png", mask);
-  saveRig(o.out / "rig.json", rig.model());
-
   const nlohmann::ordered_json info = {
       {"scene", scene.name},
       {"view", o.view},
       {"camera_to_world", poseJson(camera_to_world)},
       {"pattern_sequence", sequence.text()},
       {"noise_seed", o.seed},
+      {"noise_seeds", "pattern k is rendered with noise_seed + k"},
       {"camera",
        {{"bit_depth", rig.camera.bit_depth},
         {"exposure_us", rig.camera.exposure_us},
@@ -130,6 +133,7 @@ void runRender(const RenderOptions& o) {
         {"brightness_e_per_us", rig.projector.brightness_e_per_us},
         {"reference_distance_mm", rig.projector.reference_distance_mm}}},
       {"ambient_e_per_us", rig.ambient_e_per_us},
+      {"frames", "frames.json (the frame set; gridscan decode reads it)"},
       {"patterns", patterns},
       {"truth",
        {{"rig", "rig.json"},
@@ -139,12 +143,24 @@ void runRender(const RenderOptions& o) {
         {"mask", "truth_mask.png: 0 no surface, 127 unlit (shadow), 255 valid"},
         {"valid_pixels", truth.depth.validCount()}}},
   };
-  const auto json_path = o.out / "render.json";
-  std::FILE* file = std::fopen(json_path.c_str(), "w");
-  if (!file) throw Error(json_path.string() + ": cannot write");
-  const std::string text = info.dump(2) + "\n";
-  const bool ok = std::fwrite(text.data(), 1, text.size(), file) == text.size();
-  if (std::fclose(file) != 0 || !ok) throw Error(json_path.string() + ": cannot write");
+
+  // The truth goes into the staged directory with the frames, so all of it appears at once.
+  writeFrameSet(o.out, frames, [&](const std::filesystem::path& dir) {
+    DepthPatch depth(truth.depth.cameraPtr(), Grid<float>(truth.depth.depth()));
+    depth.setPose(camera_to_world);
+    depth.metadata().view = std::uint32_t(o.view);
+    depth.metadata().pattern = sequence.text();
+    depth.metadata().exposure_us = rig.camera.exposure_us;
+    writePatchFile(dir / "truth_depth.gsp", depth);
+    writePng(dir / "truth_projector_u.png", coordinateImage(truth.projector_u));
+    writePng(dir / "truth_projector_v.png", coordinateImage(truth.projector_v));
+    Image8 mask(truth.state.width(), truth.state.height());
+    for (std::size_t i = 0; i < mask.size(); ++i)
+      mask[i] = std::uint8_t(truth.state[i]) * 127 + (truth.state[i] == sim::PixelState::kValid);
+    writePng(dir / "truth_mask.png", mask);
+    saveRig(dir / "rig.json", rig.model());
+    writeText(dir / "render.json", info.dump(2) + "\n");
+  });
 
   std::printf("gridscan sim render: scene %s, view %d, %d patterns (%s)\n", scene.name.c_str(),
               o.view, sequence.count(), sequence.text().c_str());
@@ -157,7 +173,8 @@ void runRender(const RenderOptions& o) {
 void addSimCommand(CLI::App& app) {
   auto* sim = app.add_subcommand("sim", "The simulated rig");
   sim->require_subcommand(1);
-  auto* render = sim->add_subcommand("render", "Render one view's pattern images and its truth");
+  auto* render =
+      sim->add_subcommand("render", "Render one view as a decodable frame set, with its truth");
   static RenderOptions options;
   std::string scenes;
   for (const std::string& name : sim::sceneNames()) scenes += (scenes.empty() ? "" : ", ") + name;

@@ -1,7 +1,6 @@
 #include "pipeline/geometry/nearest_point.h"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -116,25 +115,37 @@ struct Lens {
 // Where a query's window is centred; far outside any image when the query projects nowhere.
 constexpr int kNowhere = -(1 << 20);
 
-// One source row moved into the target frame and projected: point (x, y, z) and centre pixel.
+// Rows a thread takes at a time: about 10,000 queries, a fraction of a millisecond.
+constexpr int kRowsPerChunk = 8;
+
+// One source row moved into the target frame and projected: point (x, y, z), centre pixel, and
+// the window's top-left pixel index when the vector search can take it (-1 when not).
 struct ProjectedRow {
   std::vector<float> x, y, z;
-  std::vector<std::int32_t> cu, cv;
+  std::vector<std::int32_t> cu, cv, corner;
   explicit ProjectedRow(int w)
       : x(std::size_t(w)),
         y(std::size_t(w)),
         z(std::size_t(w)),
         cu(std::size_t(w)),
-        cv(std::size_t(w)) {}
+        cv(std::size_t(w)),
+        corner(std::size_t(w)) {}
 };
 
+// The widest window the vector search takes (searchRow), and the pixels it reads of each row.
+constexpr int kMaxVectorRadius = 3;
+constexpr int kVectorLanes = 8;
+
 // Moves one source row into the target frame and projects it: the row loop, vectorised (the
-// outputs are restrict-qualified so it needs no alias checks; branchless.h for the selects).
+// outputs are restrict-qualified so it needs no alias checks; branchless.h for the selects). The
+// window (radius r) test for the vector search is done here too, 8 queries an instruction, rather
+// than query by query in the search.
 GRIDSCAN_ROW_LOOP
 void projectRow(const float* depth, const float* ray_x, const float* ray_y, int n,
                 const Eigen::Matrix3f& rot, const Eigen::Vector3f& tr, const Lens& lens, int tw,
-                int th, float* __restrict out_x, float* __restrict out_y, float* __restrict out_z,
-                std::int32_t* __restrict out_cu, std::int32_t* __restrict out_cv) {
+                int th, int r, float* __restrict out_x, float* __restrict out_y,
+                float* __restrict out_z, std::int32_t* __restrict out_cu,
+                std::int32_t* __restrict out_cv, std::int32_t* __restrict out_corner) {
   const float r00 = rot(0, 0), r01 = rot(0, 1), r02 = rot(0, 2);
   const float r10 = rot(1, 0), r11 = rot(1, 1), r12 = rot(1, 2);
   const float r20 = rot(2, 0), r21 = rot(2, 1), r22 = rot(2, 2);
@@ -161,10 +172,13 @@ void projectRow(const float* depth, const float* ray_x, const float* ray_y, int 
     out_x[u] = x;
     out_y[u] = y;
     out_z[u] = z;
-    out_cu[u] =
-        detail::select(ok, std::int32_t(pu + (0.5f + kShift)) - std::int32_t(kShift), kNowhere);
-    out_cv[u] =
-        detail::select(ok, std::int32_t(pv + (0.5f + kShift)) - std::int32_t(kShift), kNowhere);
+    const std::int32_t cu = std::int32_t(pu + (0.5f + kShift)) - std::int32_t(kShift);
+    const std::int32_t cv = std::int32_t(pv + (0.5f + kShift)) - std::int32_t(kShift);
+    const bool vector = ok & (r <= kMaxVectorRadius) & (cu - r >= 0) &
+                        (cu - r + kVectorLanes <= tw) & (cv - r >= 0) & (cv + r < th);
+    out_cu[u] = detail::select(ok, cu, kNowhere);
+    out_cv[u] = detail::select(ok, cv, kNowhere);
+    out_corner[u] = detail::select(vector, (cv - r) * tw + (cu - r), -1);
   }
 }
 
@@ -195,38 +209,41 @@ inline std::int32_t searchWindow(const TargetView& t, int cu, int cv, int r, flo
 // The window search for one projected source row, window 2 * kR + 1 (at most 7): for each query
 // the nearest target pixel (-1 when none) and its distance. A window inside the target is searched
 // 8 pixels of a row at once (GCC vector extensions: two SSE registers, or one AVX register in the
-// AVX2 clone) with the lanes past the window masked off; windows crossing the target's border take
-// the scalar search. The rows' distances meet in a tree of minima, then the lanes', and the
-// winner's position comes from a bit mask, so no chain of selects runs through the window. It
-// returns what the scalar search does, ties included.
+// AVX2 clone), the lanes past the window ignored; windows crossing the target's border take the
+// scalar search. The minimum runs down the rows lane by lane, then across the lanes; the winner is
+// the smallest window position holding it, found by an integer minimum in the same way, so no
+// chain of selects runs through the window. It returns what the scalar search does, ties included.
 template <int kR>
 GRIDSCAN_ROW_LOOP void searchRow(const ProjectedRow& row, int n, const TargetView& t, float max_d2,
                                  std::int32_t* __restrict match_out,
                                  float* __restrict distance_out) {
   using Floats8 = float __attribute__((vector_size(32)));
   using Ints8 = std::int32_t __attribute__((vector_size(32)));
-  using Bits8 = std::uint32_t __attribute__((vector_size(32)));
+  static_assert(kR <= kMaxVectorRadius && kVectorLanes == 8);
   constexpr int kRows = 2 * kR + 1;
-  // The window's position bits: each 32-bit word holds whole rows of kRows bits (a 5x5 window
-  // fits one word, 7x7 needs both).
-  constexpr int kRowsPerWord = 32 / kRows;
+  constexpr int kBias = 64;  // above any window position (at most 7 * 7)
   const Ints8 lane = {0, 1, 2, 3, 4, 5, 6, 7};
   const Ints8 in_window = lane < kRows;
   const Floats8 inf = Floats8{} + std::numeric_limits<float>::infinity();
-  const Bits8 lane_bit = {1, 2, 4, 8, 16, 32, 64, 128};
-  // Minimum (or union) over the 8 lanes, into every lane: three swap-and-combine steps.
+  // Window position k * kRows + lane of each row's lanes, minus kBias so that a masked-off lane
+  // (0) loses every signed minimum to a hit (negative).
+  Ints8 position[kRows];
+  for (int k = 0; k < kRows; ++k) position[k] = (lane + (k * kRows - kBias)) & in_window;
+  // A window position's pixel, relative to the window's top-left.
+  std::int32_t offset[kBias + 1] = {};
+  for (int k = 0; k < kRows; ++k)
+    for (int j = 0; j < kRows; ++j) offset[k * kRows + j] = k * t.width + j;
+  // Minimum over the 8 lanes, into every lane: three swap-and-combine steps.
   const Ints8 swaps[3] = {
       {4, 5, 6, 7, 0, 1, 2, 3}, {2, 3, 0, 1, 6, 7, 4, 5}, {1, 0, 3, 2, 5, 4, 7, 6}};
 
-  auto inside = [&](std::size_t i) {
-    return (row.cu[i] - kR >= 0) & (row.cu[i] - kR + 8 <= t.width) & (row.cv[i] - kR >= 0) &
-           (row.cv[i] + kR < t.height);
-  };
-  // Query i, whose window is inside: the match (-1 when none) and its squared distance in `best`.
-  auto vectorSearch = [&](std::size_t i, float& best) {
-    const std::ptrdiff_t corner = std::ptrdiff_t(row.cv[i] - kR) * t.width + (row.cu[i] - kR);
+  // Query i, whose window is inside and starts at `corner`: the match (-1 when none) and its
+  // squared distance in `best`.
+  auto vectorSearch = [&](std::size_t i, std::int32_t corner, float& best) {
     const float x = row.x[i], y = row.y[i], z = row.z[i];
-    Floats8 s[kRows];
+    // The running minimum is `s < m ? s : m`, one MINPS: a NaN distance (an invalid pixel)
+    // compares false and leaves m as it was, so invalid pixels need no mask.
+    Floats8 s[kRows], m = inf;
     for (int k = 0; k < kRows; ++k) {
       const std::ptrdiff_t at = corner + std::ptrdiff_t(k) * t.width;
       Floats8 d, rx, ry;
@@ -234,44 +251,36 @@ GRIDSCAN_ROW_LOOP void searchRow(const ProjectedRow& row, int n, const TargetVie
       std::memcpy(&rx, t.ray_x + at, sizeof rx);
       std::memcpy(&ry, t.ray_y + at, sizeof ry);
       const Floats8 ex = x - rx * d, ey = y - ry * d, ez = z - d;
-      const Floats8 squared = ex * ex + ey * ey + ez * ez;  // NaN where the pixel is invalid
-      s[k] = (squared == squared) & in_window ? squared : inf;
+      s[k] = ex * ex + ey * ey + ez * ez;
+      m = s[k] < m ? s[k] : m;
     }
-    // The minimum over the rows in a tree (`inf` pads it), then over the lanes.
-    Floats8 level[8];
-    for (int k = 0; k < 8; ++k) level[k] = k < kRows ? s[k] : inf;
-    for (int width = 4; width >= 1; width /= 2)
-      for (int k = 0; k < width; ++k)
-        level[k] = level[k + width] < level[k] ? level[k + width] : level[k];
-    Floats8 m = level[0];
+    m = in_window ? m : inf;  // the lanes past the window hold pixels outside it
     for (const Ints8& swap : swaps) {
       const Floats8 other = __builtin_shuffle(m, swap);
       m = other < m ? other : m;
     }
-    // Where it is: the lowest set bit of the window's 64-bit mask is the first pixel in row-major
-    // order that holds the minimum (when nothing is valid the minimum is infinite: no match).
-    Bits8 low = {}, high = {};
+    // The first position in row-major order that holds the minimum (when nothing is valid the
+    // minimum is infinite: no match, whatever the position).
+    Ints8 first = {};
     for (int k = 0; k < kRows; ++k) {
-      const Bits8 hit = Bits8(s[k] == m) & (lane_bit << (kRows * (k % kRowsPerWord)));
-      (k < kRowsPerWord ? low : high) |= hit;
+      const Ints8 at = position[k] & (s[k] == m);
+      first = at < first ? at : first;
     }
     for (const Ints8& swap : swaps) {
-      low |= __builtin_shuffle(low, Bits8(swap));
-      if constexpr (kRows > kRowsPerWord) high |= __builtin_shuffle(high, Bits8(swap));
+      const Ints8 other = __builtin_shuffle(first, swap);
+      first = other < first ? other : first;
     }
-    const int bit = std::countr_zero(std::uint64_t(low[0]) | std::uint64_t(high[0]) << 32);
-    const int window_row = (bit >> 5) * kRowsPerWord + (bit & 31) / kRows;
     const bool found = m[0] < max_d2;
     best = found ? m[0] : max_d2;
-    return found ? std::int32_t(corner + std::ptrdiff_t(window_row) * t.width + (bit & 31) % kRows)
-                 : std::int32_t(-1);
+    return found ? corner + offset[first[0] + kBias] : std::int32_t(-1);
   };
   for (int u = 0; u < n; ++u) {
     const std::size_t i = std::size_t(u);
     float best = max_d2;
+    const std::int32_t corner = row.corner[i];
     const std::int32_t match =
-        inside(i) ? vectorSearch(i, best)
-                  : searchWindow(t, row.cu[i], row.cv[i], kR, row.x[i], row.y[i], row.z[i], best);
+        corner >= 0 ? vectorSearch(i, corner, best)
+                    : searchWindow(t, row.cu[i], row.cv[i], kR, row.x[i], row.y[i], row.z[i], best);
     match_out[u] = match;
     distance_out[u] = match >= 0 ? std::sqrt(best) : std::numeric_limits<float>::quiet_NaN();
   }
@@ -308,35 +317,38 @@ void nearestPoints(const DepthPatch& source, const DepthPatch& target, NearestPo
   const int r = options.window / 2;
   const float max_d2 = options.max_distance * options.max_distance;
 
-  detail::forRowBands(h, options.threads, [&](int v_begin, int v_end) {
+  // Rows in chunks taken in turn: the queries' cost varies across the rows (with how many are
+  // valid and how many windows cross the border), and fixed bands would leave a thread idle.
+  detail::forRowChunks(h, options.threads, kRowsPerChunk, [&](const auto& take) {
     ProjectedRow row(w);
-    for (int v = v_begin; v < v_end; ++v) {
-      projectRow(source.depth().row(v), source.camera().rayX().row(v),
-                 source.camera().rayY().row(v), w, rot, tr, lens, tw, th, row.x.data(),
-                 row.y.data(), row.z.data(), row.cu.data(), row.cv.data());
-      std::int32_t* index = out.index.row(v);
-      float* distance = out.distance.row(v);
-      switch (r) {
-        case 0:
-          searchRow<0>(row, w, view, max_d2, index, distance);
-          break;
-        case 1:
-          searchRow<1>(row, w, view, max_d2, index, distance);
-          break;
-        case 2:
-          searchRow<2>(row, w, view, max_d2, index, distance);
-          break;
-        case 3:
-          searchRow<3>(row, w, view, max_d2, index, distance);
-          break;
-        default:
-          searchRowScalar(row, w, view, r, max_d2, index, distance);
+    for (int v_begin, v_end; take(v_begin, v_end);)
+      for (int v = v_begin; v < v_end; ++v) {
+        projectRow(source.depth().row(v), source.camera().rayX().row(v),
+                   source.camera().rayY().row(v), w, rot, tr, lens, tw, th, r, row.x.data(),
+                   row.y.data(), row.z.data(), row.cu.data(), row.cv.data(), row.corner.data());
+        std::int32_t* index = out.index.row(v);
+        float* distance = out.distance.row(v);
+        switch (r) {
+          case 0:
+            searchRow<0>(row, w, view, max_d2, index, distance);
+            break;
+          case 1:
+            searchRow<1>(row, w, view, max_d2, index, distance);
+            break;
+          case 2:
+            searchRow<2>(row, w, view, max_d2, index, distance);
+            break;
+          case 3:
+            searchRow<3>(row, w, view, max_d2, index, distance);
+            break;
+          default:
+            searchRowScalar(row, w, view, r, max_d2, index, distance);
+        }
+        if (target_normals)
+          for (int u = 0; u < w; ++u)
+            writeNormal(out, std::size_t(v) * std::size_t(w) + std::size_t(u), target_normals,
+                        index[u]);
       }
-      if (target_normals)
-        for (int u = 0; u < w; ++u)
-          writeNormal(out, std::size_t(v) * std::size_t(w) + std::size_t(u), target_normals,
-                      index[u]);
-    }
   });
 }
 

@@ -26,8 +26,8 @@ struct NearestPointOptions {
   int window = 5;
   // Candidates this far away (mm) or farther are not matches.
   float max_distance = std::numeric_limits<float>::infinity();
-  // Batched search: source rows are split into this many bands run in parallel; 0 means one per
-  // hardware thread.
+  // Batched search: source rows run on this many threads, in chunks each takes in turn; 0 means
+  // one per hardware thread.
   int threads = 1;
 };
 

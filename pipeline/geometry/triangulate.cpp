@@ -6,12 +6,14 @@
 #include <limits>
 #include <vector>
 
+#include "pipeline/core/error.h"
 #include "pipeline/geometry/branchless.h"
+#include "pipeline/geometry/row_bands.h"
 
 namespace gridscan {
 namespace {
 
-using Triangle = std::array<std::uint32_t, 3>;
+using Triangle = GridMesh::Triangle;
 
 // A cell's code: bit 0 = first triangle made, bit 1 = second, bit 2 = diagonal a-d (else b-c); 0
 // for a cell with no triangle. Every test is computed and combined with & and |, with no branch or
@@ -77,6 +79,20 @@ void cellCodes(const float* top, const float* bottom, int cells, float row, floa
     code[u] = cellCode(top[u], top[u + 1], bottom[u], bottom[u + 1], row, column, diagonal);
 }
 
+// How many triangles the cells between rows `top` and `bottom` make: what the threads need to know
+// before any can place its rows.
+GRIDSCAN_ROW_LOOP
+std::uint32_t rowTriangles(const float* top, const float* bottom, int cells, float row,
+                           float column, float diagonal) {
+  std::uint32_t n = 0;
+  for (int u = 0; u < cells; ++u) {
+    const std::int32_t c =
+        cellCode(top[u], top[u + 1], bottom[u], bottom[u + 1], row, column, diagonal);
+    n += std::uint32_t((c & 1) + (c >> 1 & 1));
+  }
+  return n;
+}
+
 // Writes the triangles of one row of cells, whose first pixel a is `row_start`, to `out` and
 // returns their count. Each pair of cells stores its 16 table values in one go and advances by its
 // count, so `out` needs 16 values of slack; empty pairs are skipped.
@@ -112,36 +128,63 @@ std::size_t emitRow(const std::int32_t* code, int cells, std::uint32_t row_start
 
 }  // namespace
 
-void triangulate(const DepthPatch& patch, GridMesh& mesh, const ConnectivityOptions& options) {
+void triangulate(const DepthPatch& patch, GridMesh& mesh, const ConnectivityOptions& options,
+                 int threads) {
   const EdgeThresholds t(patch.camera().intrinsics(), options);
+  if (threads < 0) throw Error("triangulation: threads must not be negative");
   const int w = patch.width(), h = patch.height();
   mesh.width = w;
   mesh.height = h;
   mesh.triangles.clear();
   if (w < 2 || h < 2) return;
-  const int cells = w - 1;
-  // The bound on the count; pages past what is written are never touched, so cost no memory.
-  mesh.triangles.reserve(2 * std::size_t(cells) * std::size_t(h - 1));
+  const int cells = w - 1, rows = h - 1;
+  // Sized to the bound on the count, uninitialised (grid_mesh.h), so no zero-fill: each row's
+  // triangles are copied in once made, and pages past the last are never touched.
+  mesh.triangles.resize(2 * std::size_t(cells) * std::size_t(rows));
+  Triangle* const out = mesh.triangles.data();
 
   const CellTable table{std::uint32_t(w)};
   const PairTable pairs(table);
-  std::vector<std::int32_t> codes(static_cast<std::size_t>(cells));
-  // One row's triangles, built here (it stays in L1) with slack for the last 16-value store, then
-  // appended: writing straight into the vector would mean zero-filling it first.
-  std::vector<Triangle> staged(2 * std::size_t(cells) + 6);
   const float* depth = patch.depth().data();
-  for (int v = 0; v + 1 < h; ++v) {
-    const float* top = depth + std::ptrdiff_t(v) * w;
-    cellCodes(top, top + w, cells, t.row, t.column, t.diagonal, codes.data());
-    const std::size_t n = emitRow(codes.data(), cells, std::uint32_t(v) * std::uint32_t(w), table,
-                                  pairs, reinterpret_cast<unsigned char*>(staged.data()));
-    mesh.triangles.insert(mesh.triangles.end(), staged.begin(), staged.begin() + std::ptrdiff_t(n));
-  }
+  auto top = [&](int v) { return depth + std::ptrdiff_t(v) * w; };
+
+  // With several bands, each must know where its first row goes: a first pass counts the
+  // triangles of every row above the last band (split over the same threads), then each band
+  // writes its rows from the sum of the counts above it.
+  const int bands = detail::bandCount(rows, threads);
+  const int last_band = detail::bandBegin(rows, bands, bands - 1);
+  std::vector<std::size_t> row_start(std::size_t(last_band) + 1);
+  detail::forRowBands(last_band, bands, [&](int v_begin, int v_end) {
+    for (int v = v_begin; v < v_end; ++v)
+      row_start[std::size_t(v) + 1] =
+          rowTriangles(top(v), top(v + 1), cells, t.row, t.column, t.diagonal);
+  });
+  for (std::size_t v = 1; v < row_start.size(); ++v) row_start[v] += row_start[v - 1];
+
+  std::size_t count = 0;  // set by the last band, which ends the mesh
+  detail::forRowBands(rows, bands, [&](int v_begin, int v_end) {
+    std::vector<std::int32_t> codes(static_cast<std::size_t>(cells));
+    // One row's triangles, built here with slack for the last 16-value store, then copied whole:
+    // the overlapping stores, half of them split across cache lines, stay in L1, and the mesh gets
+    // one straight copy (measured 10 to 30% faster than the same stores straight into the mesh).
+    std::vector<Triangle> staged(2 * std::size_t(cells) + 6);
+    std::size_t n = row_start[std::size_t(v_begin)];
+    for (int v = v_begin; v < v_end; ++v) {
+      cellCodes(top(v), top(v + 1), cells, t.row, t.column, t.diagonal, codes.data());
+      const std::size_t made =
+          emitRow(codes.data(), cells, std::uint32_t(v) * std::uint32_t(w), table, pairs,
+                  reinterpret_cast<unsigned char*>(staged.data()));
+      std::memcpy(out + n, staged.data(), made * sizeof(Triangle));
+      n += made;
+    }
+    if (v_end == rows) count = n;
+  });
+  mesh.triangles.resize(count);
 }
 
-GridMesh triangulate(const DepthPatch& patch, const ConnectivityOptions& options) {
+GridMesh triangulate(const DepthPatch& patch, const ConnectivityOptions& options, int threads) {
   GridMesh mesh;
-  triangulate(patch, mesh, options);
+  triangulate(patch, mesh, options, threads);
   return mesh;
 }
 

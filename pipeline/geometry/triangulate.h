@@ -22,11 +22,15 @@
 
 namespace gridscan {
 
-// The mesh of `patch`. Throws gridscan::Error on invalid options.
-GridMesh triangulate(const DepthPatch& patch, const ConnectivityOptions& options = {});
+// The mesh of `patch`, its rows split into `threads` bands run in parallel (0 = one per hardware
+// thread); the mesh is the same for any count. Throws gridscan::Error on invalid options or a
+// negative thread count.
+GridMesh triangulate(const DepthPatch& patch, const ConnectivityOptions& options = {},
+                     int threads = 1);
 
 // The same into `mesh`, reusing its storage: after the first patch of a stream, no allocation.
-void triangulate(const DepthPatch& patch, GridMesh& mesh, const ConnectivityOptions& options = {});
+void triangulate(const DepthPatch& patch, GridMesh& mesh, const ConnectivityOptions& options = {},
+                 int threads = 1);
 
 // The same rule through the GridSurface interface (depth = point(u, v).z()), for the paper's other
 // representations. Instantiated for PointArray, PointerArray, DepthArray and DepthPatch (call it as

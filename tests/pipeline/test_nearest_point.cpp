@@ -174,6 +174,20 @@ TEST_F(NearestPointScene, TheFastPathMatchesTheReferencePathOnEveryRepresentatio
   EXPECT_GT(agreement(nearestPoints(PointArray(source), s2t, PointArray(target))), 0.9995);
   EXPECT_GT(agreement(nearestPoints(PointerArray(source), s2t, PointerArray(target))), 0.9995);
   EXPECT_GT(agreement(nearestPoints(DepthArray(source), s2t, DepthArray(target))), 0.9995);
+  // Every window the vector search takes (1 to 7), and one it does not; chunks on 3 threads.
+  for (const int window : {1, 3, 7, 9}) {
+    NearestPointOptions o;
+    o.window = window;
+    const NearestPoints reference = nearestPoints(source, s2t, target, o);
+    o.threads = 3;
+    const NearestPoints ours = nearestPoints(source, target, o);
+    std::size_t same = 0, valid = 0;
+    for (std::size_t i = 0; i < ours.index.size(); ++i) {
+      valid += ours.index[i] >= 0 || reference.index[i] >= 0;
+      same += ours.index[i] >= 0 && ours.index[i] == reference.index[i];
+    }
+    EXPECT_GT(double(same) / double(valid), 0.9995) << "window " << window;
+  }
 }
 
 TEST_F(NearestPointScene, APatchAgainstItselfFindsEachPixel) {

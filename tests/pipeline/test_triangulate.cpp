@@ -15,8 +15,8 @@
 namespace gridscan {
 namespace {
 
-using Triangle = std::array<std::uint32_t, 3>;
-using Triangles = std::vector<Triangle>;
+using Triangle = GridMesh::Triangle;
+using Triangles = GridMesh::Triangles;
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
 // An undistorted camera with f = 1000 px: at depth 100 mm a row or column step may change depth by
@@ -147,6 +147,23 @@ TEST(Triangulate, FourByFourGridsHaveTwoTrianglesPerFullCellAndOnePerCellMissing
 TEST(Triangulate, TinyPatchesGiveEmptyMeshes) {
   EXPECT_TRUE(triangulate(grid(1, 3, {100, 100, 100})).triangles.empty());
   EXPECT_TRUE(triangulate(grid(3, 1, {100, 100, 100})).triangles.empty());
+  EXPECT_TRUE(triangulate(grid(3, 1, {100, 100, 100}), {}, 4).triangles.empty());
+}
+
+TEST(Triangulate, AnyThreadCountGivesTheSameMesh) {
+  // More threads than rows of cells, bands of one row, and rows whose last cells are empty (a band
+  // must not write into the next band's triangles).
+  std::vector<float> depth(7 * 5, 100.0f);
+  for (const int i : {5, 6, 12, 13, 20, 27, 33}) depth[std::size_t(i)] = kNaN;
+  const DepthPatch patch = grid(7, 5, depth);
+  const GridMesh one = triangulate(patch);
+  ASSERT_GT(one.triangles.size(), 20u);
+  for (const int threads : {0, 2, 3, 4, 8}) {
+    GridMesh many;
+    triangulate(patch, many, {}, threads);
+    EXPECT_EQ(many.triangles, one.triangles) << threads << " threads";
+  }
+  EXPECT_THROW(triangulate(patch, {}, -1), Error);
 }
 
 class TriangulateScene : public ::testing::Test {
@@ -187,6 +204,10 @@ TEST_F(TriangulateScene, TheFastPathAndTheReferencePathGiveTheSameMeshOnEveryRep
   reused.triangles.assign(7, Triangle{1, 2, 3});
   triangulate(patch, reused);
   EXPECT_EQ(reused.triangles, fast.triangles);
+  for (const int threads : {2, 3}) {
+    triangulate(patch, reused, {}, threads);
+    EXPECT_EQ(reused.triangles, fast.triangles) << threads << " threads";
+  }
   EXPECT_EQ(triangulate<DepthPatch>(patch).triangles, fast.triangles);
   EXPECT_EQ(triangulate(PointArray(patch)).triangles, fast.triangles);
   EXPECT_EQ(triangulate(PointerArray(patch)).triangles, fast.triangles);

@@ -1,0 +1,181 @@
+#include "pipeline/decode/phase_shift.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "pipeline/decode/simd.h"
+
+namespace gridscan::detail {
+namespace {
+
+constexpr int kMaxFusedSteps = 8;
+
+struct Weights {
+  float sin[kMaxFusedSteps], cos[kMaxFusedSteps];
+};
+
+// The phase, A and B^2 of one pixel from S, C and the sum; A and B^2 added to the row's (one square
+// root at the end, over the frequencies' sum, instead of one per frequency).
+inline void finishPixel(float s, float c, float sum, float inv_n, float& phase, float& background,
+                        float& modulation) {
+  phase = atan2Approx(s, c);
+  background += sum * inv_n;
+  modulation += (4 * inv_n * inv_n) * (s * s + c * c);
+}
+
+// Samples to float, one frame row at a time, into a row buffer that stays in L1. Fed the 8-bit
+// samples directly, GCC sizes the phase loop's vectors by them (64 pixels a vector on AVX-512, four
+// registers per float value) and spills; over float rows it takes 16 pixels a vector.
+template <typename T>
+GRIDSCAN_DECODE_INLINE void convert(const T* __restrict samples, int width, float* __restrict out) {
+  for (int u = 0; u < width; ++u) out[u] = float(samples[u]);
+}
+
+GRIDSCAN_DECODE_LOOP void convertRow(const std::uint8_t* samples, int width,
+                                     float* __restrict out) {
+  convert(samples, width, out);
+}
+
+GRIDSCAN_DECODE_LOOP void convertRow(const std::uint16_t* samples, int width,
+                                     float* __restrict out) {
+  convert(samples, width, out);
+}
+
+// The outputs are __restrict in the clone's own parameters: GCC drops it from an inlined
+// function's.
+template <int N>
+GRIDSCAN_DECODE_INLINE void fused(const float* const* __restrict rows, int width, const Weights& w,
+                                  float* __restrict phase, float* __restrict background,
+                                  float* __restrict modulation, float* __restrict peak) {
+  const float inv_n = 1.0f / N;
+  for (int u = 0; u < width; ++u) {
+    float s = 0, c = 0, sum = 0, top = peak[u];
+#pragma GCC unroll 8
+    for (int n = 0; n < N; ++n) {
+      const float x = rows[n][u];
+      s += x * w.sin[n];
+      c += x * w.cos[n];
+      sum += x;
+      top = top > x ? top : x;
+    }
+    peak[u] = top;
+    finishPixel(s, c, sum, inv_n, phase[u], background[u], modulation[u]);
+  }
+}
+
+GRIDSCAN_DECODE_LOOP void fusedRow(int steps, const float* const* rows, int width, const Weights& w,
+                                   float* __restrict phase, float* __restrict background,
+                                   float* __restrict modulation, float* __restrict peak) {
+  switch (steps) {
+    case 3:
+      return fused<3>(rows, width, w, phase, background, modulation, peak);
+    case 4:
+      return fused<4>(rows, width, w, phase, background, modulation, peak);
+    case 5:
+      return fused<5>(rows, width, w, phase, background, modulation, peak);
+    case 6:
+      return fused<6>(rows, width, w, phase, background, modulation, peak);
+    case 7:
+      return fused<7>(rows, width, w, phase, background, modulation, peak);
+    default:
+      return fused<8>(rows, width, w, phase, background, modulation, peak);
+  }
+}
+
+// Longer sequences: one pass per step into S, C and the sum.
+template <typename T>
+GRIDSCAN_DECODE_INLINE void accumulate(const T* samples, int width, float sin_delta,
+                                       float cos_delta, bool first, float* __restrict s,
+                                       float* __restrict c, float* __restrict sum,
+                                       float* __restrict peak) {
+  const float keep = first ? 0.0f : 1.0f;
+  for (int u = 0; u < width; ++u) {
+    const float x = float(samples[u]);
+    s[u] = keep * s[u] + x * sin_delta;
+    c[u] = keep * c[u] + x * cos_delta;
+    sum[u] = keep * sum[u] + x;
+    peak[u] = peak[u] > x ? peak[u] : x;
+  }
+}
+
+GRIDSCAN_DECODE_LOOP void accumulateRow(const std::uint8_t* samples, int width, float sin_delta,
+                                        float cos_delta, bool first, float* s, float* c, float* sum,
+                                        float* peak) {
+  accumulate(samples, width, sin_delta, cos_delta, first, s, c, sum, peak);
+}
+
+GRIDSCAN_DECODE_LOOP void accumulateRow(const std::uint16_t* samples, int width, float sin_delta,
+                                        float cos_delta, bool first, float* s, float* c, float* sum,
+                                        float* peak) {
+  accumulate(samples, width, sin_delta, cos_delta, first, s, c, sum, peak);
+}
+
+GRIDSCAN_DECODE_LOOP void finishRow(const float* __restrict s, const float* __restrict c,
+                                    const float* __restrict sum, int width, float inv_n,
+                                    float* __restrict phase, float* __restrict background,
+                                    float* __restrict modulation) {
+  for (int u = 0; u < width; ++u)
+    finishPixel(s[u], c[u], sum[u], inv_n, phase[u], background[u], modulation[u]);
+}
+
+template <typename T>
+GRIDSCAN_DECODE_INLINE void peakOnly(const T* samples, int width, float* __restrict peak) {
+  for (int u = 0; u < width; ++u) {
+    const float x = float(samples[u]);
+    peak[u] = peak[u] > x ? peak[u] : x;
+  }
+}
+
+}  // namespace
+
+PhaseShiftRow::PhaseShiftRow(int steps, int width) : steps_(steps), width_(width) {
+  for (int n = 0; n < steps; ++n) {
+    const double delta = 2 * std::numbers::pi * n / steps;
+    sin_.push_back(float(std::sin(delta)));
+    cos_.push_back(float(std::cos(delta)));
+  }
+  buffer_.resize(std::size_t(std::max(std::min(steps, kMaxFusedSteps), 3)) * std::size_t(width));
+}
+
+template <typename T>
+void PhaseShiftRow::runTyped(const T* const* rows, float* phase, float* background,
+                             float* modulation, float* peak) {
+  if (steps_ <= kMaxFusedSteps) {
+    Weights w{};
+    const float* converted[kMaxFusedSteps];
+    for (int n = 0; n < steps_; ++n) {
+      w.sin[n] = sin_[std::size_t(n)];
+      w.cos[n] = cos_[std::size_t(n)];
+      float* row = buffer_.data() + std::size_t(n) * std::size_t(width_);
+      convertRow(rows[n], width_, row);
+      converted[n] = row;
+    }
+    return fusedRow(steps_, converted, width_, w, phase, background, modulation, peak);
+  }
+  float *s = buffer_.data(), *c = s + width_, *sum = c + width_;
+  for (int n = 0; n < steps_; ++n)
+    accumulateRow(rows[n], width_, sin_[std::size_t(n)], cos_[std::size_t(n)], n == 0, s, c, sum,
+                  peak);
+  finishRow(s, c, sum, width_, 1.0f / float(steps_), phase, background, modulation);
+}
+
+void PhaseShiftRow::run(const std::uint8_t* const* rows, float* phase, float* background,
+                        float* modulation, float* peak) {
+  runTyped(rows, phase, background, modulation, peak);
+}
+
+void PhaseShiftRow::run(const std::uint16_t* const* rows, float* phase, float* background,
+                        float* modulation, float* peak) {
+  runTyped(rows, phase, background, modulation, peak);
+}
+
+GRIDSCAN_DECODE_LOOP void trackPeak(const std::uint8_t* samples, int width, float* peak) {
+  peakOnly(samples, width, peak);
+}
+
+GRIDSCAN_DECODE_LOOP void trackPeak(const std::uint16_t* samples, int width, float* peak) {
+  peakOnly(samples, width, peak);
+}
+
+}  // namespace gridscan::detail

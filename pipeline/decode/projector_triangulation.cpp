@@ -1,0 +1,302 @@
+#include "pipeline/decode/projector_triangulation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "pipeline/core/error.h"
+#include "pipeline/decode/simd.h"
+
+namespace gridscan::detail {
+namespace {
+
+using Constants = ProjectorTriangulation::Constants;
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+constexpr int kMaxSteps = 6;
+// A step count is enough when every sampled solution's point projects within this many projector
+// pixels of the exact one's: far below the phase noise (hundredths of a pixel), and above the few
+// 1e-5 px that float rounding alone leaves.
+constexpr double kStepTolerancePx = 2e-4;
+
+struct Ray {
+  float wx, wy, wz;
+};
+
+inline Ray rotate(const Constants& k, float x, float y) {
+  return {k.r[0] * x + k.r[1] * y + k.r[2], k.r[3] * x + k.r[4] * y + k.r[5],
+          k.r[6] * x + k.r[7] * y + k.r[8]};
+}
+
+inline float radial(const Constants& k, float r2) {
+  return 1 + r2 * (k.k1 + r2 * (k.k2 + r2 * k.k3));
+}
+
+// Depth of the point on the camera ray whose projector x_n is s, or NaN when it is not in front of
+// both devices.
+inline float depthAt(const Constants& k, const Ray& w, float s) {
+  const float z = (k.t[0] - k.t[2] * s) / (w.wz * s - w.wx);
+  return z > 0 && w.wz * z + k.t[2] > 0 ? z : kNaN;
+}
+
+// The epipolar line y_n = m x_n + c of a camera ray (w = R r) in the projector's normalised plane:
+// it joins the homogeneous points t (the epipole) and w (the vanishing point), so its coefficients
+// are t x w, and one division normalises them.
+inline void epipolarLine(const Constants& k, const Ray& w, float& m, float& c) {
+  const float l0 = k.t[1] * w.wz - k.t[2] * w.wy;
+  const float l1 = k.t[2] * w.wx - k.t[0] * w.wz;
+  const float l2 = k.t[0] * w.wy - k.t[1] * w.wx;
+  const float inv = -1 / l1;
+  m = l0 * inv;
+  c = l2 * inv;
+}
+
+// The column solve has one division left (the depth) besides the line's: 1 / (1 + e) for the
+// start and for the Newton step is the series 1 - e + e^2 (- e^3), exact to the fourth order of
+// the distortion's few percent; the constructor's step count check covers what it leaves.
+template <int kSteps>
+GRIDSCAN_DECODE_INLINE void column(const Constants& k, const float* rx, const float* ry,
+                                   const float* up, int width, float* __restrict depth) {
+  const float inv_fx = 1 / k.fx;
+  for (int u = 0; u < width; ++u) {
+    const Ray w = rotate(k, rx[u], ry[u]);
+    float m, c;
+    epipolarLine(k, w, m, c);
+    const float ud = (up[u] - k.cx) * inv_fx;
+    const float y0 = m * ud + c;
+    const float e = radial(k, ud * ud + y0 * y0) - 1;
+    float s = ud * (1 - e * (1 - e * (1 - e)));
+    for (int i = 0; i < kSteps; ++i) {
+      const float yn = m * s + c;
+      const float r2 = s * s + yn * yn;
+      const float rad = radial(k, r2);
+      const float drad = k.k1 + r2 * (2 * k.k2 + 3 * k.k3 * r2);
+      const float f = s * rad + 2 * k.p1 * s * yn + k.p2 * (r2 + 2 * s * s) - ud;
+      const float j00 = rad + 2 * s * s * drad + 2 * k.p1 * yn + 6 * k.p2 * s;
+      const float j01 = 2 * s * yn * drad + 2 * k.p1 * s + 2 * k.p2 * yn;
+      const float d = j00 + m * j01 - 1;
+      s -= f * (1 - d * (1 - d));
+    }
+    depth[u] = depthAt(k, w, s);
+  }
+}
+
+GRIDSCAN_DECODE_LOOP void columnRowSteps(const Constants& k, int steps, const float* rx,
+                                         const float* ry, const float* up, int width,
+                                         float* __restrict depth) {
+  switch (steps) {
+    case 1:
+      return column<1>(k, rx, ry, up, width, depth);
+    case 2:
+      return column<2>(k, rx, ry, up, width, depth);
+    case 3:
+      return column<3>(k, rx, ry, up, width, depth);
+    case 4:
+      return column<4>(k, rx, ry, up, width, depth);
+    case 5:
+      return column<5>(k, rx, ry, up, width, depth);
+    default:
+      return column<6>(k, rx, ry, up, width, depth);
+  }
+}
+
+// Undistorts the projector's normalised (xd, yd) in place by Newton steps from the radial inverse.
+template <int kSteps>
+GRIDSCAN_DECODE_INLINE void undistort(const Constants& k, float& x, float& y) {
+  const float xd = x, yd = y;
+  const float scale = 1 / radial(k, xd * xd + yd * yd);
+  x = xd * scale;
+  y = yd * scale;
+  for (int i = 0; i < kSteps; ++i) {
+    const float r2 = x * x + y * y, xy = x * y;
+    const float rad = radial(k, r2);
+    const float drad = k.k1 + r2 * (2 * k.k2 + 3 * k.k3 * r2);
+    const float ex = x * rad + 2 * k.p1 * xy + k.p2 * (r2 + 2 * x * x) - xd;
+    const float ey = y * rad + k.p1 * (r2 + 2 * y * y) + 2 * k.p2 * xy - yd;
+    const float j00 = rad + 2 * x * x * drad + 2 * k.p1 * y + 6 * k.p2 * x;
+    const float j01 = 2 * xy * drad + 2 * k.p1 * x + 2 * k.p2 * y;
+    const float j11 = rad + 2 * y * y * drad + 6 * k.p1 * y + 2 * k.p2 * x;
+    const float inv = 1 / (j00 * j11 - j01 * j01);
+    x -= (j11 * ex - j01 * ey) * inv;
+    y -= (j00 * ey - j01 * ex) * inv;
+  }
+}
+
+template <int kSteps>
+GRIDSCAN_DECODE_INLINE void pixel(const Constants& k, const float* rx, const float* ry,
+                                  const float* up, const float* vp, int width,
+                                  float* __restrict depth) {
+  const float inv_fx = 1 / k.fx, inv_fy = 1 / k.fy;
+  for (int u = 0; u < width; ++u) {
+    const Ray w = rotate(k, rx[u], ry[u]);
+    float m, c;
+    epipolarLine(k, w, m, c);
+    float x = (up[u] - k.cx) * inv_fx, y = (vp[u] - k.cy) * inv_fy;
+    undistort<kSteps>(k, x, y);
+    // The foot of (x, y) on the epipolar line y = m s + c.
+    depth[u] = depthAt(k, w, (x + m * (y - c)) / (1 + m * m));
+  }
+}
+
+GRIDSCAN_DECODE_LOOP void pixelRowSteps(const Constants& k, int steps, const float* rx,
+                                        const float* ry, const float* up, const float* vp,
+                                        int width, float* __restrict depth) {
+  switch (steps) {
+    case 1:
+      return pixel<1>(k, rx, ry, up, vp, width, depth);
+    case 2:
+      return pixel<2>(k, rx, ry, up, vp, width, depth);
+    case 3:
+      return pixel<3>(k, rx, ry, up, vp, width, depth);
+    case 4:
+      return pixel<4>(k, rx, ry, up, vp, width, depth);
+    case 5:
+      return pixel<5>(k, rx, ry, up, vp, width, depth);
+    default:
+      return pixel<6>(k, rx, ry, up, vp, width, depth);
+  }
+}
+
+// The projector-frame point of camera pixel (u, v) at depth z.
+Eigen::Vector3d projectorPoint(const RigModel& rig, int u, int v, double z) {
+  return rig.camera_to_projector * (rig.camera->ray(u, v).cast<double>() * z);
+}
+
+}  // namespace
+
+ProjectorTriangulation::ProjectorTriangulation(const RigModel& rig) : rig_(rig) {
+  rig.validate("rig");
+  const Pose& pose = rig.camera_to_projector;
+  for (int i = 0; i < 9; ++i) k_.r[i] = float(pose.rotation(i / 3, i % 3));
+  for (int i = 0; i < 3; ++i) k_.t[i] = float(pose.translation[i]);
+  const CameraIntrinsics& p = rig.projector.intrinsics;
+  k_.fx = float(p.fx);
+  k_.fy = float(p.fy);
+  k_.cx = float(p.cx);
+  k_.cy = float(p.cy);
+  k_.k1 = float(p.distortion.k1);
+  k_.k2 = float(p.distortion.k2);
+  k_.k3 = float(p.distortion.k3);
+  k_.p1 = float(p.distortion.p1);
+  k_.p2 = float(p.distortion.p2);
+  const Eigen::Vector3d& t = pose.translation;
+  if (std::abs(t.x()) < 1e-3 * t.norm())
+    throw Error(
+        "rig: the camera-projector baseline has no component along the projector's x "
+        "axis, so projector columns give no depth");
+
+  // Sample camera pixels and projector columns over both images; keep the pairs whose solution is
+  // in front of both devices and inside the projector's image.
+  const int w = rig.camera->width(), h = rig.camera->height();
+  std::vector<float> rx, ry, up, vp;
+  std::vector<double> exact;
+  for (int j = 0; j <= 16; ++j)
+    for (int i = 0; i <= 16; ++i) {
+      const int u = (w - 1) * i / 16, v = (h - 1) * j / 16;
+      for (int c = 0; c <= 64; ++c) {
+        const double column = (p.width - 1) * c / 64.0;
+        const double z = columnDepth(u, v, column);
+        if (!std::isfinite(z)) continue;
+        const Eigen::Vector2d q = p.project(projectorPoint(rig, u, v, z));
+        if (q.y() < -0.5 || q.y() > p.height - 0.5) continue;
+        rx.push_back(rig.camera->rayX()(u, v));
+        ry.push_back(rig.camera->rayY()(u, v));
+        up.push_back(float(column));
+        vp.push_back(float(q.y()));
+        exact.push_back(z);
+      }
+    }
+  // The error in projector pixels of a depth, through the projection of its point.
+  auto worst = [&](const std::vector<float>& depth) {
+    double e = 0;
+    for (std::size_t n = 0; n < depth.size(); ++n) {
+      const Eigen::Vector3d ray(rx[n], ry[n], 1);
+      const Eigen::Vector2d a = p.project(pose * (ray * double(depth[n])));
+      const Eigen::Vector2d b = p.project(pose * (ray * exact[n]));
+      e = std::max(e, std::isfinite(depth[n]) ? (a - b).norm() : HUGE_VAL);
+    }
+    return e;
+  };
+  const int n = int(exact.size());
+  std::vector<float> depth(exact.size());
+  auto choose = [&](auto&& run, const char* what) {
+    for (int steps = 1; steps <= kMaxSteps; ++steps) {
+      run(steps);
+      if (worst(depth) <= kStepTolerancePx) return steps;
+    }
+    throw Error(std::string("rig: the projector's distortion is too strong for ") + what +
+                ": Newton steps do not converge within " + std::to_string(kMaxSteps));
+  };
+  if (n == 0) throw Error("rig: no camera pixel sees the projector's image in front of both");
+  column_steps_ = choose(
+      [&](int steps) {
+        columnRowSteps(k_, steps, rx.data(), ry.data(), up.data(), n, depth.data());
+      },
+      "column triangulation");
+  pixel_steps_ = choose(
+      [&](int steps) {
+        pixelRowSteps(k_, steps, rx.data(), ry.data(), up.data(), vp.data(), n, depth.data());
+      },
+      "pixel triangulation");
+}
+
+void ProjectorTriangulation::columnRow(int v, const float* projector_u, float* depth) const {
+  const int w = rig_.camera->width();
+  columnRowSteps(k_, column_steps_, rig_.camera->rayX().row(v), rig_.camera->rayY().row(v),
+                 projector_u, w, depth);
+}
+
+void ProjectorTriangulation::pixelRow(int v, const float* projector_u, const float* projector_v,
+                                      float* depth) const {
+  const int w = rig_.camera->width();
+  pixelRowSteps(k_, pixel_steps_, rig_.camera->rayX().row(v), rig_.camera->rayY().row(v),
+                projector_u, projector_v, w, depth);
+}
+
+namespace {
+
+// The double-precision reference: camera pixel (u, v)'s ray in the projector frame, its epipolar
+// line y = m x + c, and the depth of the ray's point whose projector x_n is s.
+struct ReferenceRay {
+  ReferenceRay(const RigModel& rig, int u, int v)
+      : w(rig.camera_to_projector.rotation * rig.camera->ray(u, v).cast<double>()),
+        t(rig.camera_to_projector.translation) {
+    const double vx = w.x() / w.z(), vy = w.y() / w.z();
+    m = (t.y() - t.z() * vy) / (t.x() - t.z() * vx);
+    c = vy - m * vx;
+  }
+  double depth(double s) const {
+    const double z = (t.x() - t.z() * s) / (w.z() * s - w.x());
+    return z > 0 && w.z() * z + t.z() > 0 ? z : std::numeric_limits<double>::quiet_NaN();
+  }
+  Eigen::Vector3d w, t;
+  double m, c;
+};
+
+}  // namespace
+
+double ProjectorTriangulation::columnDepth(int u, int v, double projector_u) const {
+  const CameraIntrinsics& p = rig_.projector.intrinsics;
+  const ReferenceRay ray(rig_, u, v);
+  // Newton on the distorted column along the epipolar line, in double, to convergence.
+  const double ud = (projector_u - p.cx) / p.fx;
+  double s = ud;
+  for (int i = 0; i < 50; ++i) {
+    const Eigen::Vector2d n(s, ray.m * s + ray.c);
+    const Eigen::Matrix2d j = p.distortJacobian(n);
+    const double step = (p.distort(n).x() - ud) / (j(0, 0) + ray.m * j(0, 1));
+    s -= step;
+    if (std::abs(step) < 1e-15) break;
+  }
+  return ray.depth(s);
+}
+
+double ProjectorTriangulation::pixelDepth(int u, int v, double projector_u,
+                                          double projector_v) const {
+  const CameraIntrinsics& p = rig_.projector.intrinsics;
+  const ReferenceRay ray(rig_, u, v);
+  const Eigen::Vector2d n = p.undistort({(projector_u - p.cx) / p.fx, (projector_v - p.cy) / p.fy});
+  return ray.depth((n.x() + ray.m * (n.y() - ray.c)) / (1 + ray.m * ray.m));
+}
+
+}  // namespace gridscan::detail

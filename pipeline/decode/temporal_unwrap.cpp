@@ -1,0 +1,303 @@
+#include "pipeline/decode/temporal_unwrap.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "pipeline/core/error.h"
+#include "pipeline/decode/simd.h"
+
+namespace gridscan::detail {
+namespace {
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+// Fraction of a cycle in [-0.5, 0.5] from a phase in [-pi, pi].
+inline float cycles(float phase) {
+  return phase * (1.0f / kTwoPi);
+}
+
+// The loops over levels and frequencies are unrolled (their counts are constants) so that only
+// the loop over pixels remains, and it vectorises.
+template <int F>
+GRIDSCAN_DECODE_INLINE void heterodyne(const HeterodynePlan& p, const float* const* phases,
+                                       int width, float* __restrict out) {
+  const float top = p.period[F - 1][0];
+  for (int u = 0; u < width; ++u) {
+    float f[F][F];
+#pragma GCC unroll 8
+    for (int i = 0; i < F; ++i) f[0][i] = cycles(phases[i][u]);
+#pragma GCC unroll 8
+    for (int l = 1; l < F; ++l)
+#pragma GCC unroll 8
+      for (int i = 0; i < F - l; ++i) {
+        const float d = f[l - 1][i] - f[l - 1][i + 1];
+        f[l][i] = d - roundNearest(d);
+      }
+    float estimate = top * f[F - 1][0];
+    estimate -= top * roundNearest((estimate - p.top_low) * p.inverse_top - 0.5f);
+    bool ok = true;
+#pragma GCC unroll 8
+    for (int l = F - 2; l >= 0; --l) {
+      float c[F];
+      float mean = 0;
+#pragma GCC unroll 8
+      for (int i = 0; i < F - l; ++i) {
+        const float period = p.period[l][i];
+        c[i] = period * (roundNearest(estimate * p.inverse_period[l][i] - f[l][i]) + f[l][i]);
+        mean += p.weight[l][i] * c[i];
+      }
+#pragma GCC unroll 8
+      for (int i = 0; i < F - l; ++i) ok &= std::fabs(c[i] - mean) <= p.tolerance[l][i];
+      estimate = mean;
+    }
+    out[u] = ok ? estimate : kNaN;
+  }
+}
+
+GRIDSCAN_DECODE_LOOP void heterodyneRow(const HeterodynePlan& p, int frequencies,
+                                        const float* const* phases, int width,
+                                        float* __restrict out) {
+  switch (frequencies) {
+    case 2:
+      return heterodyne<2>(p, phases, width, out);
+    case 3:
+      return heterodyne<3>(p, phases, width, out);
+    case 4:
+      return heterodyne<4>(p, phases, width, out);
+    case 5:
+      return heterodyne<5>(p, phases, width, out);
+    case 6:
+      return heterodyne<6>(p, phases, width, out);
+    case 7:
+      return heterodyne<7>(p, phases, width, out);
+    default:
+      return heterodyne<8>(p, phases, width, out);
+  }
+}
+
+template <int F>
+GRIDSCAN_DECODE_INLINE void numberTheoretic(const NumberTheoreticPlan& p,
+                                            const float* const* phases, int width,
+                                            float* __restrict out) {
+  for (int u = 0; u < width; ++u) {
+    float x[F];
+#pragma GCC unroll 8
+    for (int i = 0; i < F; ++i) {
+      const float f = cycles(phases[i][u]);
+      x[i] = p.period[i] * (f < 0 ? f + 1 : f);
+    }
+    float c = x[0];
+    bool ok = true;
+#pragma GCC unroll 8
+    for (int i = 1; i < F; ++i) {
+      const float d = x[i] - c, rounded = roundNearest(d);
+      ok &= std::fabs(d - rounded) <= p.order_tolerance;
+      float index = rounded + p.modulus[i];
+      index = index > 0 ? index : 0;  // NaN goes to 0 too; `ok` is false for it already
+      index = index < p.table_last[i] ? index : p.table_last[i];
+      c += p.modulus[i] * p.table[i][int(index)];
+    }
+    c = c > p.wrap_above ? c - p.range : c;
+    float mean = 0, unwrapped[F];
+#pragma GCC unroll 8
+    for (int i = 0; i < F; ++i) {
+      unwrapped[i] = x[i] + p.period[i] * roundNearest((c - x[i]) * p.inverse_period[i]);
+      mean += p.weight[i] * unwrapped[i];
+    }
+#pragma GCC unroll 8
+    for (int i = 0; i < F; ++i) ok &= std::fabs(unwrapped[i] - mean) <= p.tolerance[i];
+    out[u] = ok ? mean : kNaN;
+  }
+}
+
+GRIDSCAN_DECODE_LOOP void numberTheoreticRow(const NumberTheoreticPlan& p, int frequencies,
+                                             const float* const* phases, int width,
+                                             float* __restrict out) {
+  switch (frequencies) {
+    case 2:
+      return numberTheoretic<2>(p, phases, width, out);
+    case 3:
+      return numberTheoretic<3>(p, phases, width, out);
+    case 4:
+      return numberTheoretic<4>(p, phases, width, out);
+    case 5:
+      return numberTheoretic<5>(p, phases, width, out);
+    case 6:
+      return numberTheoretic<6>(p, phases, width, out);
+    case 7:
+      return numberTheoretic<7>(p, phases, width, out);
+    default:
+      return numberTheoretic<8>(p, phases, width, out);
+  }
+}
+
+// One Gray frame row into the codes: its bit appended to code[u] (or to comp[u] for the
+// complementary bit) and whether it was too close to the threshold to trust.
+template <typename T>
+GRIDSCAN_DECODE_INLINE void grayBit(const T* samples, const float* background,
+                                    const float* modulation, int width, bool first,
+                                    std::int32_t* __restrict code,
+                                    std::int32_t* __restrict unclear) {
+  for (int u = 0; u < width; ++u) {
+    const float d = float(samples[u]) - background[u];
+    const std::int32_t bit = d > 0, vague = std::fabs(d) < 0.5f * modulation[u];
+    code[u] = first ? bit : (code[u] << 1) | bit;
+    unclear[u] = first ? vague : unclear[u] | vague;
+  }
+}
+
+// The fringe order from the Gray bits and the complementary bit (Zhang et al.): k1 = the G-bit
+// code's order, wrong near period edges where its bits change; k2 = round(c / P) from the
+// (G+1)-bit code of the half-period order, whose extra bit changes only mid-period.
+inline std::int32_t grayToBinary(std::int32_t g) {
+  g ^= g >> 1;
+  g ^= g >> 2;
+  g ^= g >> 4;
+  g ^= g >> 8;
+  g ^= g >> 16;
+  return g;
+}
+
+GRIDSCAN_DECODE_LOOP void grayOrders(const float* phase, const std::int32_t* code,
+                                     const std::int32_t* code_unclear, const std::int32_t* comp,
+                                     const std::int32_t* comp_unclear, int width, float period,
+                                     float* __restrict out) {
+  for (int u = 0; u < width; ++u) {
+    const float f = cycles(phase[u]);
+    const float x = period * (f < 0 ? f + 1 : f);
+    const float k1 = float(grayToBinary(code[u]));
+    const float k2 = float((grayToBinary((code[u] << 1) | comp[u]) + 1) >> 1);
+    const bool low = x<0.25f * period, high = x> 0.75f * period;
+    const float order = low ? k2 : (high ? k2 - 1 : k1);
+    const bool clear = (low || high) ? comp_unclear[u] == 0 : code_unclear[u] == 0;
+    out[u] = clear ? x + period * order : kNaN;
+  }
+}
+
+GRIDSCAN_DECODE_LOOP void grayBitRow(const std::uint8_t* samples, const float* background,
+                                     const float* modulation, int width, bool first,
+                                     std::int32_t* __restrict code,
+                                     std::int32_t* __restrict unclear) {
+  grayBit(samples, background, modulation, width, first, code, unclear);
+}
+
+GRIDSCAN_DECODE_LOOP void grayBitRow(const std::uint16_t* samples, const float* background,
+                                     const float* modulation, int width, bool first,
+                                     std::int32_t* __restrict code,
+                                     std::int32_t* __restrict unclear) {
+  grayBit(samples, background, modulation, width, first, code, unclear);
+}
+
+template <typename T>
+void grayRow(const TemporalUnwrap& unwrap, float period, const float* phase, const T* const* gray,
+             const float* background, const float* modulation, int width,
+             std::vector<std::int32_t>& scratch, float* coordinate) {
+  scratch.resize(4 * std::size_t(width));
+  std::int32_t* code = scratch.data();
+  std::int32_t* code_unclear = code + width;
+  std::int32_t* comp = code_unclear + width;
+  std::int32_t* comp_unclear = comp + width;
+  const int bits = unwrap.grayBits();
+  for (int b = 0; b < bits; ++b)
+    grayBitRow(gray[b], background, modulation, width, b == 0, code, code_unclear);
+  grayBitRow(gray[bits], background, modulation, width, true, comp, comp_unclear);
+  grayOrders(phase, code, code_unclear, comp, comp_unclear, width, period, coordinate);
+}
+
+}  // namespace
+
+TemporalUnwrap::TemporalUnwrap(const PatternSequence& sequence, PatternAxis axis,
+                               float max_period_residual, float max_order_residual)
+    : codec_(sequence.spec().codec),
+      extent_(float(sequence.extent(axis))),
+      max_period_residual_(max_period_residual),
+      max_order_residual_(max_order_residual),
+      gray_bits_(sequence.grayBits(axis)) {
+  for (double p : sequence.spec().periods) periods_.push_back(float(p));
+  const int n = frequencies();
+  if (codec_ == PatternCodec::kHeterodyne) {
+    HeterodynePlan& plan = heterodyne_;
+    for (int i = 0; i < n; ++i) plan.period[0][std::size_t(i)] = periods_[std::size_t(i)];
+    for (std::size_t l = 1; l < std::size_t(n); ++l)
+      for (std::size_t i = 0; i + l < std::size_t(n); ++i)
+        plan.period[l][i] =
+            float(PatternSequence::beatPeriod(plan.period[l - 1][i], plan.period[l - 1][i + 1]));
+    for (std::size_t l = 0; l < std::size_t(n); ++l) {
+      double total = 0;
+      for (std::size_t i = 0; i + l < std::size_t(n); ++i)
+        total += 1.0 / (double(plan.period[l][i]) * plan.period[l][i]);
+      for (std::size_t i = 0; i + l < std::size_t(n); ++i) {
+        const double period = plan.period[l][i];
+        plan.inverse_period[l][i] = float(1 / period);
+        plan.weight[l][i] = float(1.0 / (period * period * total));
+        // Beat levels get half the tolerance. When the level above picks the wrong order for
+        // two neighbours at once, their coordinates shift by their own periods, which differ by
+        // about a fifth (220, 264): each lands about a tenth of a period from the mean, right at
+        // the base tolerance, and the whole pixel would pass consistently wrong.
+        plan.tolerance[l][i] = float(max_period_residual_ * period * (l == 0 ? 1 : 0.5));
+      }
+    }
+    // Split the top period's unused span (beyond the axis) at its middle: a little below zero
+    // (the border pixels' centres at -0.5 and blur) stays below zero.
+    const float top = plan.period[std::size_t(n - 1)][0];
+    plan.top_low = 0.5f * (extent_ - top) - 0.5f;
+    plan.inverse_top = 1 / top;
+    return;
+  }
+  if (codec_ != PatternCodec::kNumberTheoretic) return;
+  // Step i joins period P_i to the modulus M of the periods before it. For every integer
+  // coordinate c in [0, M P_i) the difference (c mod P_i) - (c mod M) is a distinct integer in
+  // (-M, P_i) for coprime M and P_i, which gives floor(c / M).
+  NumberTheoreticPlan& plan = number_theoretic_;
+  order_tables_.resize(periods_.size());
+  long modulus = long(periods_[0]);
+  for (std::size_t i = 1; i < periods_.size(); ++i) {
+    const long p = long(periods_[i]);
+    std::vector<float>& table = order_tables_[i];
+    table.assign(std::size_t(modulus + p), std::numeric_limits<float>::quiet_NaN());
+    for (long c = 0; c < modulus * p; ++c)
+      table[std::size_t(c % p - c % modulus + modulus)] = float(c / modulus);
+    plan.modulus[i] = float(modulus);
+    plan.table[i] = table.data();
+    plan.table_last[i] = float(table.size() - 1);
+    modulus *= p;
+  }
+  double total = 0;
+  for (float p : periods_) total += 1.0 / (double(p) * p);
+  for (std::size_t i = 0; i < periods_.size(); ++i) {
+    const double p = periods_[i];
+    plan.period[i] = float(p);
+    plan.inverse_period[i] = float(1 / p);
+    plan.weight[i] = float(1.0 / (p * p * total));
+    // An order that rounded to the wrong integer leaves a residual of about 1 px, under a
+    // tolerance of max_period_residual * P for these short periods: the order tolerance holds.
+    plan.tolerance[i] =
+        float(std::min(double(max_period_residual_) * p, double(max_order_residual_)));
+  }
+  plan.range = float(modulus);
+  plan.wrap_above = 0.5f * (extent_ + float(modulus)) - 0.5f;
+  plan.order_tolerance = max_order_residual_;
+}
+
+void TemporalUnwrap::unwrapRow(const float* const* phases, int width, float* coordinate) const {
+  if (codec_ == PatternCodec::kHeterodyne)
+    heterodyneRow(heterodyne_, frequencies(), phases, width, coordinate);
+  else
+    numberTheoreticRow(number_theoretic_, frequencies(), phases, width, coordinate);
+}
+
+void TemporalUnwrap::unwrapGrayRow(const float* phase, const std::uint8_t* const* gray,
+                                   const float* background, const float* modulation, int width,
+                                   std::vector<std::int32_t>& code, float* coordinate) const {
+  grayRow(*this, periods_[0], phase, gray, background, modulation, width, code, coordinate);
+}
+
+void TemporalUnwrap::unwrapGrayRow(const float* phase, const std::uint16_t* const* gray,
+                                   const float* background, const float* modulation, int width,
+                                   std::vector<std::int32_t>& code, float* coordinate) const {
+  grayRow(*this, periods_[0], phase, gray, background, modulation, width, code, coordinate);
+}
+
+}  // namespace gridscan::detail

@@ -1,0 +1,81 @@
+// Temporal unwrapping on one image row (internal to pipeline/decode): the wrapped phases of one
+// projector axis to the absolute projector coordinate along it. A pixel whose codes disagree gets
+// NaN, so it is invalid rather than wrong.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "pipeline/patterns/pattern_sequence.h"
+
+namespace gridscan::detail {
+
+constexpr int kMaxFrequencies = 8;
+
+// The heterodyne levels: level 0 holds the F periods, level l + 1 the beats of level l's
+// neighbours, the top level one period covering the axis. Weights are 1/P^2 normalised per level
+// (a coordinate's noise scales with its period); tolerances are residual * P.
+struct HeterodynePlan {
+  std::array<std::array<float, kMaxFrequencies>, kMaxFrequencies> period{}, inverse_period{},
+      weight{}, tolerance{};
+  float top_low = 0;  // the top level's coordinate is wrapped into [top_low, top_low + P_top)
+  float inverse_top = 0;
+};
+
+struct NumberTheoreticPlan {
+  std::array<float, kMaxFrequencies> period{}, inverse_period{}, weight{}, tolerance{}, modulus{};
+  std::array<const float*, kMaxFrequencies> table{};  // step i's order table (i >= 1)
+  std::array<float, kMaxFrequencies> table_last{};    // its last index
+  float range = 0;                                    // product of all periods
+  float wrap_above = 0;  // coordinates above this are below zero by one range
+  float order_tolerance = 0;
+};
+
+class TemporalUnwrap {
+ public:
+  // `max_period_residual`: each frequency's unwrapped coordinate must lie within this fraction of
+  // its period of the combined one. `max_order_residual` (nt only): the pairwise differences of
+  // the fringe positions must lie within this many projector pixels of an integer.
+  TemporalUnwrap(const PatternSequence& sequence, PatternAxis axis, float max_period_residual,
+                 float max_order_residual);
+  // number_theoretic_ points into order_tables_: a move keeps the tables, a copy would not.
+  TemporalUnwrap(TemporalUnwrap&&) noexcept = default;
+  TemporalUnwrap& operator=(TemporalUnwrap&&) noexcept = default;
+  TemporalUnwrap(const TemporalUnwrap&) = delete;
+  TemporalUnwrap& operator=(const TemporalUnwrap&) = delete;
+
+  // Heterodyne and number-theoretic: `phases` holds the axis' F wrapped-phase rows (in
+  // [-pi, pi], the sequence's order); writes the coordinate to `coordinate`.
+  void unwrapRow(const float* const* phases, int width, float* coordinate) const;
+
+  // Gray code: G + 1 Gray rows (the G bits, most significant first, then the complementary bit),
+  // each thresholded against the background A; the row buffer `code` (width values) is scratch.
+  // Samples whose distance to A is under half the modulation B, where the code must be clear (the
+  // Gray bits mid-period, the complementary bit near period edges), make the pixel inconsistent.
+  void unwrapGrayRow(const float* phase, const std::uint8_t* const* gray, const float* background,
+                     const float* modulation, int width, std::vector<std::int32_t>& code,
+                     float* coordinate) const;
+  void unwrapGrayRow(const float* phase, const std::uint16_t* const* gray, const float* background,
+                     const float* modulation, int width, std::vector<std::int32_t>& code,
+                     float* coordinate) const;
+
+  PatternCodec codec() const { return codec_; }
+  int frequencies() const { return int(periods_.size()); }
+  int grayBits() const { return gray_bits_; }
+
+ private:
+  PatternCodec codec_;
+  std::vector<float> periods_;
+  float extent_;
+  float max_period_residual_;
+  float max_order_residual_;
+  int gray_bits_ = 0;
+  HeterodynePlan heterodyne_;
+  NumberTheoreticPlan number_theoretic_;
+  // Number-theoretic: for step i (1..F-1), the fringe order table indexed by the rounded
+  // difference plus the modulus so far; number_theoretic_ points into them.
+  std::vector<std::vector<float>> order_tables_;
+};
+
+}  // namespace gridscan::detail

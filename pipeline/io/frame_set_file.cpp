@@ -1,0 +1,419 @@
+#include "pipeline/io/frame_set_file.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <bit>
+#include <cerrno>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <set>
+#include <span>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "pipeline/core/error.h"
+#include "pipeline/io/checksum.h"
+#include "pipeline/io/file_io.h"
+#include "pipeline/io/model_json.h"
+
+namespace gridscan {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The CRC-32 covers the samples as stored in memory: row-major, 16-bit samples little-endian.
+static_assert(std::endian::native == std::endian::little, "frame CRCs assume little-endian");
+
+constexpr const char* kFormat = "gridscan-frames";
+constexpr int kVersion = 1;
+constexpr const char* kJsonName = "frames.json";
+
+std::string hex8(std::uint32_t value) {
+  char text[9];
+  std::snprintf(text, sizeof text, "%08x", value);
+  return text;
+}
+
+std::string sizeText(int width, int height) {
+  return std::to_string(width) + "x" + std::to_string(height);
+}
+
+std::uint32_t frameCrc(const FrameImage& frame) {
+  return std::visit([](const auto& image) { return crc32(image.data(), image.bytes()); }, frame);
+}
+
+std::string frameName(int k) {
+  char name[32];
+  std::snprintf(name, sizeof name, "frame_%02d.png", k);
+  return name;
+}
+
+// ---- writing ----
+
+std::vector<std::uint8_t> encodePng(const FrameImage& frame, const std::string& what) {
+  std::vector<std::uint8_t> encoded;
+  std::visit(
+      [&](const auto& image) {
+        using Pixel = std::remove_const_t<std::remove_reference_t<decltype(image[0])>>;
+        const int type = sizeof(Pixel) == 1 ? CV_8UC1 : CV_16UC1;
+        try {
+          const cv::Mat mat(image.height(), image.width(), type, const_cast<Pixel*>(image.data()));
+          if (!cv::imencode(".png", mat, encoded, {cv::IMWRITE_PNG_COMPRESSION, 1}))
+            throw Error(what + ": OpenCV cannot encode the PNG");
+        } catch (const cv::Exception& e) {
+          throw Error(what + ": OpenCV cannot encode the PNG: " + e.what());
+        }
+      },
+      frame);
+  return encoded;
+}
+
+void writeBytes(const fs::path& path, std::span<const std::uint8_t> bytes) {
+  writeFileAtomically(path, {&bytes, 1});
+}
+
+// Removes a directory tree on scope exit unless released.
+class TreeGuard {
+ public:
+  explicit TreeGuard(fs::path path) : path_(std::move(path)) {}
+  TreeGuard(const TreeGuard&) = delete;
+  TreeGuard& operator=(const TreeGuard&) = delete;
+  ~TreeGuard() {
+    if (path_.empty()) return;
+    std::error_code ignored;
+    fs::remove_all(path_, ignored);
+  }
+  void release() { path_.clear(); }
+
+ private:
+  fs::path path_;
+};
+
+// The destination as a plain path with a file name ("out/sim/" -> "out/sim").
+fs::path destination(const fs::path& dir) {
+  fs::path target = dir.lexically_normal();
+  if (target.filename().empty()) target = target.parent_path();
+  const std::string name = target.filename().string();
+  if (name.empty() || name == "." || name == "..")
+    throw Error(dir.string() + ": name the frame-set directory itself, not \".\" or \"..\"");
+  return target;
+}
+
+// Throws unless `target` is absent, an empty directory or a frame set. Returns whether it exists.
+bool checkReplaceable(const fs::path& target) {
+  std::error_code ec;
+  const fs::file_status status = fs::symlink_status(target, ec);
+  if (ec && ec != std::errc::no_such_file_or_directory)
+    throw Error(target.string() + ": cannot stat: " + ec.message());
+  if (!fs::exists(status)) return false;
+  if (!fs::is_directory(status))
+    throw Error(target.string() + ": exists and is not a directory; not replacing it");
+  if (fs::is_regular_file(target / kJsonName, ec)) return true;
+  if (fs::is_empty(target, ec) && !ec) return true;
+  throw Error(target.string() + ": exists and is not a frame set (no " + kJsonName +
+              ") nor empty; not replacing it");
+}
+
+fs::path makeTempDir(const fs::path& target) {
+  static std::atomic<unsigned> counter{0};
+  const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  for (int attempt = 0;; ++attempt) {
+    std::string hidden(".");
+    hidden += target.filename().string();
+    hidden += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+    const fs::path temp = parent / hidden;
+    if (::mkdir(temp.c_str(), 0777) == 0) return temp;
+    if (errno != EEXIST || attempt == 100)
+      throw Error(target.string() +
+                  ": cannot create a directory beside it: " + std::strerror(errno));
+  }
+}
+
+void syncDirectory(const fs::path& dir) {
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd >= 0) {
+    ::fsync(fd);
+    ::close(fd);
+  }
+}
+
+// Puts the complete directory `temp` in the place of `target`. An existing target is exchanged
+// with it atomically where the file system can (renameat2 RENAME_EXCHANGE), else moved aside
+// first (and moved back if the second rename fails); the old tree is then removed.
+void replaceDirectory(const fs::path& temp, const fs::path& target, bool exists) {
+  const std::string name = target.string();
+  if (!exists) {
+    if (::rename(temp.c_str(), target.c_str()) != 0)
+      throw Error(name + ": cannot rename the new frame set into place: " + std::strerror(errno));
+    return;
+  }
+  if (::renameat2(AT_FDCWD, temp.c_str(), AT_FDCWD, target.c_str(), RENAME_EXCHANGE) == 0) {
+    // `temp` now holds the old frame set.
+    std::error_code ignored;
+    fs::remove_all(temp, ignored);
+    return;
+  }
+  if (errno != EINVAL && errno != ENOSYS && errno != ENOTSUP)
+    throw Error(name + ": cannot replace: " + std::strerror(errno));
+  const fs::path old = temp.string() + "-old";
+  if (::rename(target.c_str(), old.c_str()) != 0)
+    throw Error(name + ": cannot move the old frame set aside: " + std::strerror(errno));
+  if (::rename(temp.c_str(), target.c_str()) != 0) {
+    const int error = errno;
+    ::rename(old.c_str(), target.c_str());
+    throw Error(name + ": cannot rename the new frame set into place: " + std::strerror(error));
+  }
+  std::error_code ignored;
+  fs::remove_all(old, ignored);
+}
+
+// ---- reading ----
+
+std::string readSmallFile(const fs::path& path, std::size_t max_bytes, const std::string& kind) {
+  InputFile file(path);
+  if (file.size() > max_bytes)
+    throw Error(file.name() + ": " + std::to_string(file.size()) + " bytes, more than the " +
+                std::to_string(max_bytes) + " " + kind + " may have");
+  std::string bytes(file.size(), '\0');
+  file.read(bytes.data(), bytes.size());
+  return bytes;
+}
+
+std::uint32_t bigEndian32(const std::string& bytes, std::size_t at) {
+  return std::uint32_t(std::uint8_t(bytes[at])) << 24 |
+         std::uint32_t(std::uint8_t(bytes[at + 1])) << 16 |
+         std::uint32_t(std::uint8_t(bytes[at + 2])) << 8 |
+         std::uint32_t(std::uint8_t(bytes[at + 3]));
+}
+
+// Checks the PNG signature and IHDR chunk before anything is decoded.
+void checkPngHeader(const std::string& bytes, const std::string& what, int width, int height,
+                    int png_bits) {
+  static const char kSignature[] = "\x89PNG\r\n\x1a\n";
+  if (bytes.size() < 33 || bytes.compare(0, 8, kSignature, 8) != 0)
+    throw Error(what + ": not a PNG file");
+  if (bigEndian32(bytes, 8) != 13 || bytes.compare(12, 4, "IHDR") != 0)
+    throw Error(what + ": broken PNG (no IHDR chunk first)");
+  const std::uint32_t w = bigEndian32(bytes, 16), h = bigEndian32(bytes, 20);
+  const int bits = std::uint8_t(bytes[24]), color = std::uint8_t(bytes[25]);
+  if (w != std::uint32_t(width) || h != std::uint32_t(height))
+    throw Error(what + ": the image is " + std::to_string(w) + "x" + std::to_string(h) + ", " +
+                kJsonName + " says " + sizeText(width, height));
+  if (color != 0)
+    throw Error(what + ": not a grayscale PNG (colour type " + std::to_string(color) +
+                "); frames are single-channel");
+  if (bits != png_bits)
+    throw Error(what + ": a " + std::to_string(bits) + "-bit PNG, but the frame set's bit depth " +
+                "needs " + std::to_string(png_bits) + "-bit PNGs");
+}
+
+template <typename Pixel>
+Grid<Pixel> decodePng(const std::string& bytes, const std::string& what, int width, int height) {
+  constexpr int type = sizeof(Pixel) == 1 ? CV_8UC1 : CV_16UC1;
+  cv::Mat mat;
+  try {
+    const cv::Mat buffer(1, int(bytes.size()), CV_8UC1,
+                         const_cast<char*>(static_cast<const char*>(bytes.data())));
+    mat = cv::imdecode(buffer, cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& e) {
+    throw Error(what + ": cannot decode the PNG: " + e.what());
+  }
+  if (mat.empty()) throw Error(what + ": cannot decode the PNG (truncated or corrupt)");
+  if (mat.type() != type || mat.cols != width || mat.rows != height)
+    throw Error(what + ": the PNG decodes to an unexpected image (" + sizeText(mat.cols, mat.rows) +
+                ", " + std::to_string(mat.channels()) + " channels)");
+  Grid<Pixel> image(width, height);
+  for (int v = 0; v < height; ++v)
+    std::memcpy(image.row(v), mat.ptr<Pixel>(v), std::size_t(width) * sizeof(Pixel));
+  return image;
+}
+
+void checkFileName(JsonFields& entry, const std::string& name) {
+  const bool plain = !name.empty() && name != "." && name != ".." &&
+                     name.find('/') == std::string::npos && name.find('\0') == std::string::npos;
+  if (!plain) entry.fail("file", "\"" + name + "\" is not a plain file name in the directory");
+  if (name.size() < 5 || name.compare(name.size() - 4, 4, ".png") != 0)
+    entry.fail("file", "\"" + name + "\" is not a .png file");
+}
+
+std::uint32_t parseCrc(JsonFields& entry) {
+  const std::string text = entry.string("crc32");
+  bool ok = text.size() == 8;
+  std::uint32_t value = 0;
+  for (const char c : text) {
+    int digit = -1;
+    if (c >= '0' && c <= '9') digit = c - '0';
+    if (c >= 'a' && c <= 'f') digit = c - 'a' + 10;
+    if (c >= 'A' && c <= 'F') digit = c - 'A' + 10;
+    if (digit < 0) ok = false;
+    value = value << 4 | std::uint32_t(digit < 0 ? 0 : digit);
+  }
+  if (!ok) entry.fail("crc32", "expected 8 hex digits, got \"" + text + "\"");
+  return value;
+}
+
+// metadata.pattern must name the frame set's sequence (an empty one stands for it when writing).
+bool patternMatches(const std::string& pattern, const PatternSequence& sequence) {
+  try {
+    return PatternSequence::parse(pattern) == sequence;
+  } catch (const Error&) {
+    return false;
+  }
+}
+
+}  // namespace
+
+void writeFrameSet(const std::filesystem::path& dir, const FrameSet& frames) {
+  writeFrameSet(dir, frames, {});
+}
+
+void writeFrameSet(const std::filesystem::path& dir, const FrameSet& frames,
+                   const std::function<void(const std::filesystem::path& staging)>& extra) {
+  const fs::path target = destination(dir);
+  const std::string what = "frame set " + target.string();
+  frames.validate(what);
+  if (!frames.metadata.pattern.empty() && !patternMatches(frames.metadata.pattern, frames.sequence))
+    throw Error(what + ": metadata.pattern \"" + frames.metadata.pattern +
+                "\" is not the sequence \"" + frames.sequence.text() + "\"");
+  checkReplaceable(target);
+  if (target.has_parent_path()) {
+    std::error_code ec;
+    fs::create_directories(target.parent_path(), ec);
+    if (ec) throw Error(target.string() + ": cannot create the parent directory: " + ec.message());
+  }
+
+  const fs::path temp = makeTempDir(target);
+  TreeGuard guard(temp);
+  Json list = Json::array();
+  for (int k = 0; k < int(frames.frames.size()); ++k) {
+    const FrameImage& frame = frames.frames[std::size_t(k)];
+    const std::string name = frameName(k);
+    writeBytes(temp / name, encodePng(frame, (target / name).string()));
+    list.push_back({{"file", name}, {"pattern", k}, {"crc32", hex8(frameCrc(frame))}});
+  }
+  PatchMetadata metadata = frames.metadata;
+  metadata.pattern = frames.sequence.text();
+  const Json document = {{"format", kFormat},
+                         {"version", kVersion},
+                         {"sequence", frames.sequence.text()},
+                         {"bit_depth", frames.bit_depth},
+                         {"width", frames.width()},
+                         {"height", frames.height()},
+                         {"metadata", toJson(metadata)},
+                         {"frames", list}};
+  const std::string text = document.dump(2) + "\n";
+  writeBytes(temp / kJsonName, {reinterpret_cast<const std::uint8_t*>(text.data()), text.size()});
+  if (extra) extra(temp);
+  syncDirectory(temp);
+
+  // Checked again just before the swap: something may have appeared meanwhile.
+  const bool exists = checkReplaceable(target);
+  replaceDirectory(temp, target, exists);
+  guard.release();
+  syncDirectory(target.has_parent_path() ? target.parent_path() : fs::path("."));
+}
+
+FrameSet readFrameSet(const std::filesystem::path& dir) {
+  std::error_code ec;
+  const fs::file_status status = fs::status(dir, ec);
+  if (ec && ec != std::errc::no_such_file_or_directory)
+    throw Error(dir.string() + ": cannot stat: " + ec.message());
+  if (!fs::exists(status)) throw Error(dir.string() + ": no such frame-set directory");
+  if (!fs::is_directory(status))
+    throw Error(dir.string() + ": not a directory (a frame set is a directory with " + kJsonName +
+                ")");
+  const fs::path json_path = dir / kJsonName;
+  if (!fs::exists(json_path, ec))
+    throw Error(json_path.string() + ": missing; " + dir.string() + " is not a frame set");
+  const std::string what = json_path.string();
+  const Json document =
+      parseJson(readSmallFile(json_path, kFrameSetJsonMaxBytes, "a frames.json"), what);
+
+  JsonFields root(document, what, "");
+  if (const std::string got = root.string("format"); got != kFormat)
+    root.fail("format", "expected \"" + std::string(kFormat) + "\", got \"" + got + "\"");
+  if (const std::int64_t got = root.integer("version", 0, INT32_MAX); got != kVersion)
+    root.fail("version", "version " + std::to_string(got) + " is not supported (this build reads " +
+                             std::to_string(kVersion) + ")");
+  FrameSet set;
+  {
+    const std::string text = root.string("sequence");
+    try {
+      set.sequence = PatternSequence::parse(text);
+    } catch (const Error& e) {
+      root.fail("sequence", e.what());
+    }
+  }
+  set.bit_depth = int(root.integer("bit_depth", 8, 16));
+  const int width = int(root.integer("width", 1, 32768));
+  const int height = int(root.integer("height", 1, 32768));
+  set.metadata = metadataFromJson(root.object("metadata"));
+  if (!patternMatches(set.metadata.pattern, set.sequence))
+    throw Error(what + ": field \"metadata.pattern\": \"" + set.metadata.pattern +
+                "\" is not the sequence \"" + set.sequence.text() + "\"");
+  set.metadata.pattern = set.sequence.text();
+  const Json& list = root.array("frames");
+  root.finish();
+  if (int(list.size()) != set.sequence.count())
+    root.fail("frames", std::to_string(list.size()) + " frames listed, but the sequence has " +
+                            std::to_string(set.sequence.count()) + " patterns");
+
+  struct Entry {
+    std::string file;
+    std::uint32_t crc;
+  };
+  std::vector<Entry> entries;
+  std::set<std::string> names;
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    JsonFields entry(list[k], what, "frames[" + std::to_string(k) + "]");
+    const std::string file = entry.string("file");
+    checkFileName(entry, file);
+    if (!names.insert(file).second) entry.fail("file", "\"" + file + "\" is listed twice");
+    if (const std::int64_t pattern = entry.integer("pattern", 0, INT32_MAX);
+        pattern != std::int64_t(k))
+      entry.fail("pattern", "expected " + std::to_string(k) + " (frames are listed in the " +
+                                "sequence's order), got " + std::to_string(pattern));
+    const std::uint32_t crc = parseCrc(entry);
+    entry.finish();
+    entries.push_back({file, crc});
+  }
+
+  const bool eight = set.bit_depth == 8;
+  const std::size_t raw_bytes = std::size_t(width) * std::size_t(height) * (eight ? 1 : 2);
+  const std::size_t max_png_bytes = 2 * raw_bytes + (1 << 20);
+  const unsigned max_sample = (1u << set.bit_depth) - 1;
+  for (std::size_t k = 0; k < entries.size(); ++k) {
+    const fs::path path = dir / entries[k].file;
+    const std::string png = path.string();
+    if (!fs::exists(fs::symlink_status(path, ec)))
+      throw Error(png + ": missing (frame " + std::to_string(k) + " of " + what + ")");
+    const std::string bytes = readSmallFile(path, max_png_bytes, "a frame PNG of this size");
+    checkPngHeader(bytes, png, width, height, eight ? 8 : 16);
+    FrameImage frame = eight ? FrameImage(decodePng<std::uint8_t>(bytes, png, width, height))
+                             : FrameImage(decodePng<std::uint16_t>(bytes, png, width, height));
+    if (const std::uint32_t crc = frameCrc(frame); crc != entries[k].crc)
+      throw Error(png + ": the samples' CRC-32 is " + hex8(crc) + ", " + kJsonName + " says " +
+                  hex8(entries[k].crc) + " (the file was changed or damaged)");
+    if (!eight && set.bit_depth < 16) {
+      const Image16& image = std::get<Image16>(frame);
+      for (std::size_t i = 0; i < image.size(); ++i)
+        if (image[i] > max_sample)
+          throw Error(png + ": pixel (" + std::to_string(i % std::size_t(width)) + ", " +
+                      std::to_string(i / std::size_t(width)) + ") is " + std::to_string(image[i]) +
+                      ", above the " + std::to_string(set.bit_depth) + "-bit maximum " +
+                      std::to_string(max_sample));
+    }
+    set.frames.push_back(std::move(frame));
+  }
+  set.validate(dir.string());
+  return set;
+}
+
+}  // namespace gridscan
