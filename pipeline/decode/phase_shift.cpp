@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 #include "pipeline/decode/simd.h"
 
@@ -11,9 +12,36 @@ namespace {
 
 constexpr int kMaxFusedSteps = 8;
 
-struct Weights {
-  float sin[kMaxFusedSteps], cos[kMaxFusedSteps];
+// sin and cos of 2 pi n / N for N = 3..8 as constants, with the exact zeros and ones of N = 3, 4,
+// 6 and 8, so the fused sums skip the zero terms and add the unit ones (the compiler may not fold
+// x * 0 under IEEE rules). Row N - 3.
+constexpr float kSin[6][kMaxFusedSteps] = {
+    {0.0f, 0.866025404f, -0.866025404f},
+    {0.0f, 1.0f, 0.0f, -1.0f},
+    {0.0f, 0.951056516f, 0.587785252f, -0.587785252f, -0.951056516f},
+    {0.0f, 0.866025404f, 0.866025404f, 0.0f, -0.866025404f, -0.866025404f},
+    {0.0f, 0.781831482f, 0.974927912f, 0.433883739f, -0.433883739f, -0.974927912f, -0.781831482f},
+    {0.0f, 0.707106781f, 1.0f, 0.707106781f, 0.0f, -0.707106781f, -1.0f, -0.707106781f},
 };
+constexpr float kCos[6][kMaxFusedSteps] = {
+    {1.0f, -0.5f, -0.5f},
+    {1.0f, 0.0f, -1.0f, 0.0f},
+    {1.0f, 0.309016994f, -0.809016994f, -0.809016994f, 0.309016994f},
+    {1.0f, 0.5f, -0.5f, -1.0f, -0.5f, 0.5f},
+    {1.0f, 0.623489802f, -0.222520934f, -0.900968868f, -0.900968868f, -0.222520934f, 0.623489802f},
+    {1.0f, 0.707106781f, 0.0f, -0.707106781f, -1.0f, -0.707106781f, 0.0f, 0.707106781f},
+};
+
+// acc += x * w for a constant w, as an add, a subtraction or nothing where w is 1, -1 or 0.
+template <float W>
+GRIDSCAN_DECODE_INLINE void addScaled(float& acc, float x) {
+  if constexpr (W == 1.0f)
+    acc += x;
+  else if constexpr (W == -1.0f)
+    acc -= x;
+  else if constexpr (W != 0.0f)
+    acc += x * W;
+}
 
 // The phase, A and B^2 of one pixel from S, C and the sum; A and B^2 added to the row's (one square
 // root at the end, over the frequencies' sum, instead of one per frequency).
@@ -45,41 +73,39 @@ GRIDSCAN_DECODE_LOOP void convertRow(const std::uint16_t* samples, int width,
 // The outputs are __restrict in the clone's own parameters: GCC drops it from an inlined
 // function's.
 template <int N>
-GRIDSCAN_DECODE_INLINE void fused(const float* const* __restrict rows, int width, const Weights& w,
+GRIDSCAN_DECODE_INLINE void fused(const float* const* __restrict rows, int width,
                                   float* __restrict phase, float* __restrict background,
                                   float* __restrict modulation, float* __restrict peak) {
   const float inv_n = 1.0f / N;
   for (int u = 0; u < width; ++u) {
     float s = 0, c = 0, sum = 0, top = peak[u];
-#pragma GCC unroll 8
-    for (int n = 0; n < N; ++n) {
-      const float x = rows[n][u];
-      s += x * w.sin[n];
-      c += x * w.cos[n];
-      sum += x;
-      top = top > x ? top : x;
+    [&]<int... n>(std::integer_sequence<int, n...>) {
+      ((addScaled<kSin[N - 3][n]>(s, rows[n][u]), addScaled<kCos[N - 3][n]>(c, rows[n][u]),
+        sum += rows[n][u], top = top > rows[n][u] ? top : rows[n][u]),
+       ...);
     }
+    (std::make_integer_sequence<int, N>{});
     peak[u] = top;
     finishPixel(s, c, sum, inv_n, phase[u], background[u], modulation[u]);
   }
 }
 
-GRIDSCAN_DECODE_LOOP void fusedRow(int steps, const float* const* rows, int width, const Weights& w,
+GRIDSCAN_DECODE_LOOP void fusedRow(int steps, const float* const* rows, int width,
                                    float* __restrict phase, float* __restrict background,
                                    float* __restrict modulation, float* __restrict peak) {
   switch (steps) {
     case 3:
-      return fused<3>(rows, width, w, phase, background, modulation, peak);
+      return fused<3>(rows, width, phase, background, modulation, peak);
     case 4:
-      return fused<4>(rows, width, w, phase, background, modulation, peak);
+      return fused<4>(rows, width, phase, background, modulation, peak);
     case 5:
-      return fused<5>(rows, width, w, phase, background, modulation, peak);
+      return fused<5>(rows, width, phase, background, modulation, peak);
     case 6:
-      return fused<6>(rows, width, w, phase, background, modulation, peak);
+      return fused<6>(rows, width, phase, background, modulation, peak);
     case 7:
-      return fused<7>(rows, width, w, phase, background, modulation, peak);
+      return fused<7>(rows, width, phase, background, modulation, peak);
     default:
-      return fused<8>(rows, width, w, phase, background, modulation, peak);
+      return fused<8>(rows, width, phase, background, modulation, peak);
   }
 }
 
@@ -142,16 +168,13 @@ template <typename T>
 void PhaseShiftRow::runTyped(const T* const* rows, float* phase, float* background,
                              float* modulation, float* peak) {
   if (steps_ <= kMaxFusedSteps) {
-    Weights w{};
     const float* converted[kMaxFusedSteps];
     for (int n = 0; n < steps_; ++n) {
-      w.sin[n] = sin_[std::size_t(n)];
-      w.cos[n] = cos_[std::size_t(n)];
       float* row = buffer_.data() + std::size_t(n) * std::size_t(width_);
       convertRow(rows[n], width_, row);
       converted[n] = row;
     }
-    return fusedRow(steps_, converted, width_, w, phase, background, modulation, peak);
+    return fusedRow(steps_, converted, width_, phase, background, modulation, peak);
   }
   float *s = buffer_.data(), *c = s + width_, *sum = c + width_;
   for (int n = 0; n < steps_; ++n)
