@@ -21,8 +21,8 @@
 #include <vector>
 
 #include "bench/decode/scalar_decoder.h"
-#include "bench/decode/timing.h"
 #include "bench/report.h"
+#include "bench/timing.h"
 #include "pipeline/decode/fringe_decoder.h"
 #include "pipeline/decode/phase_shift.h"
 #include "pipeline/decode/projector_triangulation.h"

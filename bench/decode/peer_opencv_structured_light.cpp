@@ -5,7 +5,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/structured_light/sinusoidalpattern.hpp>
 
-#include "bench/decode/timing.h"
+#include "bench/timing.h"
 
 namespace gridscan::bench {
 

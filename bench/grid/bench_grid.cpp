@@ -16,8 +16,8 @@
 #include <vector>
 
 #include "bench/grid/peers.h"
-#include "bench/grid/timing.h"
 #include "bench/report.h"
+#include "bench/timing.h"
 #include "pipeline/core/representations.h"
 #include "pipeline/geometry/nearest_point.h"
 #include "pipeline/geometry/normals.h"

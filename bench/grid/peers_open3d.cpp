@@ -7,7 +7,7 @@
 #include <thread>
 
 #include "bench/grid/peers.h"
-#include "bench/grid/timing.h"
+#include "bench/timing.h"
 
 namespace gridscan::bench {
 namespace {

@@ -3,7 +3,7 @@
 #include <opencv2/rgbd.hpp>
 
 #include "bench/grid/peers.h"
-#include "bench/grid/timing.h"
+#include "bench/timing.h"
 
 namespace gridscan::bench {
 

@@ -1,5 +1,5 @@
-// Timing for bench suite `decode`: medians of several runs after one warm-up run (which takes the
-// first-touch page faults and fills the caches, as in a pipeline that decodes patch after patch).
+// Timing for the bench suites: medians of several runs after one warm-up run (which takes the
+// first-touch page faults and fills the caches, as in a pipeline that processes patch after patch).
 #pragma once
 
 #include <time.h>
