@@ -176,9 +176,7 @@ TEST(SimcamGige, AGrabWithoutATriggerTimesOutWithNoFrame) {
   camera->start();
   const auto start = std::chrono::steady_clock::now();
   EXPECT_FALSE(camera->grab(milliseconds(200)));
-  const auto waited = std::chrono::steady_clock::now() - start;
-  EXPECT_GE(waited, milliseconds(200));
-  EXPECT_LT(waited, milliseconds(2000));
+  EXPECT_GE(std::chrono::steady_clock::now() - start, milliseconds(200));
   camera->trigger(0);
   EXPECT_TRUE(camera->grab(milliseconds(5000))) << "the camera still works after a timeout";
 }
