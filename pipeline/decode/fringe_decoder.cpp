@@ -230,7 +230,9 @@ void FringeDecoder::State::decodeRows(const std::vector<const Grid<T>*>& frames,
 }
 
 DepthPatch FringeDecoder::decode(const FrameSet& frames, DecodeMaps* maps) const {
-  DepthPatch patch(state_->rig.camera);
+  // decode() writes every depth value, so the grid starts uninitialised rather than NaN-filled.
+  const CameraModel& camera = *state_->rig.camera;
+  DepthPatch patch(state_->rig.camera, Grid<float>(camera.width(), camera.height()));
   decode(frames, patch, maps);
   return patch;
 }
