@@ -6,7 +6,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <functional>
+#include <thread>
 #include <vector>
 
 namespace gridscan::bench {
@@ -63,6 +65,21 @@ inline std::vector<Timing> interleaved(int rounds, const std::vector<std::functi
   std::vector<Timing> out;
   for (std::size_t k = 0; k < runs.size(); ++k) out.push_back({median(wall[k]), median(cpu[k])});
   return out;
+}
+
+// How much a second thread adds on this machine: the speed-up of two threads each spinning as long
+// as one does alone (2 on two free cores; less when the cores are shared, as in a busy VM).
+inline double twoThreadSpeedup() {
+  auto spin = [] {
+    volatile std::uint64_t x = 0;
+    for (int i = 0; i < 100'000'000; ++i) x = x + 1;
+  };
+  const double one = medianMs(3, spin);
+  const double two = medianMs(3, [&] {
+    std::jthread other(spin);
+    spin();
+  });
+  return 2 * one / two;
 }
 
 }  // namespace gridscan::bench

@@ -94,21 +94,6 @@ double floorMs(const std::vector<Bytes>& inputs, std::vector<std::byte>& out, st
   });
 }
 
-// How much a second thread adds on this machine: the speed-up of two threads each spinning as long
-// as one does alone (2 on two free cores; less when the cores are shared, as in a busy VM).
-double twoThreadSpeedup() {
-  auto spin = [] {
-    volatile std::uint64_t x = 0;
-    for (int i = 0; i < 100'000'000; ++i) x = x + 1;
-  };
-  const double one = medianMs(3, spin);
-  const double two = medianMs(3, [&] {
-    std::jthread other(spin);
-    spin();
-  });
-  return 2 * one / two;
-}
-
 // ---- Data for the peers ----
 
 OrganizedCloud organized(const DepthPatch& patch) {

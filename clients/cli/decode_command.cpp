@@ -42,26 +42,22 @@ void runDecode(const DecodeCommandOptions& o) {
   const double t_read = secondsSince(start);
 
   start = std::chrono::steady_clock::now();
-  const FringeDecoder decoder = [&] {
+  // A mismatch between frames and rig shows in either step; its message names both files.
+  auto naming = [&](auto&& step) {
     try {
-      return FringeDecoder(rig, frames.sequence, o.decode);
+      return step();
     } catch (const Error& e) {
       throw Error("cannot decode " + o.frames.string() + " with " + o.calib.string() + ": " +
                   e.what());
     }
-  }();
+  };
+  const FringeDecoder decoder =
+      naming([&] { return FringeDecoder(rig, frames.sequence, o.decode); });
   const double t_setup = secondsSince(start);
 
   start = std::chrono::steady_clock::now();
   DecodeMaps maps;
-  const DepthPatch patch = [&] {
-    try {
-      return decoder.decode(frames, &maps);
-    } catch (const Error& e) {
-      throw Error("cannot decode " + o.frames.string() + " with " + o.calib.string() + ": " +
-                  e.what());
-    }
-  }();
+  const DepthPatch patch = naming([&] { return decoder.decode(frames, &maps); });
   const double t_decode = secondsSince(start);
 
   start = std::chrono::steady_clock::now();

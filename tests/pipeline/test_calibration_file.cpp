@@ -11,15 +11,13 @@
 #include "pipeline/core/error.h"
 #include "pipeline/io/calibration_file.h"
 #include "sim/default_rig.h"
+#include "tests/support/error_text.h"
 
 namespace gridscan {
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::ordered_json;
-
-#define EXPECT_CONTAINS(text, part) \
-  EXPECT_NE(std::string(text).find(part), std::string::npos) << "message: " << (text)
 
 CameraIntrinsics projectorIntrinsics() {
   CameraIntrinsics p;

@@ -9,20 +9,13 @@
 #include "pipeline/core/error.h"
 #include "pipeline/decode/projector_triangulation.h"
 #include "tests/pipeline/decode_scenes.h"
+#include "tests/support/error_text.h"
 
 namespace gridscan {
 namespace {
 
 using testing::compensatedSequence;
-
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
-}
+using testing::errorOf;
 
 struct CodecResult {
   std::size_t decoded = 0;
@@ -67,32 +60,27 @@ CodecResult decodeSphere(const std::string& sequence_text) {
 // The depth noise of these sequences is 15-40 um (the phase floor through the geometry, see
 // test_decode_accuracy); 0.1 mm catches a bias or a wrong triangulation without being a noise test.
 // Unwrapping errors (off by a quarter period or more) must stay at or under one per million.
-TEST(Decode, HeterodyneDecodesTheSphereOnPlane) {
-  const CodecResult r = decodeSphere("het:steps=4;periods=20,22,24");
-  EXPECT_GT(r.decoded_fraction, 0.97);
+void expectDecodesTheSphere(const std::string& sequence_text, double min_decoded_fraction) {
+  const CodecResult r = decodeSphere(sequence_text);
+  EXPECT_GT(r.decoded_fraction, min_decoded_fraction);
   EXPECT_LE(double(r.wrong), 1e-6 * double(r.decoded));
   EXPECT_LT(r.depth_rms_mm, 0.1);
+}
+
+TEST(Decode, HeterodyneDecodesTheSphereOnPlane) {
+  expectDecodesTheSphere("het:steps=4;periods=20,22,24", 0.97);
 }
 
 TEST(Decode, NumberTheoreticDecodesTheSphereOnPlane) {
-  const CodecResult r = decodeSphere("nt:steps=4;periods=9,11,13");
-  EXPECT_GT(r.decoded_fraction, 0.95);
-  EXPECT_LE(double(r.wrong), 1e-6 * double(r.decoded));
-  EXPECT_LT(r.depth_rms_mm, 0.1);
+  expectDecodesTheSphere("nt:steps=4;periods=9,11,13", 0.95);
 }
 
 TEST(Decode, GrayCodeWithPhaseDecodesTheSphereOnPlane) {
-  const CodecResult r = decodeSphere("gray:steps=4;periods=16");
-  EXPECT_GT(r.decoded_fraction, 0.95);
-  EXPECT_LE(double(r.wrong), 1e-6 * double(r.decoded));
-  EXPECT_LT(r.depth_rms_mm, 0.1);
+  expectDecodesTheSphere("gray:steps=4;periods=16", 0.95);
 }
 
 TEST(Decode, BothOrientationsTriangulateRayToRay) {
-  const CodecResult r = decodeSphere("het:steps=4;periods=20,22,24;orient=vh");
-  EXPECT_GT(r.decoded_fraction, 0.95);
-  EXPECT_LE(double(r.wrong), 1e-6 * double(r.decoded));
-  EXPECT_LT(r.depth_rms_mm, 0.1);
+  expectDecodesTheSphere("het:steps=4;periods=20,22,24;orient=vh", 0.95);
 }
 
 // Exactness under distortion: the truth's projector coordinates (exact, from the renderer's

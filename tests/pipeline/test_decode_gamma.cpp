@@ -8,6 +8,7 @@
 #include "pipeline/core/error.h"
 #include "pipeline/decode/projector_gamma.h"
 #include "tests/pipeline/decode_scenes.h"
+#include "tests/support/error_text.h"
 
 namespace gridscan {
 namespace {
@@ -59,28 +60,21 @@ TEST(ProjectorGamma, CompensationRemovesThePhaseRippleOfGammaTwoPointTwo) {
 }
 
 TEST(ProjectorGamma, BadMeasurementsAreClearErrors) {
-  auto message = [](auto&& f) {
-    try {
-      f();
-    } catch (const Error& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
+  using testing::errorOf;
   const Image8 flat(64, 64, std::uint8_t(100));
   const std::vector<FrameImage> two{flat, flat};
   const std::vector<double> ends{0, 1};
-  EXPECT_NE(message([&] { measureProjectorResponse(ends, two, 8); }).find("between them"),
+  EXPECT_NE(errorOf([&] { measureProjectorResponse(ends, two, 8); }).find("between them"),
             std::string::npos);
   const std::vector<double> three{0, 0.5, 1};
   EXPECT_NE(
-      message([&] { measureProjectorResponse(three, two, 8); }).find("3 drive levels but 2 frames"),
+      errorOf([&] { measureProjectorResponse(three, two, 8); }).find("3 drive levels but 2 frames"),
       std::string::npos);
   const std::vector<FrameImage> flats{flat, flat, flat};
-  EXPECT_NE(message([&] { measureProjectorResponse(three, flats, 8); }).find("only 0 pixels"),
+  EXPECT_NE(errorOf([&] { measureProjectorResponse(three, flats, 8); }).find("only 0 pixels"),
             std::string::npos);
   const std::vector<double> out{0, 1.5, 1};
-  EXPECT_NE(message([&] { measureProjectorResponse(out, flats, 8); }).find("not in [0, 1]"),
+  EXPECT_NE(errorOf([&] { measureProjectorResponse(out, flats, 8); }).find("not in [0, 1]"),
             std::string::npos);
 }
 

@@ -15,15 +15,13 @@
 #include "pipeline/decode/frame_set.h"
 #include "pipeline/io/checksum.h"
 #include "pipeline/io/frame_set_file.h"
+#include "tests/support/error_text.h"
 
 namespace gridscan {
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::ordered_json;
-
-#define EXPECT_CONTAINS(text, part) \
-  EXPECT_NE(std::string(text).find(part), std::string::npos) << "message: " << (text)
 
 constexpr int kWidth = 23;  // odd, so rows are not a multiple of anything
 constexpr int kHeight = 17;

@@ -14,6 +14,7 @@
 #include "pipeline/io/checksum.h"
 #include "pipeline/io/gsp_file.h"
 #include "pipeline/io/gsp_format.h"
+#include "tests/support/error_text.h"
 
 namespace gridscan {
 namespace {
@@ -102,9 +103,6 @@ std::string headerError(const EncodedPatch& encoded,
                         const std::function<void(ordered_json&)>& edit) {
   return bufferError(fileOf(edited(encoded.header, edit), encoded.channels));
 }
-
-#define EXPECT_CONTAINS(text, part) \
-  EXPECT_NE(std::string(text).find(part), std::string::npos) << "message: " << (text)
 
 class GspReject : public ::testing::Test {
  protected:
