@@ -26,6 +26,7 @@
 #include "pipeline/decode/fringe_decoder.h"
 #include "pipeline/decode/phase_shift.h"
 #include "pipeline/decode/projector_triangulation.h"
+#include "pipeline/decode/simd.h"
 #include "pipeline/decode/temporal_unwrap.h"
 #include "sim/frame_set_render.h"
 #include "sim/rig.h"
@@ -142,6 +143,9 @@ class StageSplit {
     for (const auto& p : phase_) phase_rows_.push_back(p.data());
     rows_.resize(ns);
     for (auto* row : {&background_, &modulation_, &peak_, &coordinate_, &depth_}) row->resize(nw);
+    live_.resize((nw + detail::kChunk - 1) / detail::kChunk);
+    const DecodeOptions options;
+    mask_ = {options.saturation * 255, options.min_background * 255, options.min_modulation * 255};
   }
 
   // One pass over every row; the three stage times of it are kept.
@@ -158,9 +162,11 @@ class StageSplit {
                          peak_.data());
       }
       const auto t1 = std::chrono::steady_clock::now();
-      unwrap_.unwrapRow(phase_rows_.data(), width_, coordinate_.data());
+      detail::liveChunks(mask_, 1.0f / float(frequencies_), background_.data(), modulation_.data(),
+                         peak_.data(), width_, live_.data());
+      unwrap_.unwrapRow(phase_rows_.data(), width_, live_.data(), coordinate_.data());
       const auto t2 = std::chrono::steady_clock::now();
-      triangulation_.columnRow(v, coordinate_.data(), depth_.data());
+      triangulation_.columnRow(v, coordinate_.data(), live_.data(), depth_.data());
       const auto t3 = std::chrono::steady_clock::now();
       d_phase += t1 - t0;
       d_unwrap += t2 - t1;
@@ -191,6 +197,8 @@ class StageSplit {
   std::vector<const float*> phase_rows_;
   std::vector<const std::uint8_t*> rows_;
   std::vector<float> background_, modulation_, peak_, coordinate_, depth_;
+  std::vector<std::uint8_t> live_;
+  detail::MaskThresholds mask_{};
   std::vector<double> phase_ms_, unwrap_ms_, triangulate_ms_;
 };
 

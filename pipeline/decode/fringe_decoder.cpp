@@ -52,7 +52,8 @@ struct RowBuffers {
         peak(std::size_t(width)),
         gray_background(std::size_t(width)),
         gray_modulation(std::size_t(width)),
-        status(std::size_t(width)) {}
+        status(std::size_t(width)),
+        live(std::size_t((width + detail::kChunk - 1) / detail::kChunk)) {}
   detail::PhaseShiftRow phase_shift;
   std::vector<std::vector<float>> phase;  // [axis * F + frequency]
   std::vector<std::vector<float>> coordinate;
@@ -60,10 +61,11 @@ struct RowBuffers {
   std::vector<float> gray_background, gray_modulation;  // this row's A and B for the Gray frames
   std::vector<std::int32_t> gray_scratch;
   std::vector<DecodeStatus> status;  // when no DecodeMaps takes it
+  std::vector<std::uint8_t> live;    // per chunk: has a pixel the masks leave (simd.h)
 };
 
 struct Thresholds {
-  float saturation, dark, modulation;
+  detail::MaskThresholds mask;
   float extent_u, extent_v;
 };
 
@@ -85,9 +87,9 @@ GRIDSCAN_DECODE_LOOP void finishRow(const Thresholds& t, int width, float group_
     std::int32_t code =
         in_range ? std::int32_t(DecodeStatus::kValid) : std::int32_t(DecodeStatus::kOutOfRange);
     code = cu[u] != cu[u] || cv[u] != cv[u] ? std::int32_t(DecodeStatus::kInconsistent) : code;
-    code = b < t.modulation ? std::int32_t(DecodeStatus::kLowModulation) : code;
-    code = a < t.dark ? std::int32_t(DecodeStatus::kDark) : code;
-    code = peak[u] >= t.saturation ? std::int32_t(DecodeStatus::kSaturated) : code;
+    code = b < t.mask.modulation ? std::int32_t(DecodeStatus::kLowModulation) : code;
+    code = a < t.mask.dark ? std::int32_t(DecodeStatus::kDark) : code;
+    code = peak[u] >= t.mask.saturation ? std::int32_t(DecodeStatus::kSaturated) : code;
     status[u] = DecodeStatus(code);
     depth[u] = code == 0 ? depth[u] : kNaN;
   }
@@ -186,13 +188,16 @@ void FringeDecoder::State::decodeRows(const std::vector<const Grid<T>*>& frames,
         b.phase_shift.run(rows.data(), b.phase[a * frequencies + f].data(), background, modulation,
                           b.peak.data());
       }
+    // Gray frames can still saturate a pixel of a live chunk; the last pass masks it then.
+    detail::liveChunks(thresholds.mask, group_scale, background, modulation, b.peak.data(), width,
+                       b.live.data());
     for (std::size_t a = 0; a < axes.size(); ++a) {
       const AxisFrames& axis = axes[a];
       float* coordinate = b.coordinate[a].data();
       if (axis.gray.empty()) {
         for (std::size_t f = 0; f < frequencies; ++f)
           phase_rows[f] = b.phase[a * frequencies + f].data();
-        axis.unwrap.unwrapRow(phase_rows.data(), width, coordinate);
+        axis.unwrap.unwrapRow(phase_rows.data(), width, b.live.data(), coordinate);
         continue;
       }
       // The Gray frames are thresholded against this row's mean A and modulation B.
@@ -212,9 +217,9 @@ void FringeDecoder::State::decodeRows(const std::vector<const Grid<T>*>& frames,
     const float* cu = b.coordinate[0].data();
     const float* cv = axes.size() > 1 ? b.coordinate[1].data() : no_coordinate.data();
     if (axes.size() > 1)
-      triangulation.pixelRow(v, cu, cv, depth);
+      triangulation.pixelRow(v, cu, cv, b.live.data(), depth);
     else
-      triangulation.columnRow(v, cu, depth);
+      triangulation.columnRow(v, cu, b.live.data(), depth);
     DecodeStatus* status = maps ? maps->status.row(v) : b.status.data();
     finishRow(thresholds, width, group_scale, b.peak.data(), background, modulation, cu, cv, depth,
               status);
@@ -274,9 +279,9 @@ void FringeDecoder::decode(const FrameSet& frames, DepthPatch& patch, DecodeMaps
 
   const float full = float((1 << frames.bit_depth) - 1);
   Thresholds t;
-  t.saturation = s.options.saturation * full;
-  t.dark = s.options.min_background * full;
-  t.modulation = s.options.min_modulation * full;
+  t.mask.saturation = s.options.saturation * full;
+  t.mask.dark = s.options.min_background * full;
+  t.mask.modulation = s.options.min_modulation * full;
   t.extent_u = s.axes[0].extent;
   t.extent_v = s.axes.size() > 1 ? s.axes[1].extent : 1.0f;
 

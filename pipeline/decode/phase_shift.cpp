@@ -153,7 +153,29 @@ GRIDSCAN_DECODE_INLINE void peakOnly(const T* samples, int width, float* __restr
   }
 }
 
+// A pixel is masked exactly when the decoder's last pass (fringe_decoder.cpp) masks it for these
+// three reasons: the same expressions, so the same rounding.
+GRIDSCAN_DECODE_INLINE bool unmasked(const MaskThresholds& t, float scale, float background_sum,
+                                     float modulation_sum, float peak) {
+  const float a = background_sum * scale, b = std::sqrt(modulation_sum * scale);
+  return !(b < t.modulation) & !(a < t.dark) & !(peak >= t.saturation);
+}
+
 }  // namespace
+
+GRIDSCAN_DECODE_LOOP void liveChunks(const MaskThresholds& t, float scale,
+                                     const float* background_sum, const float* modulation_sum,
+                                     const float* peak, int width, std::uint8_t* __restrict live) {
+  forLiveChunks(
+      nullptr, width,
+      [&](int u0, auto n) GRIDSCAN_DECODE_LAMBDA {
+        std::int32_t count = 0;  // an integer sum vectorises, a bool reduction does not
+        for (int u = u0; u < u0 + n; ++u)
+          count += unmasked(t, scale, background_sum[u], modulation_sum[u], peak[u]) ? 1 : 0;
+        live[u0 / kChunk] = count > 0;
+      },
+      [](int, int) {});
+}
 
 PhaseShiftRow::PhaseShiftRow(int steps, int width) : steps_(steps), width_(width) {
   for (int n = 0; n < steps; ++n) {

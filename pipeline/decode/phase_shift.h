@@ -41,4 +41,14 @@ class PhaseShiftRow {
 void trackPeak(const std::uint8_t* samples, int width, float* peak);
 void trackPeak(const std::uint16_t* samples, int width, float* peak);
 
+// The masks the phase sums decide, per chunk of kChunk pixels (simd.h): live[c] = 1 when chunk c
+// has a pixel that is neither saturated (peak >= saturation) nor dark (mean A < dark) nor without
+// modulation (RMS B < modulation). `scale` turns the sums over frequencies and axes into means.
+// The decoder's final masks are the same tests, so a dead chunk holds no valid pixel.
+struct MaskThresholds {
+  float saturation, dark, modulation;
+};
+void liveChunks(const MaskThresholds& t, float scale, const float* background_sum,
+                const float* modulation_sum, const float* peak, int width, std::uint8_t* live);
+
 }  // namespace gridscan::detail

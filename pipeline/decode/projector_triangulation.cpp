@@ -54,11 +54,11 @@ inline void epipolarLine(const Constants& k, const Ray& w, float& m, float& c) {
 // The column solve has one division left (the depth) besides the line's: 1 / (1 + e) for the
 // start and for the Newton step is the series 1 - e + e^2 (- e^3), exact to the fourth order of
 // the distortion's few percent; the constructor's step count check covers what it leaves.
-template <int kSteps>
+template <int kSteps, typename Count>
 GRIDSCAN_DECODE_INLINE void column(const Constants& k, const float* rx, const float* ry,
-                                   const float* up, int width, float* __restrict depth) {
+                                   const float* up, int u0, Count n, float* __restrict depth) {
   const float inv_fx = 1 / k.fx;
-  for (int u = 0; u < width; ++u) {
+  for (int u = u0; u < u0 + n; ++u) {
     const Ray w = rotate(k, rx[u], ry[u]);
     float m, c;
     epipolarLine(k, w, m, c);
@@ -81,22 +81,32 @@ GRIDSCAN_DECODE_INLINE void column(const Constants& k, const float* rx, const fl
   }
 }
 
+template <int kSteps>
+GRIDSCAN_DECODE_INLINE void columnChunks(const Constants& k, const float* rx, const float* ry,
+                                         const float* up, int width, const std::uint8_t* live,
+                                         float* __restrict depth) {
+  forLiveChunks(
+      live, width,
+      [&](int u0, auto n) GRIDSCAN_DECODE_LAMBDA { column<kSteps>(k, rx, ry, up, u0, n, depth); },
+      [&](int u0, int n) { std::fill_n(depth + u0, n, kNaN); });
+}
+
 GRIDSCAN_DECODE_LOOP void columnRowSteps(const Constants& k, int steps, const float* rx,
                                          const float* ry, const float* up, int width,
-                                         float* __restrict depth) {
+                                         const std::uint8_t* live, float* __restrict depth) {
   switch (steps) {
     case 1:
-      return column<1>(k, rx, ry, up, width, depth);
+      return columnChunks<1>(k, rx, ry, up, width, live, depth);
     case 2:
-      return column<2>(k, rx, ry, up, width, depth);
+      return columnChunks<2>(k, rx, ry, up, width, live, depth);
     case 3:
-      return column<3>(k, rx, ry, up, width, depth);
+      return columnChunks<3>(k, rx, ry, up, width, live, depth);
     case 4:
-      return column<4>(k, rx, ry, up, width, depth);
+      return columnChunks<4>(k, rx, ry, up, width, live, depth);
     case 5:
-      return column<5>(k, rx, ry, up, width, depth);
+      return columnChunks<5>(k, rx, ry, up, width, live, depth);
     default:
-      return column<6>(k, rx, ry, up, width, depth);
+      return columnChunks<6>(k, rx, ry, up, width, live, depth);
   }
 }
 
@@ -122,12 +132,12 @@ GRIDSCAN_DECODE_INLINE void undistort(const Constants& k, float& x, float& y) {
   }
 }
 
-template <int kSteps>
+template <int kSteps, typename Count>
 GRIDSCAN_DECODE_INLINE void pixel(const Constants& k, const float* rx, const float* ry,
-                                  const float* up, const float* vp, int width,
+                                  const float* up, const float* vp, int u0, Count n,
                                   float* __restrict depth) {
   const float inv_fx = 1 / k.fx, inv_fy = 1 / k.fy;
-  for (int u = 0; u < width; ++u) {
+  for (int u = u0; u < u0 + n; ++u) {
     const Ray w = rotate(k, rx[u], ry[u]);
     float m, c;
     epipolarLine(k, w, m, c);
@@ -138,22 +148,34 @@ GRIDSCAN_DECODE_INLINE void pixel(const Constants& k, const float* rx, const flo
   }
 }
 
+template <int kSteps>
+GRIDSCAN_DECODE_INLINE void pixelChunks(const Constants& k, const float* rx, const float* ry,
+                                        const float* up, const float* vp, int width,
+                                        const std::uint8_t* live, float* __restrict depth) {
+  forLiveChunks(
+      live, width,
+      [&](int u0, auto n)
+          GRIDSCAN_DECODE_LAMBDA { pixel<kSteps>(k, rx, ry, up, vp, u0, n, depth); },
+      [&](int u0, int n) { std::fill_n(depth + u0, n, kNaN); });
+}
+
 GRIDSCAN_DECODE_LOOP void pixelRowSteps(const Constants& k, int steps, const float* rx,
                                         const float* ry, const float* up, const float* vp,
-                                        int width, float* __restrict depth) {
+                                        int width, const std::uint8_t* live,
+                                        float* __restrict depth) {
   switch (steps) {
     case 1:
-      return pixel<1>(k, rx, ry, up, vp, width, depth);
+      return pixelChunks<1>(k, rx, ry, up, vp, width, live, depth);
     case 2:
-      return pixel<2>(k, rx, ry, up, vp, width, depth);
+      return pixelChunks<2>(k, rx, ry, up, vp, width, live, depth);
     case 3:
-      return pixel<3>(k, rx, ry, up, vp, width, depth);
+      return pixelChunks<3>(k, rx, ry, up, vp, width, live, depth);
     case 4:
-      return pixel<4>(k, rx, ry, up, vp, width, depth);
+      return pixelChunks<4>(k, rx, ry, up, vp, width, live, depth);
     case 5:
-      return pixel<5>(k, rx, ry, up, vp, width, depth);
+      return pixelChunks<5>(k, rx, ry, up, vp, width, live, depth);
     default:
-      return pixel<6>(k, rx, ry, up, vp, width, depth);
+      return pixelChunks<6>(k, rx, ry, up, vp, width, live, depth);
   }
 }
 
@@ -230,27 +252,29 @@ ProjectorTriangulation::ProjectorTriangulation(const RigModel& rig) : rig_(rig) 
   if (n == 0) throw Error("rig: no camera pixel sees the projector's image in front of both");
   column_steps_ = choose(
       [&](int steps) {
-        columnRowSteps(k_, steps, rx.data(), ry.data(), up.data(), n, depth.data());
+        columnRowSteps(k_, steps, rx.data(), ry.data(), up.data(), n, nullptr, depth.data());
       },
       "column triangulation");
   pixel_steps_ = choose(
       [&](int steps) {
-        pixelRowSteps(k_, steps, rx.data(), ry.data(), up.data(), vp.data(), n, depth.data());
+        pixelRowSteps(k_, steps, rx.data(), ry.data(), up.data(), vp.data(), n, nullptr,
+                      depth.data());
       },
       "pixel triangulation");
 }
 
-void ProjectorTriangulation::columnRow(int v, const float* projector_u, float* depth) const {
+void ProjectorTriangulation::columnRow(int v, const float* projector_u, const std::uint8_t* live,
+                                       float* depth) const {
   const int w = rig_.camera->width();
   columnRowSteps(k_, column_steps_, rig_.camera->rayX().row(v), rig_.camera->rayY().row(v),
-                 projector_u, w, depth);
+                 projector_u, w, live, depth);
 }
 
 void ProjectorTriangulation::pixelRow(int v, const float* projector_u, const float* projector_v,
-                                      float* depth) const {
+                                      const std::uint8_t* live, float* depth) const {
   const int w = rig_.camera->width();
   pixelRowSteps(k_, pixel_steps_, rig_.camera->rayX().row(v), rig_.camera->rayY().row(v),
-                projector_u, projector_v, w, depth);
+                projector_u, projector_v, w, live, depth);
 }
 
 namespace {

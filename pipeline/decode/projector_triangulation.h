@@ -16,6 +16,8 @@
 // few degrees would lose float precision).
 #pragma once
 
+#include <cstdint>
+
 #include <Eigen/Core>
 
 #include "pipeline/core/rig_model.h"
@@ -29,10 +31,12 @@ class ProjectorTriangulation {
   explicit ProjectorTriangulation(const RigModel& rig);
 
   // Camera row v: depth from the projector column of each pixel (NaN in -> NaN out; NaN where the
-  // point is not in front of both camera and projector).
-  void columnRow(int v, const float* projector_u, float* depth) const;
+  // point is not in front of both camera and projector, and in the chunks `live` marks dead, see
+  // simd.h; nullptr: none is).
+  void columnRow(int v, const float* projector_u, const std::uint8_t* live, float* depth) const;
   // Camera row v: depth from both projector coordinates.
-  void pixelRow(int v, const float* projector_u, const float* projector_v, float* depth) const;
+  void pixelRow(int v, const float* projector_u, const float* projector_v, const std::uint8_t* live,
+                float* depth) const;
 
   // The double-precision solution for one pixel, by Newton to convergence; for tests and for
   // choosing the step counts. NaN when there is none in front of camera and projector.

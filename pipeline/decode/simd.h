@@ -9,7 +9,9 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
 #include <numbers>
+#include <type_traits>
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #define GRIDSCAN_DECODE_LOOP \
@@ -21,6 +23,8 @@
 // For the templates a GRIDSCAN_DECODE_LOOP function dispatches to: inlined, they are compiled for
 // each clone's target; left out of line they would run as baseline code.
 #define GRIDSCAN_DECODE_INLINE inline __attribute__((always_inline))
+// The same for a lambda called from such a function.
+#define GRIDSCAN_DECODE_LAMBDA __attribute__((always_inline))
 
 namespace gridscan::detail {
 
@@ -49,6 +53,31 @@ inline float atan2Approx(float y, float x) {
   r = ay > ax ? kPi / 2 - r : r;
   r = x < 0 ? kPi - r : r;
   return y < 0 ? -r : r;
+}
+
+// Unwrapping and triangulation run over a row in chunks of kChunk pixels and skip a chunk in which
+// no pixel can be valid (every one dark, saturated or without modulation: background and shadow,
+// about half of a typical view). `live` holds a flag per chunk; nullptr means every chunk is live.
+constexpr int kChunk = 16;
+
+// Calls body(u0, n) for each live chunk and skip(u0, n) for the others. For a full chunk n is a
+// std::integral_constant, so the body's loop over it has a constant count and vectorises without
+// a remainder.
+template <typename Body, typename Skip>
+GRIDSCAN_DECODE_INLINE void forLiveChunks(const std::uint8_t* live, int width, Body&& body,
+                                          Skip&& skip) {
+  int u0 = 0;
+  for (; u0 + kChunk <= width; u0 += kChunk) {
+    if (!live || live[u0 / kChunk])
+      body(u0, std::integral_constant<int, kChunk>{});
+    else
+      skip(u0, kChunk);
+  }
+  if (u0 == width) return;
+  if (!live || live[u0 / kChunk])
+    body(u0, width - u0);
+  else
+    skip(u0, width - u0);
 }
 
 }  // namespace gridscan::detail

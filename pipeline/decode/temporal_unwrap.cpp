@@ -20,11 +20,12 @@ inline float cycles(float phase) {
 
 // The loops over levels and frequencies are unrolled (their counts are constants) so that only
 // the loop over pixels remains, and it vectorises.
-template <int F>
-GRIDSCAN_DECODE_INLINE void heterodyne(const HeterodynePlan& p, const float* const* phases,
-                                       int width, float* __restrict out) {
+// Pixels [u0, u0 + n) of the row.
+template <int F, typename Count>
+GRIDSCAN_DECODE_INLINE void heterodyne(const HeterodynePlan& p, const float* const* phases, int u0,
+                                       Count n, float* __restrict out) {
   const float top = p.period[F - 1][0];
-  for (int u = 0; u < width; ++u) {
+  for (int u = u0; u < u0 + n; ++u) {
     float f[F][F];
 #pragma GCC unroll 8
     for (int i = 0; i < F; ++i) f[0][i] = cycles(phases[i][u]);
@@ -56,32 +57,42 @@ GRIDSCAN_DECODE_INLINE void heterodyne(const HeterodynePlan& p, const float* con
   }
 }
 
+template <int F>
+GRIDSCAN_DECODE_INLINE void heterodyneChunks(const HeterodynePlan& p, const float* const* phases,
+                                             int width, const std::uint8_t* live,
+                                             float* __restrict out) {
+  forLiveChunks(
+      live, width,
+      [&](int u0, auto n) GRIDSCAN_DECODE_LAMBDA { heterodyne<F>(p, phases, u0, n, out); },
+      [&](int u0, int n) { std::fill_n(out + u0, n, kNaN); });
+}
+
 GRIDSCAN_DECODE_LOOP void heterodyneRow(const HeterodynePlan& p, int frequencies,
                                         const float* const* phases, int width,
-                                        float* __restrict out) {
+                                        const std::uint8_t* live, float* __restrict out) {
   switch (frequencies) {
     case 2:
-      return heterodyne<2>(p, phases, width, out);
+      return heterodyneChunks<2>(p, phases, width, live, out);
     case 3:
-      return heterodyne<3>(p, phases, width, out);
+      return heterodyneChunks<3>(p, phases, width, live, out);
     case 4:
-      return heterodyne<4>(p, phases, width, out);
+      return heterodyneChunks<4>(p, phases, width, live, out);
     case 5:
-      return heterodyne<5>(p, phases, width, out);
+      return heterodyneChunks<5>(p, phases, width, live, out);
     case 6:
-      return heterodyne<6>(p, phases, width, out);
+      return heterodyneChunks<6>(p, phases, width, live, out);
     case 7:
-      return heterodyne<7>(p, phases, width, out);
+      return heterodyneChunks<7>(p, phases, width, live, out);
     default:
-      return heterodyne<8>(p, phases, width, out);
+      return heterodyneChunks<8>(p, phases, width, live, out);
   }
 }
 
-template <int F>
+template <int F, typename Count>
 GRIDSCAN_DECODE_INLINE void numberTheoretic(const NumberTheoreticPlan& p,
-                                            const float* const* phases, int width,
+                                            const float* const* phases, int u0, Count n,
                                             float* __restrict out) {
-  for (int u = 0; u < width; ++u) {
+  for (int u = u0; u < u0 + n; ++u) {
     float x[F];
 #pragma GCC unroll 8
     for (int i = 0; i < F; ++i) {
@@ -112,24 +123,34 @@ GRIDSCAN_DECODE_INLINE void numberTheoretic(const NumberTheoreticPlan& p,
   }
 }
 
+template <int F>
+GRIDSCAN_DECODE_INLINE void numberTheoreticChunks(const NumberTheoreticPlan& p,
+                                                  const float* const* phases, int width,
+                                                  const std::uint8_t* live, float* __restrict out) {
+  forLiveChunks(
+      live, width,
+      [&](int u0, auto n) GRIDSCAN_DECODE_LAMBDA { numberTheoretic<F>(p, phases, u0, n, out); },
+      [&](int u0, int n) { std::fill_n(out + u0, n, kNaN); });
+}
+
 GRIDSCAN_DECODE_LOOP void numberTheoreticRow(const NumberTheoreticPlan& p, int frequencies,
                                              const float* const* phases, int width,
-                                             float* __restrict out) {
+                                             const std::uint8_t* live, float* __restrict out) {
   switch (frequencies) {
     case 2:
-      return numberTheoretic<2>(p, phases, width, out);
+      return numberTheoreticChunks<2>(p, phases, width, live, out);
     case 3:
-      return numberTheoretic<3>(p, phases, width, out);
+      return numberTheoreticChunks<3>(p, phases, width, live, out);
     case 4:
-      return numberTheoretic<4>(p, phases, width, out);
+      return numberTheoreticChunks<4>(p, phases, width, live, out);
     case 5:
-      return numberTheoretic<5>(p, phases, width, out);
+      return numberTheoreticChunks<5>(p, phases, width, live, out);
     case 6:
-      return numberTheoretic<6>(p, phases, width, out);
+      return numberTheoreticChunks<6>(p, phases, width, live, out);
     case 7:
-      return numberTheoretic<7>(p, phases, width, out);
+      return numberTheoreticChunks<7>(p, phases, width, live, out);
     default:
-      return numberTheoretic<8>(p, phases, width, out);
+      return numberTheoreticChunks<8>(p, phases, width, live, out);
   }
 }
 
@@ -281,11 +302,12 @@ TemporalUnwrap::TemporalUnwrap(const PatternSequence& sequence, PatternAxis axis
   plan.order_tolerance = max_order_residual_;
 }
 
-void TemporalUnwrap::unwrapRow(const float* const* phases, int width, float* coordinate) const {
+void TemporalUnwrap::unwrapRow(const float* const* phases, int width, const std::uint8_t* live,
+                               float* coordinate) const {
   if (codec_ == PatternCodec::kHeterodyne)
-    heterodyneRow(heterodyne_, frequencies(), phases, width, coordinate);
+    heterodyneRow(heterodyne_, frequencies(), phases, width, live, coordinate);
   else
-    numberTheoreticRow(number_theoretic_, frequencies(), phases, width, coordinate);
+    numberTheoreticRow(number_theoretic_, frequencies(), phases, width, live, coordinate);
 }
 
 void TemporalUnwrap::unwrapGrayRow(const float* phase, const std::uint8_t* const* gray,

@@ -46,8 +46,10 @@ class TemporalUnwrap {
   TemporalUnwrap& operator=(const TemporalUnwrap&) = delete;
 
   // Heterodyne and number-theoretic: `phases` holds the axis' F wrapped-phase rows (in
-  // [-pi, pi], the sequence's order); writes the coordinate to `coordinate`.
-  void unwrapRow(const float* const* phases, int width, float* coordinate) const;
+  // [-pi, pi], the sequence's order); writes the coordinate to `coordinate`, NaN in the chunks
+  // `live` marks dead (see simd.h; nullptr: none is).
+  void unwrapRow(const float* const* phases, int width, const std::uint8_t* live,
+                 float* coordinate) const;
 
   // Gray code: G + 1 Gray rows (the G bits, most significant first, then the complementary bit),
   // each thresholded against the background A; the row buffer `code` (width values) is scratch.

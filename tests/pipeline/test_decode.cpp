@@ -94,8 +94,9 @@ void expectExactTriangulation(const sim::Rig& rig) {
   double worst_column = 0, worst_pixel = 0;
   std::size_t n = 0;
   for (int v = 0; v < truth.depth.height(); ++v) {
-    triangulation.columnRow(v, truth.projector_u.row(v), column.data());
-    triangulation.pixelRow(v, truth.projector_u.row(v), truth.projector_v.row(v), pixel.data());
+    triangulation.columnRow(v, truth.projector_u.row(v), nullptr, column.data());
+    triangulation.pixelRow(v, truth.projector_u.row(v), truth.projector_v.row(v), nullptr,
+                            pixel.data());
     for (int u = 0; u < truth.depth.width(); ++u) {
       if (!truth.valid(u, v)) continue;
       const double z = truth.depth.depth()(u, v);
