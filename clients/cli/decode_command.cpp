@@ -27,10 +27,6 @@ struct DecodeCommandOptions {
   bool u16 = false;
 };
 
-double secondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
 void runDecode(const DecodeCommandOptions& o) {
   // The calibration first: it is small, so a wrong path fails before the frames are read.
   auto start = std::chrono::steady_clock::now();

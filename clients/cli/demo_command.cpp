@@ -30,10 +30,6 @@ namespace {
 constexpr int kView = 0;
 constexpr std::uint64_t kNoiseSeed = 1;
 
-double secondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
 struct DepthError {
   std::size_t both = 0;          // valid in the decode and the truth
   std::size_t decoded_only = 0;  // valid in the decode, not in the truth

@@ -178,12 +178,16 @@ GRIDSCAN_DECODE_LOOP void liveChunks(const MaskThresholds& t, float scale,
 }
 
 PhaseShiftRow::PhaseShiftRow(int steps, int width) : steps_(steps), width_(width) {
+  if (steps <= kMaxFusedSteps) {
+    buffer_.resize(std::size_t(std::max(steps, 3)) * std::size_t(width));
+    return;
+  }
   for (int n = 0; n < steps; ++n) {
     const double delta = 2 * std::numbers::pi * n / steps;
     sin_.push_back(float(std::sin(delta)));
     cos_.push_back(float(std::cos(delta)));
   }
-  buffer_.resize(std::size_t(std::max(std::min(steps, kMaxFusedSteps), 3)) * std::size_t(width));
+  buffer_.resize(3 * std::size_t(width));
 }
 
 template <typename T>

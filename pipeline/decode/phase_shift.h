@@ -32,7 +32,7 @@ class PhaseShiftRow {
 
   int steps_;
   int width_;
-  std::vector<float> sin_, cos_;
+  std::vector<float> sin_, cos_;  // N > 8 only: the fused kernels have them as constants
   // N <= 8: the N rows as float; longer sequences: S, C and the sum.
   std::vector<float> buffer_;
 };

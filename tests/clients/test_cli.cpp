@@ -18,14 +18,12 @@
 
 #include "pipeline/io/frame_set_file.h"
 #include "pipeline/io/gsp_file.h"
+#include "tests/support/error_text.h"
 
 namespace gridscan {
 namespace {
 
 namespace fs = std::filesystem;
-
-#define EXPECT_CONTAINS(text, part) \
-  EXPECT_NE(std::string(text).find(part), std::string::npos) << "output: " << (text)
 
 struct RunResult {
   int status = -1;  // exit code, or 128 + signal

@@ -5,18 +5,12 @@
 #include "drivers/sim/sim_rig_state.h"
 #include "pipeline/core/error.h"
 #include "sim/scene/named_scenes.h"
+#include "tests/support/error_text.h"
 
 namespace gridscan::drivers {
 namespace {
 
-std::string errorOf(auto&& make) {
-  try {
-    make();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
-}
+using gridscan::testing::errorOf;
 
 TEST(Factory, MakesTheSimulatedPairOnOneRig) {
   SimRigState rig(sim::Rig{}, sim::namedScene("plane"));

@@ -3,16 +3,18 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <functional>
 #include <string>
 
 #include "pipeline/core/error.h"
 #include "sim/scene/named_scenes.h"
 #include "sim/sphere_on_plane.h"
 #include "sim/view_renderer.h"
+#include "tests/support/error_text.h"
 
 namespace gridscan::sim {
 namespace {
+
+using gridscan::testing::errorOf;
 
 // The default camera at a quarter of its resolution, so the tests cast fewer rays.
 CameraIntrinsics smallCamera() {
@@ -267,15 +269,6 @@ TEST(ViewRenderer, SaturatesAndQuantisesToTwelveBits) {
   const ViewRenderer renderer(rig, namedScene("plane"), 0);
   const Image16 white = as<std::uint16_t>(renderer.renderFlat(1, 0));
   for (std::size_t i = 0; i < white.size(); ++i) ASSERT_EQ(white[i], 4095);
-}
-
-std::string errorOf(const std::function<void()>& body) {
-  try {
-    body();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
 }
 
 TEST(ViewRenderer, BadRequestsThrowClearErrors) {
