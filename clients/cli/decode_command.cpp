@@ -12,9 +12,11 @@
 #include "clients/cli/decode_summary.h"
 #include "pipeline/core/error.h"
 #include "pipeline/decode/fringe_decoder.h"
+#include "pipeline/geometry/triangulate.h"
 #include "pipeline/io/calibration_file.h"
 #include "pipeline/io/frame_set_file.h"
 #include "pipeline/io/gsp_file.h"
+#include "pipeline/io/ply_export.h"
 
 namespace gridscan::cli {
 namespace {
@@ -23,6 +25,7 @@ struct DecodeCommandOptions {
   std::filesystem::path frames;
   std::filesystem::path calib;
   std::filesystem::path out;
+  std::filesystem::path ply;  // empty: no mesh
   DecodeOptions decode;
   bool u16 = false;
 };
@@ -62,16 +65,35 @@ void runDecode(const DecodeCommandOptions& o) {
   writePatchFile(o.out, patch, gsp);
   const double t_write = secondsSince(start);
 
+  // The mesh is of the decoded float depth (with --u16 the .gsp holds it rounded to its encoding).
+  double t_mesh = 0, t_write_mesh = 0;
+  std::size_t triangles = 0;
+  if (!o.ply.empty()) {
+    start = std::chrono::steady_clock::now();
+    const GridMesh mesh = triangulate(patch, {}, o.decode.threads);
+    triangles = mesh.triangles.size();
+    t_mesh = secondsSince(start);
+    start = std::chrono::steady_clock::now();
+    writePlyMesh(o.ply, patch, mesh);
+    t_write_mesh = secondsSince(start);
+  }
+
   std::printf("gridscan decode: %s, %d frames of %dx%d at %d bits (%s)\n", o.frames.c_str(),
               int(frames.frames.size()), frames.width(), frames.height(), frames.bit_depth,
               frames.sequence.text().c_str());
   printDecodeSummary(patch, maps);
   std::printf("  wrote        %s (%ju bytes)\n", o.out.c_str(),
               std::uintmax_t(std::filesystem::file_size(o.out)));
+  if (!o.ply.empty())
+    std::printf("  wrote        %s (%zu triangles, %ju bytes)\n", o.ply.c_str(), triangles,
+                std::uintmax_t(std::filesystem::file_size(o.ply)));
   std::printf(
       "  time         calibration %.1f ms, read frames %.1f ms, decoder setup %.1f ms, decode "
-      "%.1f ms, write %.1f ms\n",
+      "%.1f ms, write %.1f ms",
       1e3 * t_calib, 1e3 * t_read, 1e3 * t_setup, 1e3 * t_decode, 1e3 * t_write);
+  if (!o.ply.empty())
+    std::printf(", triangulate %.1f ms, write mesh %.1f ms", 1e3 * t_mesh, 1e3 * t_write_mesh);
+  std::printf("\n");
 }
 
 }  // namespace
@@ -85,6 +107,8 @@ void addDecodeCommand(CLI::App& app) {
       ->required();
   cmd->add_option("--calib", options.calib, "Rig calibration file (gridscan-rig JSON)")->required();
   cmd->add_option("-o,--out", options.out, "Output patch file (.gsp)")->required();
+  cmd->add_option("--ply", options.ply,
+                  "Also write the patch triangulated on its grid as a binary PLY mesh");
   cmd->add_option("--threads", options.decode.threads, "Decoder threads (0 = one per core)")
       ->check(CLI::Range(0, 1024))
       ->capture_default_str();

@@ -16,8 +16,10 @@
 #include <thread>
 #include <vector>
 
+#include "pipeline/geometry/triangulate.h"
 #include "pipeline/io/frame_set_file.h"
 #include "pipeline/io/gsp_file.h"
+#include "pipeline/io/ply_export.h"
 #include "tests/support/error_text.h"
 
 namespace gridscan {
@@ -155,6 +157,7 @@ TEST_F(Cli, DecodeWritesThePatch) {
   EXPECT_CONTAINS(run.out, "acquisition ratio");
   EXPECT_CONTAINS(run.out, "low modulation");
   EXPECT_CONTAINS(run.out, "time");
+  EXPECT_FALSE(fs::exists(dir / "plane.ply"));  // no mesh unless asked for
 
   const DepthPatch patch = readPatchFile(gsp);
   const DepthPatch truth = readPatchFile(frames() / "truth_depth.gsp");
@@ -173,6 +176,32 @@ TEST_F(Cli, DecodeWritesThePatch) {
   EXPECT_GT(double(both), 0.9 * double(truth.validCount()));
   ASSERT_GT(both, 0u);
   EXPECT_LT(std::sqrt(sum2 / double(both)), 0.1);  // mm
+}
+
+TEST_F(Cli, DecodeWritesTheGridMeshWhenAsked) {
+  const fs::path gsp = dir / "meshed.gsp", ply = dir / "meshed.ply";
+  const RunResult run =
+      gridscan({"decode", frames().string(), "--calib", (frames() / "rig.json").string(), "-o",
+                gsp.string(), "--ply", ply.string()},
+               dir / "log_ply");
+  ASSERT_EQ(run.status, 0) << run.out << run.err;
+  // The PLY is the grid triangulation of the patch the .gsp holds (float depth, stored exactly).
+  const DepthPatch patch = readPatchFile(gsp);
+  const GridMesh mesh = triangulate(patch);
+  const PlyData data = readPly(ply);
+  ASSERT_GT(mesh.triangles.size(), 0u);
+  EXPECT_EQ(data.faces.size(), mesh.triangles.size());
+  EXPECT_CONTAINS(run.out, std::to_string(mesh.triangles.size()) + " triangles");
+  EXPECT_CONTAINS(run.out, "triangulate");
+  ASSERT_FALSE(data.vertices.empty());
+  const std::array<std::uint32_t, 3>& face = data.faces.front();
+  const auto& t = mesh.triangles.front();
+  // Vertices are the used pixels in ascending order: the first face's points are the patch's.
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector3f p = patch.point(int(t[k] % std::uint32_t(patch.width())),
+                                          int(t[k] / std::uint32_t(patch.width())));
+    EXPECT_EQ(data.vertices[face[std::size_t(k)]], p) << k;
+  }
 }
 
 TEST_F(Cli, BrokenFrameSetsFailClearly) {
