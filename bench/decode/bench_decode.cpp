@@ -446,10 +446,12 @@ int run(const char* out_path) {
               "sum, peak, atan2, A, B^2 (PhaseShiftRow::run); " +
                   stage_note});
   report.add({"decode_stage_unwrap", stage_unwrap, "ms", "", std::nullopt,
-              "heterodyne temporal unwrapping (TemporalUnwrap::unwrapRow); " + stage_note});
+              "which 16-pixel chunks the masks leave (liveChunks), then heterodyne temporal "
+              "unwrapping of those (TemporalUnwrap::unwrapRow); " +
+                  stage_note});
   report.add({"decode_stage_triangulate", stage_triangulate, "ms", "", std::nullopt,
-              format("column triangulation with %d Newton steps for the projector's distortion "
-                     "(ProjectorTriangulation::columnRow); ",
+              format("column triangulation of the live chunks with %d Newton steps for the "
+                     "projector's distortion (ProjectorTriangulation::columnRow); ",
                      stages.newtonSteps()) +
                   stage_note});
   report.add(
