@@ -24,6 +24,7 @@
 #include "bench/report.h"
 #include "bench/timing.h"
 #include "pipeline/decode/fringe_decoder.h"
+#include "pipeline/decode/fused_heterodyne.h"
 #include "pipeline/decode/phase_shift.h"
 #include "pipeline/decode/projector_triangulation.h"
 #include "pipeline/decode/simd.h"
@@ -102,11 +103,14 @@ SimdPath simdPath() {
                       : v3 ? "arch=x86-64-v3 (AVX2 + FMA)"
                            : "default (x86-64 baseline, SSE2)";
   p.text = format(
-      "SIMD: GCC auto-vectorised row loops (no Highway), built as target_clones default / "
-      "arch=x86-64-v3 / arch=x86-64-v4; this CPU: avx512f %s, avx2 %s, fma %s, x86-64-v3 %s, "
-      "x86-64-v4 %s, so the loader picks the %s clone",
+      "SIMD: the fused kernel (GCC vector extensions, 16 floats, its file built with "
+      "-march=x86-64-v4) when the CPU has AVX-512, else GCC auto-vectorised row loops built as "
+      "target_clones default / arch=x86-64-v3 / arch=x86-64-v4 (no Highway); this CPU: avx512f "
+      "%s, avx2 %s, fma %s, x86-64-v3 %s, x86-64-v4 %s; so this decode runs %s, and the row "
+      "passes (with DecodeMaps) the %s clone",
       avx512f ? "yes" : "no", avx2 ? "yes" : "no", fma ? "yes" : "no", v3 ? "yes" : "no",
-      v4 ? "yes" : "no", clone);
+      v4 ? "yes" : "no", detail::fusedHeterodyneAvailable() ? "the fused kernel" : "the row passes",
+      clone);
   return p;
 #else
   return {1, "SIMD: no target clones on this compiler/architecture (the default build only)"};
@@ -270,14 +274,16 @@ int run(const char* out_path) {
   std::vector<std::byte> scratch(3 * std::size_t(width) * std::size_t(height) * sizeof(float));
   // The decoder writes into a patch it is given (reusing its grids, as a stream of frame sets
   // does) or returns a new one (fresh memory: page faults).
-  DepthPatch reused1(model.camera), reused_all(model.camera);
+  DepthPatch reused1(model.camera), reused_all(model.camera), with_maps(model.camera);
+  DecodeMaps maps;
   StageSplit stages(model, sequence, frames);
   const std::vector<Timing> ms = interleaved(
       kRounds,
       {[&] { readOnce(frame_bytes, {}); }, [&] { readOnce(frame_bytes, scratch); },
        [&] { decoder1.decode(frames, reused1); }, [&] { decoder_all.decode(frames, reused_all); },
        [&] { sink += std::uint64_t(decoder1.decode(frames).width()); },
-       [&] { sink += std::uint64_t(decoder_all.decode(frames).width()); }, [&] { stages.run(); }});
+       [&] { sink += std::uint64_t(decoder_all.decode(frames).width()); }, [&] { stages.run(); },
+       [&] { decoder1.decode(frames, with_maps, &maps); }});
   const double floor_ms = ms[0].wall_ms, floor_rw_ms = ms[1].wall_ms, ours1_ms = ms[2].wall_ms,
                ours_all_ms = ms[3].wall_ms, fresh1_ms = ms[4].wall_ms, fresh_all_ms = ms[5].wall_ms;
   // Page faults of one decode once warm, into the reused patch and into a new one.
@@ -436,11 +442,12 @@ int run(const char* out_path) {
                stage_triangulate = stages.triangulateMs();
   const double stage_sum = stage_phase + stage_unwrap + stage_triangulate;
   const std::string stage_note = format(
-      "the decoder's own row functions (pipeline/decode internals), called per row as "
+      "the decoder's row passes (pipeline/decode internals, the path of a decode with DecodeMaps; "
+      "without them the fused kernel decodes, decode_1_thread_vs_row_passes), called per row as "
       "FringeDecoder::decode calls them, 1 thread, each stage's time summed over the %d rows "
       "(a clock read between stages), median of the %d interleaved rounds; the stages add up to "
-      "%.2f ms of the whole decode's %.2f ms",
-      height, kRounds, stage_sum, ours1_ms);
+      "%.2f ms of the row passes' whole decode's %.2f ms",
+      height, kRounds, stage_sum, ms[7].wall_ms);
   report.add({"decode_stage_phase", stage_phase, "ms", "", std::nullopt,
               "per frequency: its 4 frame rows converted to float in L1, then one pass for S, C, "
               "sum, peak, atan2, A, B^2 (PhaseShiftRow::run); " +
@@ -454,14 +461,23 @@ int run(const char* out_path) {
                      "projector's distortion (ProjectorTriangulation::columnRow); ",
                      stages.newtonSteps()) +
                   stage_note});
+  const double row_passes_ms = ms[7].wall_ms;
   report.add(
-      {"decode_stage_rest", ours1_ms - ms[6].wall_ms, "ms", "", std::nullopt,
-       format("the whole 1-thread decode (into a reused patch, %.2f ms) minus the stage split's "
-              "pass (%.2f ms, its clock reads included), same rounds: the last pass (masks, "
-              "status, NaN for invalid depth, A and B scaled), and writing the outputs to the "
-              "patch's grids in memory where the split keeps them in row buffers in L1; the "
-              "same by CPU time of the thread: %.2f - %.2f = %.2f ms",
-              ours1_ms, ms[6].wall_ms, ms[2].cpu_ms, ms[6].cpu_ms, ms[2].cpu_ms - ms[6].cpu_ms)});
+      {"decode_stage_rest", row_passes_ms - ms[6].wall_ms, "ms", "", std::nullopt,
+       format("the row passes' whole 1-thread decode with DecodeMaps (%.2f ms) minus the stage "
+              "split's pass (%.2f ms, its clock reads included), same rounds: the last pass "
+              "(masks, status, NaN for invalid depth, A and B scaled), writing the outputs and "
+              "the maps to their grids in memory where the split keeps them in row buffers in L1; "
+              "the same by CPU time of the thread: %.2f - %.2f = %.2f ms",
+              row_passes_ms, ms[6].wall_ms, ms[7].cpu_ms, ms[6].cpu_ms,
+              ms[7].cpu_ms - ms[6].cpu_ms)});
+  report.add({"decode_1_thread_vs_row_passes", ours1_ms, "ms",
+              "the row passes with DecodeMaps (wrapped phases, projector coordinates, status), "
+              "1 thread",
+              row_passes_ms,
+              "the decode without DecodeMaps takes the fused one-pass kernel "
+              "(pipeline/decode/fused_heterodyne.h); asked for the maps, the decoder runs its row "
+              "passes, which the stage split above times"});
 
   report.write(out_path);
   return 0;

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "pipeline/core/error.h"
+#include "pipeline/decode/fused_heterodyne.h"
 #include "pipeline/decode/phase_shift.h"
 #include "pipeline/decode/projector_triangulation.h"
 #include "pipeline/decode/simd.h"
@@ -106,10 +107,14 @@ struct FringeDecoder::State {
   DecodeOptions options;
   detail::ProjectorTriangulation triangulation;
   std::vector<AxisFrames> axes;  // kU first
+  bool fused = false;            // the sequence suits fused_heterodyne.h
 
   template <typename T>
   void decodeRows(const std::vector<const Grid<T>*>& frames, int v0, int v1,
                   const Thresholds& thresholds, DepthPatch& patch, DecodeMaps* maps) const;
+  template <typename T>
+  void decodeRowsFused(const std::vector<const Grid<T>*>& frames, int v0, int v1,
+                       const Thresholds& thresholds, DepthPatch& patch) const;
 };
 
 FringeDecoder::FringeDecoder(const RigModel& rig, const PatternSequence& sequence,
@@ -145,6 +150,11 @@ FringeDecoder::FringeDecoder(const RigModel& rig, const PatternSequence& sequenc
     }
     state_->axes.push_back(std::move(a));
   }
+  const AxisFrames& first = state_->axes.front();
+  state_->fused = state_->axes.size() == 1 && first.gray.empty() &&
+                  first.unwrap.codec() == PatternCodec::kHeterodyne &&
+                  detail::fusedHeterodyneAvailable() &&
+                  detail::fusedHeterodyneSupports(steps, first.unwrap.frequencies());
 }
 
 FringeDecoder::~FringeDecoder() = default;
@@ -162,9 +172,37 @@ const DecodeOptions& FringeDecoder::options() const {
 }
 
 template <typename T>
+void FringeDecoder::State::decodeRowsFused(const std::vector<const Grid<T>*>& frames, int v0,
+                                           int v1, const Thresholds& thresholds,
+                                           DepthPatch& patch) const {
+  const int width = patch.width();
+  const AxisFrames& axis = axes.front();
+  const detail::FusedHeterodyne f{&axis.unwrap.heterodynePlan(), &triangulation.constants(),
+                                  triangulation.columnSteps(),   thresholds.mask,
+                                  thresholds.extent_u,           sequence.spec().steps,
+                                  axis.unwrap.frequencies()};
+  const CameraModel& camera = *rig.camera;
+  // The frame rows as float, frequency-major in step order (a few tens of KB, in L1 and L2).
+  const std::size_t rows = std::size_t(f.frequencies * f.steps), w = std::size_t(width);
+  std::vector<float> converted(rows * w);
+  std::vector<const float*> samples;
+  for (std::size_t n = 0; n < rows; ++n) samples.push_back(converted.data() + n * w);
+  for (int v = v0; v < v1; ++v) {
+    std::size_t n = 0;
+    for (const std::vector<int>& steps : axis.phase)
+      for (int k : steps)
+        detail::convertRow(frames[std::size_t(k)]->row(v), width, converted.data() + n++ * w);
+    detail::fusedHeterodyneRow(f, samples.data(), camera.rayX().row(v), camera.rayY().row(v), width,
+                               patch.depth().row(v), patch.texture()->row(v),
+                               patch.confidence()->row(v));
+  }
+}
+
+template <typename T>
 void FringeDecoder::State::decodeRows(const std::vector<const Grid<T>*>& frames, int v0, int v1,
                                       const Thresholds& thresholds, DepthPatch& patch,
                                       DecodeMaps* maps) const {
+  if (fused && !maps) return decodeRowsFused(frames, v0, v1, thresholds, patch);
   const int width = patch.width();
   const std::size_t frequencies = sequence.spec().periods.size();
   const int steps = sequence.spec().steps;

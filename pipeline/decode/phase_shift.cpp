@@ -10,48 +10,6 @@
 namespace gridscan::detail {
 namespace {
 
-constexpr int kMaxFusedSteps = 8;
-
-// sin and cos of 2 pi n / N for N = 3..8 as constants, with the exact zeros and ones of N = 3, 4,
-// 6 and 8, so the fused sums skip the zero terms and add the unit ones (the compiler may not fold
-// x * 0 under IEEE rules). Row N - 3.
-constexpr float kSin[6][kMaxFusedSteps] = {
-    {0.0f, 0.866025404f, -0.866025404f},
-    {0.0f, 1.0f, 0.0f, -1.0f},
-    {0.0f, 0.951056516f, 0.587785252f, -0.587785252f, -0.951056516f},
-    {0.0f, 0.866025404f, 0.866025404f, 0.0f, -0.866025404f, -0.866025404f},
-    {0.0f, 0.781831482f, 0.974927912f, 0.433883739f, -0.433883739f, -0.974927912f, -0.781831482f},
-    {0.0f, 0.707106781f, 1.0f, 0.707106781f, 0.0f, -0.707106781f, -1.0f, -0.707106781f},
-};
-constexpr float kCos[6][kMaxFusedSteps] = {
-    {1.0f, -0.5f, -0.5f},
-    {1.0f, 0.0f, -1.0f, 0.0f},
-    {1.0f, 0.309016994f, -0.809016994f, -0.809016994f, 0.309016994f},
-    {1.0f, 0.5f, -0.5f, -1.0f, -0.5f, 0.5f},
-    {1.0f, 0.623489802f, -0.222520934f, -0.900968868f, -0.900968868f, -0.222520934f, 0.623489802f},
-    {1.0f, 0.707106781f, 0.0f, -0.707106781f, -1.0f, -0.707106781f, 0.0f, 0.707106781f},
-};
-
-// acc += x * w for a constant w, as an add, a subtraction or nothing where w is 1, -1 or 0.
-template <float W>
-GRIDSCAN_DECODE_INLINE void addScaled(float& acc, float x) {
-  if constexpr (W == 1.0f)
-    acc += x;
-  else if constexpr (W == -1.0f)
-    acc -= x;
-  else if constexpr (W != 0.0f)
-    acc += x * W;
-}
-
-// The phase, A and B^2 of one pixel from S, C and the sum; A and B^2 added to the row's (one square
-// root at the end, over the frequencies' sum, instead of one per frequency).
-inline void finishPixel(float s, float c, float sum, float inv_n, float& phase, float& background,
-                        float& modulation) {
-  phase = atan2Approx(s, c);
-  background += sum * inv_n;
-  modulation += (4 * inv_n * inv_n) * (s * s + c * c);
-}
-
 // Samples to float, one frame row at a time, into a row buffer that stays in L1. Fed the 8-bit
 // samples directly, GCC sizes the phase loop's vectors by them (64 pixels a vector on AVX-512, four
 // registers per float value) and spills; over float rows it takes 16 pixels a vector.
@@ -60,33 +18,17 @@ GRIDSCAN_DECODE_INLINE void convert(const T* __restrict samples, int width, floa
   for (int u = 0; u < width; ++u) out[u] = float(samples[u]);
 }
 
-GRIDSCAN_DECODE_LOOP void convertRow(const std::uint8_t* samples, int width,
-                                     float* __restrict out) {
-  convert(samples, width, out);
-}
-
-GRIDSCAN_DECODE_LOOP void convertRow(const std::uint16_t* samples, int width,
-                                     float* __restrict out) {
-  convert(samples, width, out);
-}
-
 // The outputs are __restrict in the clone's own parameters: GCC drops it from an inlined
 // function's.
 template <int N>
 GRIDSCAN_DECODE_INLINE void fused(const float* const* __restrict rows, int width,
                                   float* __restrict phase, float* __restrict background,
                                   float* __restrict modulation, float* __restrict peak) {
-  const float inv_n = 1.0f / N;
   for (int u = 0; u < width; ++u) {
     float s = 0, c = 0, sum = 0, top = peak[u];
-    [&]<int... n>(std::integer_sequence<int, n...>) {
-      ((addScaled<kSin[N - 3][n]>(s, rows[n][u]), addScaled<kCos[N - 3][n]>(c, rows[n][u]),
-        sum += rows[n][u], top = top > rows[n][u] ? top : rows[n][u]),
-       ...);
-    }
-    (std::make_integer_sequence<int, N>{});
+    phaseSums<N>([&](int n) GRIDSCAN_DECODE_LAMBDA { return rows[n][u]; }, s, c, sum, top);
     peak[u] = top;
-    finishPixel(s, c, sum, inv_n, phase[u], background[u], modulation[u]);
+    finishPixel(s, c, sum, 1.0f / N, phase[u], background[u], modulation[u]);
   }
 }
 
@@ -162,6 +104,16 @@ GRIDSCAN_DECODE_INLINE bool unmasked(const MaskThresholds& t, float scale, float
 }
 
 }  // namespace
+
+GRIDSCAN_DECODE_LOOP void convertRow(const std::uint8_t* samples, int width,
+                                     float* __restrict out) {
+  convert(samples, width, out);
+}
+
+GRIDSCAN_DECODE_LOOP void convertRow(const std::uint16_t* samples, int width,
+                                     float* __restrict out) {
+  convert(samples, width, out);
+}
 
 GRIDSCAN_DECODE_LOOP void liveChunks(const MaskThresholds& t, float scale,
                                      const float* background_sum, const float* modulation_sum,

@@ -9,9 +9,79 @@
 #pragma once
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
+#include "pipeline/decode/simd.h"
+
 namespace gridscan::detail {
+
+constexpr int kMaxFusedSteps = 8;
+
+// sin and cos of 2 pi n / N for N = 3..8 as constants, with the exact zeros and ones of N = 3, 4,
+// 6 and 8, so the fused sums skip the zero terms and add the unit ones (the compiler may not fold
+// x * 0 under IEEE rules). Row N - 3.
+constexpr float kPhaseSin[6][kMaxFusedSteps] = {
+    {0.0f, 0.866025404f, -0.866025404f},
+    {0.0f, 1.0f, 0.0f, -1.0f},
+    {0.0f, 0.951056516f, 0.587785252f, -0.587785252f, -0.951056516f},
+    {0.0f, 0.866025404f, 0.866025404f, 0.0f, -0.866025404f, -0.866025404f},
+    {0.0f, 0.781831482f, 0.974927912f, 0.433883739f, -0.433883739f, -0.974927912f, -0.781831482f},
+    {0.0f, 0.707106781f, 1.0f, 0.707106781f, 0.0f, -0.707106781f, -1.0f, -0.707106781f},
+};
+constexpr float kPhaseCos[6][kMaxFusedSteps] = {
+    {1.0f, -0.5f, -0.5f},
+    {1.0f, 0.0f, -1.0f, 0.0f},
+    {1.0f, 0.309016994f, -0.809016994f, -0.809016994f, 0.309016994f},
+    {1.0f, 0.5f, -0.5f, -1.0f, -0.5f, 0.5f},
+    {1.0f, 0.623489802f, -0.222520934f, -0.900968868f, -0.900968868f, -0.222520934f, 0.623489802f},
+    {1.0f, 0.707106781f, 0.0f, -0.707106781f, -1.0f, -0.707106781f, 0.0f, 0.707106781f},
+};
+
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"  // see simd.h
+
+// acc += x * w for a constant w, as an add, a subtraction or nothing where w is 1, -1 or 0.
+template <float W, typename V>
+GRIDSCAN_DECODE_INLINE void addScaled(V& acc, V x) {
+  if constexpr (W == 1.0f)
+    acc += x;
+  else if constexpr (W == -1.0f)
+    acc -= x;
+  else if constexpr (W != 0.0f)
+    acc += x * W;
+}
+
+// One frequency's N samples of a pixel, or of 16 (V = Floats, simd.h), `sample(n)`, added to S, C
+// and the sum (which start at zero), and the largest raised into `peak`.
+template <int N, typename V, typename Sample>
+GRIDSCAN_DECODE_INLINE void phaseSums(Sample&& sample, V& s, V& c, V& sum, V& peak) {
+  [&]<int... n>(std::integer_sequence<int, n...>) GRIDSCAN_DECODE_LAMBDA {
+    ((addScaled<kPhaseSin[N - 3][n]>(s, sample(n)), addScaled<kPhaseCos[N - 3][n]>(c, sample(n)),
+      sum += sample(n), peak = ifLess(sample(n), peak, peak, sample(n))),
+     ...);
+  }
+  (std::make_integer_sequence<int, N>{});
+}
+
+// A and B^2 of one frequency added to the pixel's (one square root at the end, over the
+// frequencies' sum, instead of one per frequency).
+template <typename V>
+GRIDSCAN_DECODE_INLINE void addModulation(V s, V c, V sum, float inv_n, V& background,
+                                          V& modulation) {
+  background += sum * inv_n;
+  modulation += (4 * inv_n * inv_n) * (s * s + c * c);
+}
+
+// The phase from S and C, with A and B^2 added.
+template <typename V>
+GRIDSCAN_DECODE_INLINE void finishPixel(V s, V c, V sum, float inv_n, V& phase, V& background,
+                                        V& modulation) {
+  phase = atan2Approx(s, c);
+  addModulation(s, c, sum, inv_n, background, modulation);
+}
+
+#pragma GCC diagnostic pop
 
 class PhaseShiftRow {
  public:
@@ -36,6 +106,10 @@ class PhaseShiftRow {
   // N <= 8: the N rows as float; longer sequences: S, C and the sum.
   std::vector<float> buffer_;
 };
+
+// A frame row's samples as float.
+void convertRow(const std::uint8_t* samples, int width, float* out);
+void convertRow(const std::uint16_t* samples, int width, float* out);
 
 // Takes a frame row that only counts for saturation (Gray code frames) into `peak`.
 void trackPeak(const std::uint8_t* samples, int width, float* peak);

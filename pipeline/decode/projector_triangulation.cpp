@@ -19,66 +19,11 @@ constexpr int kMaxSteps = 6;
 // 1e-5 px that float rounding alone leaves.
 constexpr double kStepTolerancePx = 2e-4;
 
-struct Ray {
-  float wx, wy, wz;
-};
-
-inline Ray rotate(const Constants& k, float x, float y) {
-  return {k.r[0] * x + k.r[1] * y + k.r[2], k.r[3] * x + k.r[4] * y + k.r[5],
-          k.r[6] * x + k.r[7] * y + k.r[8]};
-}
-
-inline float radial(const Constants& k, float r2) {
-  return 1 + r2 * (k.k1 + r2 * (k.k2 + r2 * k.k3));
-}
-
-// Depth of the point on the camera ray whose projector x_n is s, or NaN when it is not in front of
-// both devices.
-inline float depthAt(const Constants& k, const Ray& w, float s) {
-  const float z = (k.t[0] - k.t[2] * s) / (w.wz * s - w.wx);
-  return z > 0 && w.wz * z + k.t[2] > 0 ? z : kNaN;
-}
-
-// The epipolar line y_n = m x_n + c of a camera ray (w = R r) in the projector's normalised plane:
-// it joins the homogeneous points t (the epipole) and w (the vanishing point), so its coefficients
-// are t x w, and one division normalises them.
-inline void epipolarLine(const Constants& k, const Ray& w, float& m, float& c) {
-  const float l0 = k.t[1] * w.wz - k.t[2] * w.wy;
-  const float l1 = k.t[2] * w.wx - k.t[0] * w.wz;
-  const float l2 = k.t[0] * w.wy - k.t[1] * w.wx;
-  const float inv = -1 / l1;
-  m = l0 * inv;
-  c = l2 * inv;
-}
-
-// The column solve has one division left (the depth) besides the line's: 1 / (1 + e) for the
-// start and for the Newton step is the series 1 - e + e^2 (- e^3), exact to the fourth order of
-// the distortion's few percent; the constructor's step count check covers what it leaves.
 template <int kSteps, typename Count>
 GRIDSCAN_DECODE_INLINE void column(const Constants& k, const float* rx, const float* ry,
                                    const float* up, int u0, Count n, float* __restrict depth) {
-  const float inv_fx = 1 / k.fx;
-  for (int u = u0; u < u0 + n; ++u) {
-    const Ray w = rotate(k, rx[u], ry[u]);
-    float m, c;
-    epipolarLine(k, w, m, c);
-    const float ud = (up[u] - k.cx) * inv_fx;
-    const float y0 = m * ud + c;
-    const float e = radial(k, ud * ud + y0 * y0) - 1;
-    float s = ud * (1 - e * (1 - e * (1 - e)));
-    for (int i = 0; i < kSteps; ++i) {
-      const float yn = m * s + c;
-      const float r2 = s * s + yn * yn;
-      const float rad = radial(k, r2);
-      const float drad = k.k1 + r2 * (2 * k.k2 + 3 * k.k3 * r2);
-      const float f = s * rad + 2 * k.p1 * s * yn + k.p2 * (r2 + 2 * s * s) - ud;
-      const float j00 = rad + 2 * s * s * drad + 2 * k.p1 * yn + 6 * k.p2 * s;
-      const float j01 = 2 * s * yn * drad + 2 * k.p1 * s + 2 * k.p2 * yn;
-      const float d = j00 + m * j01 - 1;
-      s -= f * (1 - d * (1 - d));
-    }
-    depth[u] = depthAt(k, w, s);
-  }
+  for (int u = u0; u < u0 + n; ++u)
+    depth[u] = columnPixel(k, rx[u], ry[u], up[u], std::integral_constant<int, kSteps>{});
 }
 
 template <int kSteps>
@@ -138,7 +83,7 @@ GRIDSCAN_DECODE_INLINE void pixel(const Constants& k, const float* rx, const flo
                                   float* __restrict depth) {
   const float inv_fx = 1 / k.fx, inv_fy = 1 / k.fy;
   for (int u = u0; u < u0 + n; ++u) {
-    const Ray w = rotate(k, rx[u], ry[u]);
+    const ProjectorRay<float> w = rotate(k, rx[u], ry[u]);
     float m, c;
     epipolarLine(k, w, m, c);
     float x = (up[u] - k.cx) * inv_fx, y = (vp[u] - k.cy) * inv_fy;

@@ -17,10 +17,12 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 
 #include <Eigen/Core>
 
 #include "pipeline/core/rig_model.h"
+#include "pipeline/decode/simd.h"
 
 namespace gridscan::detail {
 
@@ -50,6 +52,7 @@ class ProjectorTriangulation {
     float r[9], t[3];
     float fx, fy, cx, cy, k1, k2, k3, p1, p2;
   };
+  const Constants& constants() const { return k_; }
 
  private:
   RigModel rig_;
@@ -57,5 +60,82 @@ class ProjectorTriangulation {
   int column_steps_ = 1;
   int pixel_steps_ = 1;
 };
+
+// The per-pixel steps of the row functions, for one float or 16 (V = Floats, simd.h).
+
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"  // see simd.h
+template <typename V>
+struct ProjectorRay {
+  V wx, wy, wz;  // the camera ray (x, y, 1) rotated into the projector frame
+};
+
+template <typename V>
+GRIDSCAN_DECODE_INLINE ProjectorRay<V> rotate(const ProjectorTriangulation::Constants& k, V x,
+                                              V y) {
+  return {k.r[0] * x + k.r[1] * y + k.r[2], k.r[3] * x + k.r[4] * y + k.r[5],
+          k.r[6] * x + k.r[7] * y + k.r[8]};
+}
+
+template <typename V>
+GRIDSCAN_DECODE_INLINE V radial(const ProjectorTriangulation::Constants& k, V r2) {
+  return 1 + r2 * (k.k1 + r2 * (k.k2 + r2 * k.k3));
+}
+
+// Depth of the point on the camera ray whose projector x_n is s, or NaN when it is not in front of
+// both devices.
+template <typename V>
+GRIDSCAN_DECODE_INLINE V depthAt(const ProjectorTriangulation::Constants& k,
+                                 const ProjectorRay<V>& w, V s) {
+  const V z = (k.t[0] - k.t[2] * s) / (w.wz * s - w.wx);
+  const V zero{}, nan = splat<V>(std::numeric_limits<float>::quiet_NaN());
+  return select((z > zero) & (w.wz * z + k.t[2] > zero), z, nan);
+}
+
+// The epipolar line y_n = m x_n + c of a camera ray (w = R r) in the projector's normalised plane:
+// it joins the homogeneous points t (the epipole) and w (the vanishing point), so its coefficients
+// are t x w, and one division normalises them.
+template <typename V>
+GRIDSCAN_DECODE_INLINE void epipolarLine(const ProjectorTriangulation::Constants& k,
+                                         const ProjectorRay<V>& w, V& m, V& c) {
+  const V l0 = k.t[1] * w.wz - k.t[2] * w.wy;
+  const V l1 = k.t[2] * w.wx - k.t[0] * w.wz;
+  const V l2 = k.t[0] * w.wy - k.t[1] * w.wx;
+  const V inv = -1 / l1;
+  m = l0 * inv;
+  c = l2 * inv;
+}
+
+// The depth of camera ray (rx, ry) from the distorted projector column up. The column solve has
+// one division left (the depth) besides the line's: 1 / (1 + e) for the start and for the Newton
+// step is the series 1 - e + e^2 (- e^3), exact to the fourth order of the distortion's few
+// percent; the constructor's step count check covers what it leaves. `steps` is an
+// std::integral_constant in the row loops (a constant count vectorises) or an int.
+template <typename V, typename Steps>
+GRIDSCAN_DECODE_INLINE V columnPixel(const ProjectorTriangulation::Constants& k, V rx, V ry, V up,
+                                     Steps steps) {
+  const float inv_fx = 1 / k.fx;
+  const ProjectorRay<V> w = rotate(k, rx, ry);
+  V m, c;
+  epipolarLine(k, w, m, c);
+  const V ud = (up - k.cx) * inv_fx;
+  const V y0 = m * ud + c;
+  const V e = radial(k, ud * ud + y0 * y0) - 1;
+  V s = ud * (1 - e * (1 - e * (1 - e)));
+  for (int i = 0; i < steps; ++i) {
+    const V yn = m * s + c;
+    const V r2 = s * s + yn * yn;
+    const V rad = radial(k, r2);
+    const V drad = k.k1 + r2 * (2 * k.k2 + 3 * k.k3 * r2);
+    const V f = s * rad + 2 * k.p1 * s * yn + k.p2 * (r2 + 2 * s * s) - ud;
+    const V j00 = rad + 2 * s * s * drad + 2 * k.p1 * yn + 6 * k.p2 * s;
+    const V j01 = 2 * s * yn * drad + 2 * k.p1 * s + 2 * k.p2 * yn;
+    const V d = j00 + m * j01 - 1;
+    s -= f * (1 - d * (1 - d));
+  }
+  return depthAt(k, w, s);
+}
+
+#pragma GCC diagnostic pop
 
 }  // namespace gridscan::detail

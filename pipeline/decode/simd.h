@@ -31,29 +31,77 @@ namespace gridscan::detail {
 constexpr float kPi = std::numbers::pi_v<float>;
 constexpr float kTwoPi = 2 * std::numbers::pi_v<float>;
 
+// The per-pixel expressions below are written once for V = float (row loops GCC vectorises) and
+// V = Floats (the fused kernel's explicit vectors): sixteen floats as one value, GCC vector
+// extensions, which each clone lowers to its own registers (four SSE, two AVX2 or one AVX-512).
+// Floats values pass between always-inlined functions only, so no ABI is crossed (-Wpsabi
+// warns that one would change with AVX-512).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"
+using Floats = float __attribute__((vector_size(64)));
+using Mask = std::int32_t __attribute__((vector_size(64)));  // the lanes' bits
+
+template <typename V>
+GRIDSCAN_DECODE_INLINE V splat(float x) {
+  if constexpr (std::is_same_v<V, float>)
+    return x;
+  else
+    return V{} + x;  // x + 0 is x for every x but -0, which no caller splats
+}
+
+GRIDSCAN_DECODE_INLINE float absValue(float x) {
+  return std::fabs(x);
+}
+GRIDSCAN_DECODE_INLINE Floats absValue(Floats x) {
+  return (Floats)((Mask)x & 0x7fffffff);
+}
+template <typename V>
+using MaskOf = decltype(V{} < V{});  // bool, or -1 / 0 per lane
+
+GRIDSCAN_DECODE_INLINE float select(bool m, float a, float b) {
+  return m ? a : b;
+}
+GRIDSCAN_DECODE_INLINE Floats select(Mask m, Floats a, Floats b) {
+  return m ? a : b;
+}
+
+// x where a < b (a <= b), else y.
+template <typename V>
+GRIDSCAN_DECODE_INLINE V ifLess(V a, V b, V x, V y) {
+  return a < b ? x : y;
+}
+template <typename V>
+GRIDSCAN_DECODE_INLINE V ifLessEqual(V a, V b, V x, V y) {
+  return a <= b ? x : y;
+}
+
 // x rounded to the nearest integer (ties to even), as a float, for |x| < 2^22: adding and
 // subtracting 1.5 * 2^23 leaves no fraction bits. Plain arithmetic, so it vectorises on SSE2 too
 // (std::nearbyint needs SSE4.1), and NaN stays NaN instead of becoming an undefined integer.
-inline float roundNearest(float x) {
+template <typename V>
+GRIDSCAN_DECODE_INLINE V roundNearest(V x) {
   constexpr float kMagic = 12582912.0f;
   return (x + kMagic) - kMagic;
 }
 
 // atan2(y, x) in [-pi, pi] to within 2e-6 rad: a degree-11 odd minimax polynomial for atan on
-// [0, 1] and the octant folded back by blends. atan2(0, 0) is NaN (the pixel has no modulation and
-// is masked anyway).
-inline float atan2Approx(float y, float x) {
-  const float ax = std::fabs(x), ay = std::fabs(y);
-  const float big = ax > ay ? ax : ay, small = ax > ay ? ay : ax;
-  const float t = small / big, s = t * t;
-  float r =
-      t * (0.99997726f +
-           s * (-0.33262347f +
-                s * (0.19354346f + s * (-0.11643287f + s * (0.05265332f + s * -0.01172120f)))));
-  r = ay > ax ? kPi / 2 - r : r;
-  r = x < 0 ? kPi - r : r;
-  return y < 0 ? -r : r;
+// [0, 1] and the octant folded back by selects. atan2(0, 0) is NaN (the pixel has no modulation
+// and is masked anyway).
+template <typename V>
+GRIDSCAN_DECODE_INLINE V atan2Approx(V y, V x) {
+  const V zero{};
+  const V ax = absValue(x), ay = absValue(y);
+  const V big = ifLess(ay, ax, ax, ay), small = ifLess(ay, ax, ay, ax);
+  const V t = small / big, s = t * t;
+  V r = t * (0.99997726f +
+             s * (-0.33262347f +
+                  s * (0.19354346f + s * (-0.11643287f + s * (0.05265332f + s * -0.01172120f)))));
+  r = ifLess(ax, ay, kPi / 2 - r, r);
+  r = ifLess(x, zero, kPi - r, r);
+  return ifLess(y, zero, -r, r);
 }
+
+#pragma GCC diagnostic pop
 
 // Unwrapping and triangulation run over a row in chunks of kChunk pixels and skip a chunk in which
 // no pixel can be valid (every one dark, saturated or without modulation: background and shadow,

@@ -18,42 +18,15 @@ inline float cycles(float phase) {
   return phase * (1.0f / kTwoPi);
 }
 
-// The loops over levels and frequencies are unrolled (their counts are constants) so that only
-// the loop over pixels remains, and it vectorises.
 // Pixels [u0, u0 + n) of the row.
 template <int F, typename Count>
 GRIDSCAN_DECODE_INLINE void heterodyne(const HeterodynePlan& p, const float* const* phases, int u0,
                                        Count n, float* __restrict out) {
-  const float top = p.period[F - 1][0];
   for (int u = u0; u < u0 + n; ++u) {
-    float f[F][F];
+    float phase[F];
 #pragma GCC unroll 8
-    for (int i = 0; i < F; ++i) f[0][i] = cycles(phases[i][u]);
-#pragma GCC unroll 8
-    for (int l = 1; l < F; ++l)
-#pragma GCC unroll 8
-      for (int i = 0; i < F - l; ++i) {
-        const float d = f[l - 1][i] - f[l - 1][i + 1];
-        f[l][i] = d - roundNearest(d);
-      }
-    float estimate = top * f[F - 1][0];
-    estimate -= top * roundNearest((estimate - p.top_low) * p.inverse_top - 0.5f);
-    bool ok = true;
-#pragma GCC unroll 8
-    for (int l = F - 2; l >= 0; --l) {
-      float c[F];
-      float mean = 0;
-#pragma GCC unroll 8
-      for (int i = 0; i < F - l; ++i) {
-        const float period = p.period[l][i];
-        c[i] = period * (roundNearest(estimate * p.inverse_period[l][i] - f[l][i]) + f[l][i]);
-        mean += p.weight[l][i] * c[i];
-      }
-#pragma GCC unroll 8
-      for (int i = 0; i < F - l; ++i) ok &= std::fabs(c[i] - mean) <= p.tolerance[l][i];
-      estimate = mean;
-    }
-    out[u] = ok ? estimate : kNaN;
+    for (int i = 0; i < F; ++i) phase[i] = phases[i][u];
+    out[u] = heterodynePixel<F>(p, phase);
   }
 }
 

@@ -5,8 +5,10 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
+#include "pipeline/decode/simd.h"
 #include "pipeline/patterns/pattern_sequence.h"
 
 namespace gridscan::detail {
@@ -31,6 +33,48 @@ struct NumberTheoreticPlan {
   float wrap_above = 0;  // coordinates above this are below zero by one range
   float order_tolerance = 0;
 };
+
+// The heterodyne coordinate of one pixel, or of 16 (V = Floats, simd.h), from its F wrapped
+// phases in [-pi, pi]; NaN where a level's orders disagree. The loops over levels and frequencies
+// are unrolled (their counts are constants) so that in a row loop only the loop over pixels
+// remains, and it vectorises.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"  // see simd.h
+template <int F, typename V>
+GRIDSCAN_DECODE_INLINE V heterodynePixel(const HeterodynePlan& p, const V (&phase)[F]) {
+  const float top = p.period[F - 1][0];
+  V f[F][F];
+#pragma GCC unroll 8
+  for (int i = 0; i < F; ++i) f[0][i] = phase[i] * (1.0f / kTwoPi);  // in cycles
+#pragma GCC unroll 8
+  for (int l = 1; l < F; ++l)
+#pragma GCC unroll 8
+    for (int i = 0; i < F - l; ++i) {
+      const V d = f[l - 1][i] - f[l - 1][i + 1];
+      f[l][i] = d - roundNearest(d);
+    }
+  V estimate = top * f[F - 1][0];
+  estimate -= top * roundNearest((estimate - p.top_low) * p.inverse_top - 0.5f);
+  MaskOf<V> ok = V{} == V{};
+#pragma GCC unroll 8
+  for (int l = F - 2; l >= 0; --l) {
+    V c[F];
+    V mean{};
+#pragma GCC unroll 8
+    for (int i = 0; i < F - l; ++i) {
+      const float period = p.period[l][i];
+      c[i] = period * (roundNearest(estimate * p.inverse_period[l][i] - f[l][i]) + f[l][i]);
+      mean += p.weight[l][i] * c[i];
+    }
+#pragma GCC unroll 8
+    for (int i = 0; i < F - l; ++i)
+      ok = ok & (absValue(c[i] - mean) <= splat<V>(p.tolerance[l][i]));
+    estimate = mean;
+  }
+  return select(ok, estimate, splat<V>(std::numeric_limits<float>::quiet_NaN()));
+}
+
+#pragma GCC diagnostic pop
 
 class TemporalUnwrap {
  public:
@@ -63,6 +107,7 @@ class TemporalUnwrap {
                      float* coordinate) const;
 
   PatternCodec codec() const { return codec_; }
+  const HeterodynePlan& heterodynePlan() const { return heterodyne_; }
   int frequencies() const { return int(periods_.size()); }
   int grayBits() const { return gray_bits_; }
 

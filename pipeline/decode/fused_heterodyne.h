@@ -1,0 +1,47 @@
+// The decoder's one-pass path for its usual sequences (internal to pipeline/decode): heterodyne
+// unwrapping of vertical fringes, 3 to 8 steps at 2 to 4 frequencies, without DecodeMaps. A row is
+// decoded 16 pixels at a time in explicit vectors (simd.h) from its frame rows as float straight to
+// the patch's depth, texture and confidence: the N-step sums and the masks, and only where the
+// masks leave a pixel the atan2s, the unwrapping and the triangulation. It computes what the row
+// passes of FringeDecoder compute with the same expressions, so the same bits; those passes remain
+// for every other sequence and for DecodeMaps.
+#pragma once
+
+#include "pipeline/decode/phase_shift.h"
+#include "pipeline/decode/projector_triangulation.h"
+#include "pipeline/decode/temporal_unwrap.h"
+
+namespace gridscan::detail {
+
+// What a row needs besides its samples; the pointers are borrowed from the decoder.
+struct FusedHeterodyne {
+  const HeterodynePlan* plan;
+  const ProjectorTriangulation::Constants* triangulation;
+  int newton_steps;  // ProjectorTriangulation::columnSteps()
+  MaskThresholds mask;
+  float extent_u;  // projector columns
+  int steps, frequencies;
+};
+
+// Whether this build and CPU have the kernel: it is built for AVX-512 (x86-64-v4) only. Built for
+// AVX2, GCC 12 split its 16-lane masks lane by lane, and an SSE2 build was not timed, so other CPUs
+// take the row passes.
+bool fusedHeterodyneAvailable();
+
+// Whether fusedHeterodyneRow takes N steps at F frequencies.
+bool fusedHeterodyneSupports(int steps, int frequencies);
+
+// One camera row: `samples` holds its F * N frame rows as float (frequency-major, step order;
+// convertRow), `rx` and `ry` the row of the camera's ray table. Converting the samples inside the
+// kernel measured 2x slower: GCC 12 widens 8-bit vector lanes one at a time there.
+// Only when fusedHeterodyneAvailable().
+void fusedHeterodyneRow(const FusedHeterodyne& f, const float* const* samples, const float* rx,
+                        const float* ry, int width, float* depth, float* texture,
+                        float* confidence);
+
+// The AVX-512 build of the kernel (fused_heterodyne_kernel.cpp), which fusedHeterodyneRow calls.
+void fusedHeterodyneRowX86V4(const FusedHeterodyne& f, const float* const* samples, const float* rx,
+                             const float* ry, int width, float* depth, float* texture,
+                             float* confidence);
+
+}  // namespace gridscan::detail

@@ -1,0 +1,169 @@
+// The fused kernel (fused_heterodyne.h), built with -march=x86-64-v4 by pipeline/CMakeLists.txt:
+// in a file built for its target, GCC 12 makes clean AVX-512 code of the explicit vectors, where
+// inside target_clones it lowers the always-inline helpers for the baseline first and rebuilds
+// every blend lane by lane. Only always-inline templates and this file's internal functions are
+// used here, so no inline function built for AVX-512 can be linked in place of another file's.
+#include "pipeline/decode/fused_heterodyne.h"
+
+#include <cstdint>
+#include <cstring>
+#include <limits>
+
+#include "pipeline/decode/simd.h"
+
+namespace gridscan::detail {
+namespace {
+
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"  // see simd.h
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+constexpr int kLanes = int(sizeof(Floats) / sizeof(float));
+
+GRIDSCAN_DECODE_INLINE Floats loadFloats(const float* p) {
+  Floats v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
+GRIDSCAN_DECODE_INLINE void storeFloats(float* p, Floats v) {
+  std::memcpy(p, &v, sizeof v);
+}
+
+GRIDSCAN_DECODE_INLINE float sqrtValue(float x) {
+  return std::sqrt(x);
+}
+
+// Through an array: GCC vectorises the loop (one VSQRTPS on AVX-512), not lane accesses.
+GRIDSCAN_DECODE_INLINE Floats sqrtValue(Floats x) {
+  float lanes[kLanes];
+  std::memcpy(lanes, &x, sizeof lanes);
+  for (float& lane : lanes) lane = std::sqrt(lane);
+  std::memcpy(&x, lanes, sizeof x);
+  return x;
+}
+
+// Whether any lane of a 0 / 1 flag is 1, from its bits.
+GRIDSCAN_DECODE_INLINE bool anySet(float flag) {
+  return flag != 0;
+}
+
+GRIDSCAN_DECODE_INLINE bool anySet(Floats flags) {
+  std::uint64_t parts[sizeof(Floats) / 8];
+  std::memcpy(parts, &flags, sizeof flags);
+  std::uint64_t any = 0;
+  for (std::uint64_t part : parts) any |= part;
+  return any != 0;
+}
+
+// One pixel (V = float) or 16 (V = Floats); `load(row)` gives the row's value(s) at the pixel.
+// Every expression is the row passes' own (phase_shift.h, temporal_unwrap.h,
+// projector_triangulation.h, and FringeDecoder's last pass), in their order.
+template <int N, int F, typename V, typename Load>
+GRIDSCAN_DECODE_INLINE void decodePixels(const FusedHeterodyne& f, int newton_steps,
+                                         const float* const* samples, const float* rx,
+                                         const float* ry, Load&& load, V& depth, V& texture,
+                                         V& confidence) {
+  const float scale = 1.0f / float(F);
+  V s[F], c[F], background{}, modulation{}, peak{};
+#pragma GCC unroll 4
+  for (int k = 0; k < F; ++k) {
+    V sum{};
+    s[k] = V{};
+    c[k] = V{};
+    phaseSums<N>([&](int n) GRIDSCAN_DECODE_LAMBDA { return load(samples[k * N + n]); }, s[k], c[k],
+                 sum, peak);
+    addModulation(s[k], c[k], sum, 1.0f / N, background, modulation);
+  }
+  texture = background * scale;
+  confidence = sqrtValue(modulation * scale);
+  // The samples are finite, so these are the last pass's !(b < min), !(a < dark), !(peak >= sat),
+  // as a 0 / 1 flag.
+  const V zero{}, nan = splat<V>(kNaN);
+  const V unmasked =
+      ifLessEqual(splat<V>(f.mask.modulation), confidence,
+                  ifLessEqual(splat<V>(f.mask.dark), texture,
+                              ifLess(peak, splat<V>(f.mask.saturation), splat<V>(1), zero), zero),
+                  zero);
+  if (!anySet(unmasked)) {
+    depth = nan;
+    return;
+  }
+  V phase[F];
+#pragma GCC unroll 4
+  for (int k = 0; k < F; ++k) phase[k] = atan2Approx(s[k], c[k]);
+  const V cu = heterodynePixel<F>(*f.plan, phase);
+  const V z = columnPixel(*f.triangulation, load(rx), load(ry), cu, newton_steps);
+  const V in_range =
+      ifLessEqual(splat<V>(-0.5f), cu,
+                  ifLessEqual(cu, splat<V>(f.extent_u - 0.5f), ifLess(zero, z, z, nan), nan), nan);
+  depth = ifLess(zero, unmasked, in_range, nan);
+}
+
+template <int N, int F>
+GRIDSCAN_DECODE_INLINE void row(const FusedHeterodyne& f, int newton_steps,
+                                const float* const* samples, const float* rx, const float* ry,
+                                int width, float* __restrict depth, float* __restrict texture,
+                                float* __restrict confidence) {
+  int u = 0;
+  for (; u + kLanes <= width; u += kLanes) {
+    Floats d, t, c;
+    decodePixels<N, F>(
+        f, newton_steps, samples, rx, ry,
+        [&](const float* p) GRIDSCAN_DECODE_LAMBDA { return loadFloats(p + u); }, d, t, c);
+    storeFloats(depth + u, d);
+    storeFloats(texture + u, t);
+    storeFloats(confidence + u, c);
+  }
+  for (; u < width; ++u)
+    decodePixels<N, F>(
+        f, newton_steps, samples, rx, ry,
+        [&](const float* p) GRIDSCAN_DECODE_LAMBDA { return p[u]; }, depth[u], texture[u],
+        confidence[u]);
+}
+
+template <int N>
+GRIDSCAN_DECODE_INLINE void byFrequencies(const FusedHeterodyne& f, int newton_steps,
+                                          const float* const* samples, const float* rx,
+                                          const float* ry, int width, float* __restrict depth,
+                                          float* __restrict texture, float* __restrict confidence) {
+  switch (f.frequencies) {
+    case 2:
+      return row<N, 2>(f, newton_steps, samples, rx, ry, width, depth, texture, confidence);
+    case 3:
+      return row<N, 3>(f, newton_steps, samples, rx, ry, width, depth, texture, confidence);
+    default:
+      return row<N, 4>(f, newton_steps, samples, rx, ry, width, depth, texture, confidence);
+  }
+}
+
+void fusedRow(const FusedHeterodyne& f, int newton_steps, const float* const* samples,
+              const float* rx, const float* ry, int width, float* __restrict depth,
+              float* __restrict texture, float* __restrict confidence) {
+  switch (f.steps) {
+    case 3:
+      return byFrequencies<3>(f, newton_steps, samples, rx, ry, width, depth, texture, confidence);
+    case 4:
+      return byFrequencies<4>(f, newton_steps, samples, rx, ry, width, depth, texture, confidence);
+    case 5:
+      return byFrequencies<5>(f, newton_steps, samples, rx, ry, width, depth, texture, confidence);
+    case 6:
+      return byFrequencies<6>(f, newton_steps, samples, rx, ry, width, depth, texture, confidence);
+    case 7:
+      return byFrequencies<7>(f, newton_steps, samples, rx, ry, width, depth, texture, confidence);
+    default:
+      return byFrequencies<8>(f, newton_steps, samples, rx, ry, width, depth, texture, confidence);
+  }
+}
+
+#pragma GCC diagnostic pop
+
+}  // namespace
+
+void fusedHeterodyneRowX86V4(const FusedHeterodyne& f, const float* const* samples, const float* rx,
+                             const float* ry, int width, float* depth, float* texture,
+                             float* confidence) {
+  fusedRow(f, f.newton_steps, samples, rx, ry, width, depth, texture, confidence);
+}
+
+}  // namespace gridscan::detail
