@@ -20,16 +20,17 @@ bool fusedHeterodyneSupports(int steps, int frequencies) {
   return steps >= 3 && steps <= kMaxFusedSteps && frequencies >= 2 && frequencies <= 4;
 }
 
+#if defined(GRIDSCAN_FUSED_KERNEL)
 void fusedHeterodyneRow(const FusedHeterodyne& f, const float* const* samples, const float* rx,
                         const float* ry, int width, float* depth, float* texture,
                         float* confidence) {
-#if defined(GRIDSCAN_FUSED_KERNEL)
   fusedHeterodyneRowX86V4(f, samples, rx, ry, width, depth, texture, confidence);
-#else
-  (void)f, (void)samples, (void)rx, (void)ry, (void)width, (void)depth, (void)texture,
-      (void)confidence;
-  throw Error("decode: the fused kernel is not in this build");
-#endif
 }
+#else
+void fusedHeterodyneRow(const FusedHeterodyne&, const float* const*, const float*, const float*,
+                        int, float*, float*, float*) {
+  throw Error("decode: the fused kernel is not in this build (fusedHeterodyneAvailable is false)");
+}
+#endif
 
 }  // namespace gridscan::detail

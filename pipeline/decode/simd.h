@@ -32,10 +32,10 @@ constexpr float kPi = std::numbers::pi_v<float>;
 constexpr float kTwoPi = 2 * std::numbers::pi_v<float>;
 
 // The per-pixel expressions below are written once for V = float (row loops GCC vectorises) and
-// V = Floats (the fused kernel's explicit vectors): sixteen floats as one value, GCC vector
-// extensions, which each clone lowers to its own registers (four SSE, two AVX2 or one AVX-512).
-// Floats values pass between always-inlined functions only, so no ABI is crossed (-Wpsabi
-// warns that one would change with AVX-512).
+// V = Floats (the fused kernel's explicit vectors, fused_heterodyne.h): sixteen floats as one
+// value, GCC vector extensions, one AVX-512 register in the kernel's build. Floats values pass
+// between always-inlined functions only, so no ABI is crossed (-Wpsabi warns that one would
+// change with AVX-512).
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wpsabi"
 using Floats = float __attribute__((vector_size(64)));
