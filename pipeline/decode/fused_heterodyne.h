@@ -3,8 +3,9 @@
 // decoded 16 pixels at a time in explicit vectors (simd.h) from its frame rows as float straight to
 // the patch's depth, texture and confidence: the N-step sums and the masks, and only where the
 // masks leave a pixel the atan2s, the unwrapping and the triangulation. It computes what the row
-// passes of FringeDecoder compute with the same expressions, so the same bits; those passes remain
-// for every other sequence and for DecodeMaps.
+// passes of FringeDecoder compute with the same expressions: texture and confidence to the bit,
+// depth to a few ulps (GCC contracts to FMA differently in the two builds). The row passes remain
+// for every other sequence, for DecodeMaps and for CPUs without AVX-512.
 #pragma once
 
 #include "pipeline/decode/phase_shift.h"
