@@ -122,38 +122,14 @@ GRIDSCAN_DECODE_INLINE void row(const FusedHeterodyne& f, int newton_steps,
         confidence[u]);
 }
 
-template <int N>
-GRIDSCAN_DECODE_INLINE void byFrequencies(const FusedHeterodyne& f, int newton_steps,
-                                          const float* const* samples, const float* rx,
-                                          const float* ry, int width, float* __restrict depth,
-                                          float* __restrict texture, float* __restrict confidence) {
-  switch (f.frequencies) {
-    case 2:
-      return row<N, 2>(f, newton_steps, samples, rx, ry, width, depth, texture, confidence);
-    case 3:
-      return row<N, 3>(f, newton_steps, samples, rx, ry, width, depth, texture, confidence);
-    default:
-      return row<N, 4>(f, newton_steps, samples, rx, ry, width, depth, texture, confidence);
-  }
-}
-
 void fusedRow(const FusedHeterodyne& f, int newton_steps, const float* const* samples,
               const float* rx, const float* ry, int width, float* __restrict depth,
               float* __restrict texture, float* __restrict confidence) {
-  switch (f.steps) {
-    case 3:
-      return byFrequencies<3>(f, newton_steps, samples, rx, ry, width, depth, texture, confidence);
-    case 4:
-      return byFrequencies<4>(f, newton_steps, samples, rx, ry, width, depth, texture, confidence);
-    case 5:
-      return byFrequencies<5>(f, newton_steps, samples, rx, ry, width, depth, texture, confidence);
-    case 6:
-      return byFrequencies<6>(f, newton_steps, samples, rx, ry, width, depth, texture, confidence);
-    case 7:
-      return byFrequencies<7>(f, newton_steps, samples, rx, ry, width, depth, texture, confidence);
-    default:
-      return byFrequencies<8>(f, newton_steps, samples, rx, ry, width, depth, texture, confidence);
-  }
+  withCount<3, kMaxFusedSteps>(f.steps, [&](auto n) GRIDSCAN_DECODE_LAMBDA {
+    withCount<2, 4>(f.frequencies, [&](auto k) GRIDSCAN_DECODE_LAMBDA {
+      row<n, k>(f, newton_steps, samples, rx, ry, width, depth, texture, confidence);
+    });
+  });
 }
 
 #pragma GCC diagnostic pop

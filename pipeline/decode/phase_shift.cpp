@@ -35,20 +35,9 @@ GRIDSCAN_DECODE_INLINE void fused(const float* const* __restrict rows, int width
 GRIDSCAN_DECODE_LOOP void fusedRow(int steps, const float* const* rows, int width,
                                    float* __restrict phase, float* __restrict background,
                                    float* __restrict modulation, float* __restrict peak) {
-  switch (steps) {
-    case 3:
-      return fused<3>(rows, width, phase, background, modulation, peak);
-    case 4:
-      return fused<4>(rows, width, phase, background, modulation, peak);
-    case 5:
-      return fused<5>(rows, width, phase, background, modulation, peak);
-    case 6:
-      return fused<6>(rows, width, phase, background, modulation, peak);
-    case 7:
-      return fused<7>(rows, width, phase, background, modulation, peak);
-    default:
-      return fused<8>(rows, width, phase, background, modulation, peak);
-  }
+  withCount<3, kMaxFusedSteps>(steps, [&](auto n) GRIDSCAN_DECODE_LAMBDA {
+    fused<n>(rows, width, phase, background, modulation, peak);
+  });
 }
 
 // Longer sequences: one pass per step into S, C and the sum.

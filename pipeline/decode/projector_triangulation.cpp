@@ -39,20 +39,9 @@ GRIDSCAN_DECODE_INLINE void columnChunks(const Constants& k, const float* rx, co
 GRIDSCAN_DECODE_LOOP void columnRowSteps(const Constants& k, int steps, const float* rx,
                                          const float* ry, const float* up, int width,
                                          const std::uint8_t* live, float* __restrict depth) {
-  switch (steps) {
-    case 1:
-      return columnChunks<1>(k, rx, ry, up, width, live, depth);
-    case 2:
-      return columnChunks<2>(k, rx, ry, up, width, live, depth);
-    case 3:
-      return columnChunks<3>(k, rx, ry, up, width, live, depth);
-    case 4:
-      return columnChunks<4>(k, rx, ry, up, width, live, depth);
-    case 5:
-      return columnChunks<5>(k, rx, ry, up, width, live, depth);
-    default:
-      return columnChunks<6>(k, rx, ry, up, width, live, depth);
-  }
+  withCount<1, kMaxSteps>(steps, [&](auto n) GRIDSCAN_DECODE_LAMBDA {
+    columnChunks<n>(k, rx, ry, up, width, live, depth);
+  });
 }
 
 // Undistorts the projector's normalised (xd, yd) in place by Newton steps from the radial inverse.
@@ -108,20 +97,9 @@ GRIDSCAN_DECODE_LOOP void pixelRowSteps(const Constants& k, int steps, const flo
                                         const float* ry, const float* up, const float* vp,
                                         int width, const std::uint8_t* live,
                                         float* __restrict depth) {
-  switch (steps) {
-    case 1:
-      return pixelChunks<1>(k, rx, ry, up, vp, width, live, depth);
-    case 2:
-      return pixelChunks<2>(k, rx, ry, up, vp, width, live, depth);
-    case 3:
-      return pixelChunks<3>(k, rx, ry, up, vp, width, live, depth);
-    case 4:
-      return pixelChunks<4>(k, rx, ry, up, vp, width, live, depth);
-    case 5:
-      return pixelChunks<5>(k, rx, ry, up, vp, width, live, depth);
-    default:
-      return pixelChunks<6>(k, rx, ry, up, vp, width, live, depth);
-  }
+  withCount<1, kMaxSteps>(steps, [&](auto n) GRIDSCAN_DECODE_LAMBDA {
+    pixelChunks<n>(k, rx, ry, up, vp, width, live, depth);
+  });
 }
 
 // The projector-frame point of camera pixel (u, v) at depth z.

@@ -103,6 +103,19 @@ GRIDSCAN_DECODE_INLINE V atan2Approx(V y, V x) {
 
 #pragma GCC diagnostic pop
 
+// Calls f(std::integral_constant<int, K>{}) with K = n clamped to [Lo, Hi]: the kernels take their
+// step and frequency counts as constants, so their loops over them unroll and only the loop over
+// pixels remains to vectorise. Always inlined, so f is compiled in the caller's clone.
+template <int Lo, int Hi, typename F>
+GRIDSCAN_DECODE_INLINE void withCount(int n, F&& f) {
+  if constexpr (Lo == Hi)
+    f(std::integral_constant<int, Lo>{});
+  else if (n <= Lo)
+    f(std::integral_constant<int, Lo>{});
+  else
+    withCount<Lo + 1, Hi>(n, f);
+}
+
 // Unwrapping and triangulation run over a row in chunks of kChunk pixels and skip a chunk in which
 // no pixel can be valid (every one dark, saturated or without modulation: background and shadow,
 // about half of a typical view). `live` holds a flag per chunk; nullptr means every chunk is live.

@@ -43,22 +43,9 @@ GRIDSCAN_DECODE_INLINE void heterodyneChunks(const HeterodynePlan& p, const floa
 GRIDSCAN_DECODE_LOOP void heterodyneRow(const HeterodynePlan& p, int frequencies,
                                         const float* const* phases, int width,
                                         const std::uint8_t* live, float* __restrict out) {
-  switch (frequencies) {
-    case 2:
-      return heterodyneChunks<2>(p, phases, width, live, out);
-    case 3:
-      return heterodyneChunks<3>(p, phases, width, live, out);
-    case 4:
-      return heterodyneChunks<4>(p, phases, width, live, out);
-    case 5:
-      return heterodyneChunks<5>(p, phases, width, live, out);
-    case 6:
-      return heterodyneChunks<6>(p, phases, width, live, out);
-    case 7:
-      return heterodyneChunks<7>(p, phases, width, live, out);
-    default:
-      return heterodyneChunks<8>(p, phases, width, live, out);
-  }
+  withCount<2, kMaxFrequencies>(frequencies, [&](auto f) GRIDSCAN_DECODE_LAMBDA {
+    heterodyneChunks<f>(p, phases, width, live, out);
+  });
 }
 
 template <int F, typename Count>
@@ -109,22 +96,9 @@ GRIDSCAN_DECODE_INLINE void numberTheoreticChunks(const NumberTheoreticPlan& p,
 GRIDSCAN_DECODE_LOOP void numberTheoreticRow(const NumberTheoreticPlan& p, int frequencies,
                                              const float* const* phases, int width,
                                              const std::uint8_t* live, float* __restrict out) {
-  switch (frequencies) {
-    case 2:
-      return numberTheoreticChunks<2>(p, phases, width, live, out);
-    case 3:
-      return numberTheoreticChunks<3>(p, phases, width, live, out);
-    case 4:
-      return numberTheoreticChunks<4>(p, phases, width, live, out);
-    case 5:
-      return numberTheoreticChunks<5>(p, phases, width, live, out);
-    case 6:
-      return numberTheoreticChunks<6>(p, phases, width, live, out);
-    case 7:
-      return numberTheoreticChunks<7>(p, phases, width, live, out);
-    default:
-      return numberTheoreticChunks<8>(p, phases, width, live, out);
-  }
+  withCount<2, kMaxFrequencies>(frequencies, [&](auto f) GRIDSCAN_DECODE_LAMBDA {
+    numberTheoreticChunks<f>(p, phases, width, live, out);
+  });
 }
 
 // One Gray frame row into the codes: its bit appended to code[u] (or to comp[u] for the
