@@ -72,8 +72,8 @@ struct Thresholds {
 
 // The last pass, in place: A from its sum over the frequencies to the mean, B to the RMS of the
 // frequencies' modulations (from the sum of their squares), the status, and NaN depth where it
-// is not kValid. The saturated, dark and low-modulation tests must stay those of liveChunks
-// (phase_shift.cpp), which skips the chunks they remove whole.
+// is not kValid. The saturated, dark and low-modulation tests must stay those of unmaskedFlag
+// (phase_shift.h), by which liveChunks and the fused kernel skip the pixels they remove.
 GRIDSCAN_DECODE_LOOP void finishRow(const Thresholds& t, int width, float group_scale,
                                     const float* __restrict peak, float* __restrict background,
                                     float* __restrict modulation, const float* __restrict cu,

@@ -77,14 +77,8 @@ GRIDSCAN_DECODE_INLINE void decodePixels(const FusedHeterodyne& f, int newton_st
   }
   texture = background * scale;
   confidence = sqrtValue(modulation * scale);
-  // The samples are finite, so these are the last pass's !(b < min), !(a < dark), !(peak >= sat),
-  // as a 0 / 1 flag.
   const V zero{}, nan = splat<V>(kNaN);
-  const V unmasked =
-      ifLessEqual(splat<V>(f.mask.modulation), confidence,
-                  ifLessEqual(splat<V>(f.mask.dark), texture,
-                              ifLess(peak, splat<V>(f.mask.saturation), splat<V>(1), zero), zero),
-                  zero);
+  const V unmasked = unmaskedFlag(f.mask, texture, confidence, peak);
   if (!anySet(unmasked)) {
     depth = nan;
     return;

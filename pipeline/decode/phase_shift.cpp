@@ -84,14 +84,6 @@ GRIDSCAN_DECODE_INLINE void peakOnly(const T* samples, int width, float* __restr
   }
 }
 
-// A pixel is masked exactly when the decoder's last pass (fringe_decoder.cpp) masks it for these
-// three reasons: the same expressions, so the same rounding.
-GRIDSCAN_DECODE_INLINE bool unmasked(const MaskThresholds& t, float scale, float background_sum,
-                                     float modulation_sum, float peak) {
-  const float a = background_sum * scale, b = std::sqrt(modulation_sum * scale);
-  return !(b < t.modulation) & !(a < t.dark) & !(peak >= t.saturation);
-}
-
 }  // namespace
 
 GRIDSCAN_DECODE_LOOP void convertRow(const std::uint8_t* samples, int width,
@@ -112,7 +104,8 @@ GRIDSCAN_DECODE_LOOP void liveChunks(const MaskThresholds& t, float scale,
       [&](int u0, auto n) GRIDSCAN_DECODE_LAMBDA {
         std::int32_t count = 0;  // an integer sum vectorises, a bool reduction does not
         for (int u = u0; u < u0 + n; ++u)
-          count += unmasked(t, scale, background_sum[u], modulation_sum[u], peak[u]) ? 1 : 0;
+          count += std::int32_t(unmaskedFlag(t, background_sum[u] * scale,
+                                             std::sqrt(modulation_sum[u] * scale), peak[u]));
         live[u0 / kChunk] = count > 0;
       },
       [](int, int) {});

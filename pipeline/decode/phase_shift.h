@@ -81,6 +81,24 @@ GRIDSCAN_DECODE_INLINE void finishPixel(V s, V c, V sum, float inv_n, V& phase, 
   addModulation(s, c, sum, inv_n, background, modulation);
 }
 
+// The masks' thresholds in DN: saturated at or above `saturation`, dark below `dark` (mean A),
+// without modulation below `modulation` (RMS B).
+struct MaskThresholds {
+  float saturation, dark, modulation;
+};
+
+// 1 where a pixel (or each of 16, V = Floats) with mean A `texture`, RMS B `confidence` and largest
+// sample `peak` passes all three masks, else 0. The values are finite (sums of samples), so a >=
+// here is the decoder's last pass's !(<) (fringe_decoder.cpp, which tells the three apart).
+template <typename V>
+GRIDSCAN_DECODE_INLINE V unmaskedFlag(const MaskThresholds& t, V texture, V confidence, V peak) {
+  const V zero{};
+  return ifLessEqual(splat<V>(t.modulation), confidence,
+                     ifLessEqual(splat<V>(t.dark), texture,
+                                 ifLess(peak, splat<V>(t.saturation), splat<V>(1), zero), zero),
+                     zero);
+}
+
 #pragma GCC diagnostic pop
 
 class PhaseShiftRow {
@@ -119,9 +137,6 @@ void trackPeak(const std::uint16_t* samples, int width, float* peak);
 // has a pixel that is neither saturated (peak >= saturation) nor dark (mean A < dark) nor without
 // modulation (RMS B < modulation). `scale` turns the sums over frequencies and axes into means.
 // The decoder's final masks are the same tests, so a dead chunk holds no valid pixel.
-struct MaskThresholds {
-  float saturation, dark, modulation;
-};
 void liveChunks(const MaskThresholds& t, float scale, const float* background_sum,
                 const float* modulation_sum, const float* peak, int width, std::uint8_t* live);
 
