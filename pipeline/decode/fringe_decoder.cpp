@@ -182,16 +182,11 @@ void FringeDecoder::State::decodeRowsFused(const std::vector<const Grid<T>*>& fr
                                   thresholds.extent_u,           sequence.spec().steps,
                                   axis.unwrap.frequencies()};
   const CameraModel& camera = *rig.camera;
-  // The frame rows as float, frequency-major in step order (a few tens of KB, in L1 and L2).
-  const std::size_t rows = std::size_t(f.frequencies * f.steps), w = std::size_t(width);
-  std::vector<float> converted(rows * w);
-  std::vector<const float*> samples;
-  for (std::size_t n = 0; n < rows; ++n) samples.push_back(converted.data() + n * w);
+  std::vector<const T*> samples;  // frequency-major, step order
   for (int v = v0; v < v1; ++v) {
-    std::size_t n = 0;
+    samples.clear();
     for (const std::vector<int>& steps : axis.phase)
-      for (int k : steps)
-        detail::convertRow(frames[std::size_t(k)]->row(v), width, converted.data() + n++ * w);
+      for (int k : steps) samples.push_back(frames[std::size_t(k)]->row(v));
     detail::fusedHeterodyneRow(f, samples.data(), camera.rayX().row(v), camera.rayY().row(v), width,
                                patch.depth().row(v), patch.texture()->row(v),
                                patch.confidence()->row(v));

@@ -20,17 +20,34 @@ bool fusedHeterodyneSupports(int steps, int frequencies) {
   return steps >= 3 && steps <= kMaxFusedSteps && frequencies >= 2 && frequencies <= 4;
 }
 
+namespace {
+
 #if defined(GRIDSCAN_FUSED_KERNEL)
-void fusedHeterodyneRow(const FusedHeterodyne& f, const float* const* samples, const float* rx,
-                        const float* ry, int width, float* depth, float* texture,
-                        float* confidence) {
+template <typename T>
+void fusedRowOrThrow(const FusedHeterodyne& f, const T* const* samples, const float* rx,
+                     const float* ry, int width, float* depth, float* texture, float* confidence) {
   fusedHeterodyneRowX86V4(f, samples, rx, ry, width, depth, texture, confidence);
 }
 #else
-void fusedHeterodyneRow(const FusedHeterodyne&, const float* const*, const float*, const float*,
-                        int, float*, float*, float*) {
+template <typename T>
+void fusedRowOrThrow(const FusedHeterodyne&, const T* const*, const float*, const float*, int,
+                     float*, float*, float*) {
   throw Error("decode: the fused kernel is not in this build (fusedHeterodyneAvailable is false)");
 }
 #endif
+
+}  // namespace
+
+void fusedHeterodyneRow(const FusedHeterodyne& f, const std::uint8_t* const* samples,
+                        const float* rx, const float* ry, int width, float* depth, float* texture,
+                        float* confidence) {
+  fusedRowOrThrow(f, samples, rx, ry, width, depth, texture, confidence);
+}
+
+void fusedHeterodyneRow(const FusedHeterodyne& f, const std::uint16_t* const* samples,
+                        const float* rx, const float* ry, int width, float* depth, float* texture,
+                        float* confidence) {
+  fusedRowOrThrow(f, samples, rx, ry, width, depth, texture, confidence);
+}
 
 }  // namespace gridscan::detail

@@ -32,17 +32,21 @@ bool fusedHeterodyneAvailable();
 // Whether fusedHeterodyneRow takes N steps at F frequencies.
 bool fusedHeterodyneSupports(int steps, int frequencies);
 
-// One camera row: `samples` holds its F * N frame rows as float (frequency-major, step order;
-// convertRow), `rx` and `ry` the row of the camera's ray table. Converting the samples inside the
-// kernel measured 2x slower: GCC 12 widens 8-bit vector lanes one at a time there.
-// Only when fusedHeterodyneAvailable().
-void fusedHeterodyneRow(const FusedHeterodyne& f, const float* const* samples, const float* rx,
-                        const float* ry, int width, float* depth, float* texture,
+// One camera row: `samples` holds its F * N frame rows (frequency-major, step order), `rx` and
+// `ry` the row of the camera's ray table. Only when fusedHeterodyneAvailable().
+void fusedHeterodyneRow(const FusedHeterodyne& f, const std::uint8_t* const* samples,
+                        const float* rx, const float* ry, int width, float* depth, float* texture,
+                        float* confidence);
+void fusedHeterodyneRow(const FusedHeterodyne& f, const std::uint16_t* const* samples,
+                        const float* rx, const float* ry, int width, float* depth, float* texture,
                         float* confidence);
 
-// The AVX-512 build of the kernel (fused_heterodyne_kernel.cpp), which fusedHeterodyneRow calls.
-void fusedHeterodyneRowX86V4(const FusedHeterodyne& f, const float* const* samples, const float* rx,
-                             const float* ry, int width, float* depth, float* texture,
-                             float* confidence);
+// The AVX-512 builds of the kernel (fused_heterodyne_kernel.cpp), which fusedHeterodyneRow calls.
+void fusedHeterodyneRowX86V4(const FusedHeterodyne& f, const std::uint8_t* const* samples,
+                             const float* rx, const float* ry, int width, float* depth,
+                             float* texture, float* confidence);
+void fusedHeterodyneRowX86V4(const FusedHeterodyne& f, const std::uint16_t* const* samples,
+                             const float* rx, const float* ry, int width, float* depth,
+                             float* texture, float* confidence);
 
 }  // namespace gridscan::detail

@@ -1,9 +1,11 @@
 // The fused kernel (fused_heterodyne.h), built with -march=x86-64-v4 by pipeline/CMakeLists.txt:
 // in a file built for its target, GCC 12 makes clean AVX-512 code of the explicit vectors, where
 // inside target_clones it lowers the always-inline helpers for the baseline first and rebuilds
-// every blend lane by lane. Only always-inline templates and this file's internal functions are
-// used here, so no inline function built for AVX-512 can be linked in place of another file's.
+// every blend lane by lane. Only always-inline functions and this file's internal ones are used
+// here, so no inline function built for AVX-512 can be linked in place of another file's.
 #include "pipeline/decode/fused_heterodyne.h"
+
+#include <immintrin.h>
 
 #include <cstdint>
 #include <cstring>
@@ -19,10 +21,33 @@ namespace {
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 constexpr int kLanes = int(sizeof(Floats) / sizeof(float));
+constexpr __mmask16 kAllLanes = 0xffff;
 
 GRIDSCAN_DECODE_INLINE Floats loadFloats(const float* p) {
   Floats v;
   std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
+// Frame samples widen in registers (VPMOVZX, VCVTDQ2PS): GCC 12 widens vector-extension lanes
+// of 8 or 16 bits one at a time, so this is the one place the kernel uses intrinsics. The
+// zero-masking forms with every lane kept, because the plain ones trip GCC 12's
+// -Wmaybe-uninitialized on their own _mm512_undefined operand.
+GRIDSCAN_DECODE_INLINE Floats loadFloats(const std::uint8_t* p) {
+  const __m512 x = _mm512_maskz_cvtepi32_ps(
+      kAllLanes,
+      _mm512_maskz_cvtepu8_epi32(kAllLanes, _mm_loadu_si128(reinterpret_cast<const __m128i*>(p))));
+  Floats v;
+  std::memcpy(&v, &x, sizeof v);
+  return v;
+}
+
+GRIDSCAN_DECODE_INLINE Floats loadFloats(const std::uint16_t* p) {
+  const __m512 x = _mm512_maskz_cvtepi32_ps(
+      kAllLanes, _mm512_maskz_cvtepu16_epi32(
+                     kAllLanes, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p))));
+  Floats v;
+  std::memcpy(&v, &x, sizeof v);
   return v;
 }
 
@@ -48,22 +73,19 @@ GRIDSCAN_DECODE_INLINE bool anySet(float flag) {
   return flag != 0;
 }
 
+// One VPTESTMD into a mask register: GCC 12 reduces the vector's words through general registers.
 GRIDSCAN_DECODE_INLINE bool anySet(Floats flags) {
-  std::uint64_t parts[sizeof(Floats) / 8];
-  std::memcpy(parts, &flags, sizeof flags);
-  std::uint64_t any = 0;
-  for (std::uint64_t part : parts) any |= part;
-  return any != 0;
+  const __m512i bits = (__m512i)flags;
+  return _mm512_test_epi32_mask(bits, bits) != 0;
 }
 
 // One pixel (V = float) or 16 (V = Floats); `load(row)` gives the row's value(s) at the pixel.
 // Every expression is the row passes' own (phase_shift.h, temporal_unwrap.h,
 // projector_triangulation.h, and FringeDecoder's last pass), in their order.
-template <int N, int F, typename V, typename Load>
+template <int N, int F, typename V, typename T, typename Load>
 GRIDSCAN_DECODE_INLINE void decodePixels(const FusedHeterodyne& f, int newton_steps,
-                                         const float* const* samples, const float* rx,
-                                         const float* ry, Load&& load, V& depth, V& texture,
-                                         V& confidence) {
+                                         const T* const* samples, const float* rx, const float* ry,
+                                         Load&& load, V& depth, V& texture, V& confidence) {
   const float scale = 1.0f / float(F);
   V s[F], c[F], background{}, modulation{}, peak{};
 #pragma GCC unroll 4
@@ -94,17 +116,17 @@ GRIDSCAN_DECODE_INLINE void decodePixels(const FusedHeterodyne& f, int newton_st
   depth = ifLess(zero, unmasked, in_range, nan);
 }
 
-template <int N, int F>
-GRIDSCAN_DECODE_INLINE void row(const FusedHeterodyne& f, int newton_steps,
-                                const float* const* samples, const float* rx, const float* ry,
-                                int width, float* __restrict depth, float* __restrict texture,
+template <int N, int F, typename T>
+GRIDSCAN_DECODE_INLINE void row(const FusedHeterodyne& f, int newton_steps, const T* const* samples,
+                                const float* rx, const float* ry, int width,
+                                float* __restrict depth, float* __restrict texture,
                                 float* __restrict confidence) {
   int u = 0;
   for (; u + kLanes <= width; u += kLanes) {
     Floats d, t, c;
     decodePixels<N, F>(
         f, newton_steps, samples, rx, ry,
-        [&](const float* p) GRIDSCAN_DECODE_LAMBDA { return loadFloats(p + u); }, d, t, c);
+        [&](auto p) GRIDSCAN_DECODE_LAMBDA { return loadFloats(p + u); }, d, t, c);
     storeFloats(depth + u, d);
     storeFloats(texture + u, t);
     storeFloats(confidence + u, c);
@@ -112,13 +134,14 @@ GRIDSCAN_DECODE_INLINE void row(const FusedHeterodyne& f, int newton_steps,
   for (; u < width; ++u)
     decodePixels<N, F>(
         f, newton_steps, samples, rx, ry,
-        [&](const float* p) GRIDSCAN_DECODE_LAMBDA { return p[u]; }, depth[u], texture[u],
+        [&](auto p) GRIDSCAN_DECODE_LAMBDA { return float(p[u]); }, depth[u], texture[u],
         confidence[u]);
 }
 
-void fusedRow(const FusedHeterodyne& f, int newton_steps, const float* const* samples,
-              const float* rx, const float* ry, int width, float* __restrict depth,
-              float* __restrict texture, float* __restrict confidence) {
+template <typename T>
+void fusedRow(const FusedHeterodyne& f, int newton_steps, const T* const* samples, const float* rx,
+              const float* ry, int width, float* __restrict depth, float* __restrict texture,
+              float* __restrict confidence) {
   withCount<3, kMaxFusedSteps>(f.steps, [&](auto n) GRIDSCAN_DECODE_LAMBDA {
     withCount<2, 4>(f.frequencies, [&](auto k) GRIDSCAN_DECODE_LAMBDA {
       row<n, k>(f, newton_steps, samples, rx, ry, width, depth, texture, confidence);
@@ -130,9 +153,15 @@ void fusedRow(const FusedHeterodyne& f, int newton_steps, const float* const* sa
 
 }  // namespace
 
-void fusedHeterodyneRowX86V4(const FusedHeterodyne& f, const float* const* samples, const float* rx,
-                             const float* ry, int width, float* depth, float* texture,
-                             float* confidence) {
+void fusedHeterodyneRowX86V4(const FusedHeterodyne& f, const std::uint8_t* const* samples,
+                             const float* rx, const float* ry, int width, float* depth,
+                             float* texture, float* confidence) {
+  fusedRow(f, f.newton_steps, samples, rx, ry, width, depth, texture, confidence);
+}
+
+void fusedHeterodyneRowX86V4(const FusedHeterodyne& f, const std::uint16_t* const* samples,
+                             const float* rx, const float* ry, int width, float* depth,
+                             float* texture, float* confidence) {
   fusedRow(f, f.newton_steps, samples, rx, ry, width, depth, texture, confidence);
 }
 

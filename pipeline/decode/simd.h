@@ -13,6 +13,10 @@
 #include <numbers>
 #include <type_traits>
 
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
+
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #define GRIDSCAN_DECODE_LOOP \
   __attribute__((target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4")))
@@ -46,7 +50,7 @@ GRIDSCAN_DECODE_INLINE V splat(float x) {
   if constexpr (std::is_same_v<V, float>)
     return x;
   else
-    return V{} + x;  // x + 0 is x for every x but -0, which no caller splats
+    return x - V{};  // x - 0 is x for every x (also -0), so GCC folds it to a broadcast
 }
 
 GRIDSCAN_DECODE_INLINE float absValue(float x) {
@@ -63,6 +67,24 @@ GRIDSCAN_DECODE_INLINE float select(bool m, float a, float b) {
 }
 GRIDSCAN_DECODE_INLINE Floats select(Mask m, Floats a, Floats b) {
   return m ? a : b;
+}
+
+// b where a < b, else a (larger); a where a < b, else b (smaller). NaN handling as written.
+template <typename V>
+GRIDSCAN_DECODE_INLINE V larger(V a, V b) {
+  return a < b ? b : a;
+}
+template <typename V>
+GRIDSCAN_DECODE_INLINE V smaller(V a, V b) {
+  return a < b ? a : b;
+}
+
+// r (>= 0) with the sign bit of y: -r where y < 0 or y is -0.
+GRIDSCAN_DECODE_INLINE float withSignOf(float r, float y) {
+  return std::copysign(r, y);
+}
+GRIDSCAN_DECODE_INLINE Floats withSignOf(Floats r, Floats y) {
+  return (Floats)((Mask)r | ((Mask)y & std::int32_t(0x80000000u)));
 }
 
 // x where a < b (a <= b), else y.
@@ -84,21 +106,48 @@ GRIDSCAN_DECODE_INLINE V roundNearest(V x) {
   return (x + kMagic) - kMagic;
 }
 
+// x minus its nearest integer, in [-0.5, 0.5], for |x| < 2^22.
+template <typename V>
+GRIDSCAN_DECODE_INLINE V minusNearest(V x) {
+  return x - roundNearest(x);
+}
+
+#if defined(__AVX512F__) && defined(__AVX512DQ__)
+// In the fused kernel's build (-march=x86-64-v4) the same results by one instruction each, where
+// GCC 12 spells out the generic forms (2-3 instructions, or compares and masked moves); about 6%
+// of a fused decode. Zero-masking forms with every lane kept, because some plain forms trip GCC
+// 12's -Wmaybe-uninitialized on their own _mm512_undefined operand. Only that file uses Floats.
+GRIDSCAN_DECODE_INLINE Floats roundNearest(Floats x) {
+  return (Floats)_mm512_maskz_roundscale_ps(0xffff, (__m512)x,
+                                            _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
+}
+GRIDSCAN_DECODE_INLINE Floats minusNearest(Floats x) {
+  return (Floats)_mm512_maskz_reduce_ps(0xffff, (__m512)x,
+                                        _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
+}
+GRIDSCAN_DECODE_INLINE Floats larger(Floats a, Floats b) {
+  return (Floats)_mm512_maskz_max_ps(0xffff, (__m512)b, (__m512)a);  // b > a ? b : a
+}
+GRIDSCAN_DECODE_INLINE Floats smaller(Floats a, Floats b) {
+  return (Floats)_mm512_maskz_min_ps(0xffff, (__m512)a, (__m512)b);  // a < b ? a : b
+}
+#endif
+
 // atan2(y, x) in [-pi, pi] to within 2e-6 rad: a degree-11 odd minimax polynomial for atan on
-// [0, 1] and the octant folded back by selects. atan2(0, 0) is NaN (the pixel has no modulation
-// and is masked anyway).
+// [0, 1] and the octant folded back by selects, the sign of y copied last (as std::atan2 has it,
+// atan2(-0, -1) = -pi). atan2(0, 0) is NaN (the pixel has no modulation and is masked anyway).
 template <typename V>
 GRIDSCAN_DECODE_INLINE V atan2Approx(V y, V x) {
   const V zero{};
   const V ax = absValue(x), ay = absValue(y);
-  const V big = ifLess(ay, ax, ax, ay), small = ifLess(ay, ax, ay, ax);
+  const V big = larger(ay, ax), small = smaller(ay, ax);
   const V t = small / big, s = t * t;
   V r = t * (0.99997726f +
              s * (-0.33262347f +
                   s * (0.19354346f + s * (-0.11643287f + s * (0.05265332f + s * -0.01172120f)))));
   r = ifLess(ax, ay, kPi / 2 - r, r);
   r = ifLess(x, zero, kPi - r, r);
-  return ifLess(y, zero, -r, r);
+  return withSignOf(r, y);
 }
 
 #pragma GCC diagnostic pop

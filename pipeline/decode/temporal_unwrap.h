@@ -51,7 +51,7 @@ GRIDSCAN_DECODE_INLINE V heterodynePixel(const HeterodynePlan& p, const V (&phas
 #pragma GCC unroll 8
     for (int i = 0; i < F - l; ++i) {
       const V d = f[l - 1][i] - f[l - 1][i + 1];
-      f[l][i] = d - roundNearest(d);
+      f[l][i] = minusNearest(d);
     }
   V estimate = top * f[F - 1][0];
   estimate -= top * roundNearest((estimate - p.top_low) * p.inverse_top - 0.5f);
