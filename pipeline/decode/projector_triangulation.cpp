@@ -12,7 +12,6 @@ namespace gridscan::detail {
 namespace {
 
 using Constants = ProjectorTriangulation::Constants;
-constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 constexpr int kMaxSteps = 6;
 // A step count is enough when every sampled solution's point projects within this many projector
 // pixels of the exact one's: far below the phase noise (hundredths of a pixel), and above the few
@@ -30,10 +29,9 @@ template <int kSteps>
 GRIDSCAN_DECODE_INLINE void columnChunks(const Constants& k, const float* rx, const float* ry,
                                          const float* up, int width, const std::uint8_t* live,
                                          float* __restrict depth) {
-  forLiveChunks(
-      live, width,
-      [&](int u0, auto n) GRIDSCAN_DECODE_LAMBDA { column<kSteps>(k, rx, ry, up, u0, n, depth); },
-      [&](int u0, int n) { std::fill_n(depth + u0, n, kNaN); });
+  forLiveChunksOrNaN(live, width, depth, [&](int u0, auto n) GRIDSCAN_DECODE_LAMBDA {
+    column<kSteps>(k, rx, ry, up, u0, n, depth);
+  });
 }
 
 GRIDSCAN_DECODE_LOOP void columnRowSteps(const Constants& k, int steps, const float* rx,
@@ -86,11 +84,9 @@ template <int kSteps>
 GRIDSCAN_DECODE_INLINE void pixelChunks(const Constants& k, const float* rx, const float* ry,
                                         const float* up, const float* vp, int width,
                                         const std::uint8_t* live, float* __restrict depth) {
-  forLiveChunks(
-      live, width,
-      [&](int u0, auto n)
-          GRIDSCAN_DECODE_LAMBDA { pixel<kSteps>(k, rx, ry, up, vp, u0, n, depth); },
-      [&](int u0, int n) { std::fill_n(depth + u0, n, kNaN); });
+  forLiveChunksOrNaN(live, width, depth, [&](int u0, auto n) GRIDSCAN_DECODE_LAMBDA {
+    pixel<kSteps>(k, rx, ry, up, vp, u0, n, depth);
+  });
 }
 
 GRIDSCAN_DECODE_LOOP void pixelRowSteps(const Constants& k, int steps, const float* rx,

@@ -8,8 +8,10 @@
 // above the last bit, not a topology that must be the same on every machine.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numbers>
 #include <type_traits>
 
@@ -188,6 +190,15 @@ GRIDSCAN_DECODE_INLINE void forLiveChunks(const std::uint8_t* live, int width, B
     body(u0, width - u0);
   else
     skip(u0, width - u0);
+}
+
+// forLiveChunks with the dead chunks' pixels of `out` set to NaN: no point.
+template <typename Body>
+GRIDSCAN_DECODE_INLINE void forLiveChunksOrNaN(const std::uint8_t* live, int width, float* out,
+                                               Body&& body) {
+  forLiveChunks(live, width, body, [&](int u0, int n) {
+    std::fill_n(out + u0, n, std::numeric_limits<float>::quiet_NaN());
+  });
 }
 
 }  // namespace gridscan::detail

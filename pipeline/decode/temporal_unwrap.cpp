@@ -34,10 +34,9 @@ template <int F>
 GRIDSCAN_DECODE_INLINE void heterodyneChunks(const HeterodynePlan& p, const float* const* phases,
                                              int width, const std::uint8_t* live,
                                              float* __restrict out) {
-  forLiveChunks(
-      live, width,
-      [&](int u0, auto n) GRIDSCAN_DECODE_LAMBDA { heterodyne<F>(p, phases, u0, n, out); },
-      [&](int u0, int n) { std::fill_n(out + u0, n, kNaN); });
+  forLiveChunksOrNaN(live, width, out, [&](int u0, auto n) GRIDSCAN_DECODE_LAMBDA {
+    heterodyne<F>(p, phases, u0, n, out);
+  });
 }
 
 GRIDSCAN_DECODE_LOOP void heterodyneRow(const HeterodynePlan& p, int frequencies,
@@ -87,10 +86,9 @@ template <int F>
 GRIDSCAN_DECODE_INLINE void numberTheoreticChunks(const NumberTheoreticPlan& p,
                                                   const float* const* phases, int width,
                                                   const std::uint8_t* live, float* __restrict out) {
-  forLiveChunks(
-      live, width,
-      [&](int u0, auto n) GRIDSCAN_DECODE_LAMBDA { numberTheoretic<F>(p, phases, u0, n, out); },
-      [&](int u0, int n) { std::fill_n(out + u0, n, kNaN); });
+  forLiveChunksOrNaN(live, width, out, [&](int u0, auto n) GRIDSCAN_DECODE_LAMBDA {
+    numberTheoretic<F>(p, phases, u0, n, out);
+  });
 }
 
 GRIDSCAN_DECODE_LOOP void numberTheoreticRow(const NumberTheoreticPlan& p, int frequencies,
