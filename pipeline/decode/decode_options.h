@@ -22,7 +22,7 @@ struct DecodeOptions {
   // (invalid, never a wrong depth). Heterodyne beat levels use half of it; number-theoretic
   // periods at most 0.3 projector pixels (a wrong integer order there is 1 px off).
   float max_period_residual = 0.1f;
-  // Rows are split over this many threads (0 = one per hardware thread).
+  // Threads that decode rows, taking a few at a time as they finish (0 = one per hardware thread).
   int threads = 1;
 };
 

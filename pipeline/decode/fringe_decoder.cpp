@@ -18,6 +18,7 @@ namespace {
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 constexpr float kOrderResidualPx = 0.3f;  // nt: see TemporalUnwrap
+constexpr int kRowsPerTake = 32;          // rows a decoding thread takes at a time
 
 // The frames of one projector axis, by role.
 struct AxisFrames {
@@ -323,8 +324,10 @@ void FringeDecoder::decode(const FrameSet& frames, DepthPatch& patch, DecodeMaps
     using Image = std::decay_t<decltype(first)>;
     std::vector<const Image*> views;
     for (const FrameImage& f : frames.frames) views.push_back(&std::get<Image>(f));
-    detail::forRowBands(h, s.options.threads,
-                        [&](int v0, int v1) { s.decodeRows(views, v0, v1, t, patch, maps); });
+    // Rows cost what their unmasked pixels cost, so threads take chunks of rows as they finish.
+    detail::forRowChunks(h, s.options.threads, kRowsPerTake, [&](const auto& take) {
+      for (int v0, v1; take(v0, v1);) s.decodeRows(views, v0, v1, t, patch, maps);
+    });
   };
   std::visit(run, frames.frames.front());
 }

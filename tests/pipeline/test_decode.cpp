@@ -96,7 +96,7 @@ void expectExactTriangulation(const sim::Rig& rig) {
   for (int v = 0; v < truth.depth.height(); ++v) {
     triangulation.columnRow(v, truth.projector_u.row(v), nullptr, column.data());
     triangulation.pixelRow(v, truth.projector_u.row(v), truth.projector_v.row(v), nullptr,
-                            pixel.data());
+                           pixel.data());
     for (int u = 0; u < truth.depth.width(); ++u) {
       if (!truth.valid(u, v)) continue;
       const double z = truth.depth.depth()(u, v);
@@ -176,6 +176,34 @@ TEST(Decode, DecodingIntoAPatchReusesItAndGivesTheSameResult) {
   DepthPatch wrong = other;
   EXPECT_NE(errorOf([&] { decoder.decode(frames, wrong); }).find("another camera"),
             std::string::npos);
+}
+
+// Threads take chunks of rows as they finish; every row decodes alone, so the patch is the same
+// for any thread count, by the fused kernel and by the row passes (with maps).
+TEST(Decode, AnyThreadCountGivesTheSamePatch) {
+  const sim::Rig rig;
+  const sim::ViewRenderer view(rig, sim::namedScene("sphere-on-plane"), 0);
+  const PatternSequence sequence = compensatedSequence(rig);
+  const FrameSet frames = sim::renderFrameSet(view, sequence, 5);
+  auto same = [](const Grid<float>& a, const Grid<float>& b) {
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      differ += !((std::isnan(a[i]) && std::isnan(b[i])) || a[i] == b[i]);
+    return differ;
+  };
+  for (const bool with_maps : {false, true}) {
+    DecodeMaps maps;
+    const DepthPatch one = FringeDecoder(rig.model(), sequence, {.threads = 1})
+                               .decode(frames, with_maps ? &maps : nullptr);
+    EXPECT_GT(one.validCount(), 500000u);
+    for (const int threads : {2, 3}) {
+      const DepthPatch many = FringeDecoder(rig.model(), sequence, {.threads = threads})
+                                  .decode(frames, with_maps ? &maps : nullptr);
+      EXPECT_EQ(same(one.depth(), many.depth()), 0u) << threads << " threads, maps " << with_maps;
+      EXPECT_EQ(same(*one.texture(), *many.texture()), 0u) << threads;
+      EXPECT_EQ(same(*one.confidence(), *many.confidence()), 0u) << threads;
+    }
+  }
 }
 
 TEST(Decode, BadInputIsAClearError) {
