@@ -103,8 +103,9 @@ SimdPath simdPath() {
                       : v3 ? "arch=x86-64-v3 (AVX2 + FMA)"
                            : "default (x86-64 baseline, SSE2)";
   p.text = format(
-      "SIMD: the fused kernel (GCC vector extensions, 16 floats, its file built with "
-      "-march=x86-64-v4) when the CPU has AVX-512, else GCC auto-vectorised row loops built as "
+      "SIMD: the fused kernel (GCC vector extensions, 16 floats, a few AVX-512 intrinsics for "
+      "widening samples and single-instruction helpers, its file built with -march=x86-64-v4) when "
+      "the CPU has AVX-512, else GCC auto-vectorised row loops built as "
       "target_clones default / arch=x86-64-v3 / arch=x86-64-v4 (no Highway); this CPU: avx512f "
       "%s, avx2 %s, fma %s, x86-64-v3 %s, x86-64-v4 %s; so this decode runs %s, and the row "
       "passes (with DecodeMaps) the %s clone",

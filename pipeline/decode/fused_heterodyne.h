@@ -1,11 +1,12 @@
 // The decoder's one-pass path for its usual sequences (internal to pipeline/decode): heterodyne
 // unwrapping of vertical fringes, 3 to 8 steps at 2 to 4 frequencies, without DecodeMaps. A row is
-// decoded 16 pixels at a time in explicit vectors (simd.h) from its frame rows as float straight to
-// the patch's depth, texture and confidence: the N-step sums and the masks, and only where the
-// masks leave a pixel the atan2s, the unwrapping and the triangulation. It computes what the row
-// passes of FringeDecoder compute with the same expressions: texture and confidence to the bit,
-// depth to a few ulps (GCC contracts to FMA differently in the two builds). The row passes remain
-// for every other sequence, for DecodeMaps and for CPUs without AVX-512.
+// decoded 16 pixels at a time in explicit vectors (simd.h) from its 8- or 16-bit frame rows
+// (widened in registers) straight to the patch's depth, texture and confidence: the N-step sums and
+// the masks, and only where the masks leave a pixel the atan2s, the unwrapping and the
+// triangulation. It computes what the row passes of FringeDecoder compute with the same
+// expressions: texture and confidence to the bit, depth to a few ulps (GCC contracts to FMA
+// differently in the two builds). The row passes remain for every other sequence, for DecodeMaps
+// and for CPUs without AVX-512.
 #pragma once
 
 #include "pipeline/decode/phase_shift.h"
