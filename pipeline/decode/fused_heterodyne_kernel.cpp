@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <type_traits>
 
 #include "pipeline/decode/simd.h"
 
@@ -30,7 +31,7 @@ GRIDSCAN_DECODE_INLINE Floats loadFloats(const float* p) {
 }
 
 // Frame samples widen in registers (VPMOVZX, VCVTDQ2PS): GCC 12 widens vector-extension lanes
-// of 8 or 16 bits one at a time, so this is the one place the kernel uses intrinsics. The
+// of 8 or 16 bits one at a time, so the kernel uses intrinsics here. The
 // zero-masking forms with every lane kept, because the plain ones trip GCC 12's
 // -Wmaybe-uninitialized on their own _mm512_undefined operand.
 GRIDSCAN_DECODE_INLINE Floats loadFloats(const std::uint8_t* p) {
@@ -49,6 +50,30 @@ GRIDSCAN_DECODE_INLINE Floats loadFloats(const std::uint16_t* p) {
   Floats v;
   std::memcpy(&v, &x, sizeof v);
   return v;
+}
+
+// The largest of kCount frame rows' samples at pixel u (V = float) or at u..u+15 (V = Floats), the
+// same maximum the phase sums would take: for vectors on the samples themselves (VPMAXUB or
+// VPMAXUW, on ports the float arithmetic leaves free) and widened once.
+template <int kCount, typename V, typename T>
+GRIDSCAN_DECODE_INLINE V peakOf(const T* const* rows, int u) {
+  if constexpr (std::is_same_v<V, float>) {
+    float m = 0;
+    for (int n = 0; n < kCount; ++n) m = larger(float(rows[n][u]), m);
+    return m;
+  } else if constexpr (sizeof(T) == 1) {
+    __m128i m = _mm_setzero_si128();
+#pragma GCC unroll 32
+    for (int n = 0; n < kCount; ++n)
+      m = _mm_max_epu8(m, _mm_loadu_si128(reinterpret_cast<const __m128i*>(rows[n] + u)));
+    return (Floats)_mm512_maskz_cvtepi32_ps(kAllLanes, _mm512_maskz_cvtepu8_epi32(kAllLanes, m));
+  } else {
+    __m256i m = _mm256_setzero_si256();
+#pragma GCC unroll 32
+    for (int n = 0; n < kCount; ++n)
+      m = _mm256_max_epu16(m, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(rows[n] + u)));
+    return (Floats)_mm512_maskz_cvtepi32_ps(kAllLanes, _mm512_maskz_cvtepu16_epi32(kAllLanes, m));
+  }
 }
 
 GRIDSCAN_DECODE_INLINE void storeFloats(float* p, Floats v) {
@@ -85,21 +110,22 @@ GRIDSCAN_DECODE_INLINE bool anySet(Floats flags) {
 template <int N, int F, typename V, typename T, typename Load>
 GRIDSCAN_DECODE_INLINE void decodePixels(const FusedHeterodyne& f, int newton_steps,
                                          const T* const* samples, const float* rx, const float* ry,
-                                         Load&& load, V& depth, V& texture, V& confidence) {
+                                         int u, Load&& load, V& depth, V& texture, V& confidence) {
   const float scale = 1.0f / float(F);
-  V s[F], c[F], background{}, modulation{}, peak{};
+  V s[F], c[F], background{}, modulation{}, unused_peak{};
 #pragma GCC unroll 4
   for (int k = 0; k < F; ++k) {
     V sum{};
     s[k] = V{};
     c[k] = V{};
     phaseSums<N>([&](int n) GRIDSCAN_DECODE_LAMBDA { return load(samples[k * N + n]); }, s[k], c[k],
-                 sum, peak);
+                 sum, unused_peak);
     addModulation(s[k], c[k], sum, 1.0f / N, background, modulation);
   }
   texture = background * scale;
   confidence = sqrtValue(modulation * scale);
   const V zero{}, nan = splat<V>(kNaN);
+  const V peak = peakOf<N * F, V>(samples, u);
   const V unmasked = unmaskedFlag(f.mask, texture, confidence, peak);
   if (!anySet(unmasked)) {
     depth = nan;
@@ -125,7 +151,7 @@ GRIDSCAN_DECODE_INLINE void row(const FusedHeterodyne& f, int newton_steps, cons
   for (; u + kLanes <= width; u += kLanes) {
     Floats d, t, c;
     decodePixels<N, F>(
-        f, newton_steps, samples, rx, ry,
+        f, newton_steps, samples, rx, ry, u,
         [&](auto p) GRIDSCAN_DECODE_LAMBDA { return loadFloats(p + u); }, d, t, c);
     storeFloats(depth + u, d);
     storeFloats(texture + u, t);
@@ -133,7 +159,7 @@ GRIDSCAN_DECODE_INLINE void row(const FusedHeterodyne& f, int newton_steps, cons
   }
   for (; u < width; ++u)
     decodePixels<N, F>(
-        f, newton_steps, samples, rx, ry,
+        f, newton_steps, samples, rx, ry, u,
         [&](auto p) GRIDSCAN_DECODE_LAMBDA { return float(p[u]); }, depth[u], texture[u],
         confidence[u]);
 }

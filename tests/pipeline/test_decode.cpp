@@ -131,19 +131,21 @@ TEST(Decode, SaturatedPixelsAreMaskedNotMeasured) {
   DecodeMaps maps;
   const FrameSet frames = sim::renderFrameSet(view, sequence, 5);
   const DepthPatch patch = decoder.decode(frames, &maps);
-  std::size_t saturated = 0, clipped = 0;
+  // Without maps the fused kernel decodes on an AVX-512 CPU (its own saturation test).
+  const DepthPatch fused = decoder.decode(frames);
+  std::size_t saturated = 0, clipped = 0, clipped_valid = 0;
   for (int v = 0; v < patch.height(); ++v)
     for (int u = 0; u < patch.width(); ++u) {
       bool any = false;
       for (const FrameImage& f : frames.frames) any |= std::get<Image8>(f)(u, v) == 255;
       clipped += any;
       saturated += maps.status(u, v) == DecodeStatus::kSaturated;
-      if (any) {
-        EXPECT_FALSE(patch.valid(u, v)) << u << "," << v;
-      }
+      clipped_valid += any && (patch.valid(u, v) || fused.valid(u, v));
     }
   EXPECT_GT(clipped, 10000u);
   EXPECT_EQ(saturated, clipped);
+  EXPECT_EQ(clipped_valid, 0u);
+  EXPECT_EQ(fused.validCount(), patch.validCount());
 }
 
 TEST(Decode, TwelveBitFramesDecode) {
