@@ -1,8 +1,12 @@
 #include "pipeline/decode/frame_set.h"
 
+#include <algorithm>
+#include <cstdint>
 #include <string>
+#include <type_traits>
 
 #include "pipeline/core/error.h"
+#include "pipeline/decode/simd.h"
 
 namespace gridscan {
 namespace {
@@ -11,17 +15,26 @@ std::string sizeText(int width, int height) {
   return std::to_string(width) + "x" + std::to_string(height);
 }
 
-template <typename Pixel>
-void checkSamples(const Grid<Pixel>& image, int bit_depth, const std::string& what, int k) {
+// A row's largest sample: a max reduction, which GCC vectorises (a loop that stops at the first
+// bad sample does not), in clones for AVX2 and AVX-512 (SSE2 has no unsigned 16-bit max).
+GRIDSCAN_DECODE_LOOP std::uint16_t largestSample(const std::uint16_t* row, int width) {
+  std::uint16_t peak = 0;
+  for (int u = 0; u < width; ++u) peak = std::max(peak, row[u]);
+  return peak;
+}
+
+// Each row's largest sample first, and only in a row with a bad one the search for it.
+void checkSamples(const Image16& image, int bit_depth, const std::string& what, int k) {
   const unsigned max = (1u << bit_depth) - 1;
-  const Pixel* p = image.data();
-  for (std::size_t i = 0, n = image.size(); i < n; ++i)
-    if (p[i] > max) {
-      const int u = int(i % std::size_t(image.width())), v = int(i / std::size_t(image.width()));
-      throw Error(what + ": frame " + std::to_string(k) + ": pixel (" + std::to_string(u) + ", " +
-                  std::to_string(v) + ") is " + std::to_string(p[i]) + ", above the " +
-                  std::to_string(bit_depth) + "-bit maximum " + std::to_string(max));
-    }
+  for (int v = 0; v < image.height(); ++v) {
+    const std::uint16_t* row = image.row(v);
+    if (largestSample(row, image.width()) <= max) continue;
+    const int u =
+        int(std::find_if(row, row + image.width(), [&](std::uint16_t x) { return x > max; }) - row);
+    throw Error(what + ": frame " + std::to_string(k) + ": pixel (" + std::to_string(u) + ", " +
+                std::to_string(v) + ") is " + std::to_string(row[u]) + ", above the " +
+                std::to_string(bit_depth) + "-bit maximum " + std::to_string(max));
+  }
 }
 
 }  // namespace
@@ -58,7 +71,8 @@ void FrameSet::validate(std::string_view what_view) const {
             throw Error(what + ": frame " + std::to_string(k) + " is " +
                         sizeText(image.width(), image.height()) + ", frame 0 is " + sizeText(w, h));
           if (image.empty()) throw Error(what + ": frame " + std::to_string(k) + " is empty");
-          if (!eight && bit_depth < 16) checkSamples(image, bit_depth, what, k);
+          if constexpr (std::is_same_v<std::decay_t<decltype(image)>, Image16>)
+            if (bit_depth < 16) checkSamples(image, bit_depth, what, k);
         },
         frame);
   }

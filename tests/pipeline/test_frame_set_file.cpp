@@ -368,6 +368,13 @@ TEST(FrameSet, Validate) {
   std::get<Image16>(s.frames[7])(2, 1) = 5000;
   expectInvalid(s, "frame 7: pixel (2, 1) is 5000");
   s = makeSet(12);
+  std::get<Image16>(s.frames[11])(kWidth - 1, kHeight - 1) = 4096;  // the last, in a row's tail
+  expectInvalid(s, "frame 11: pixel (22, 16) is 4096, above the 12-bit maximum 4095");
+  s = makeSet(12);
+  std::get<Image16>(s.frames[3])(1, 9) = 4097;
+  std::get<Image16>(s.frames[3])(20, 3) = 4098;  // the first in row order is named
+  expectInvalid(s, "frame 3: pixel (20, 3) is 4098");
+  s = makeSet(12);
   s.bit_depth = 16;
   std::get<Image16>(s.frames[7])(2, 1) = 65535;
   EXPECT_NO_THROW(s.validate("set"));
