@@ -30,10 +30,10 @@ GRIDSCAN_DECODE_INLINE Floats loadFloats(const float* p) {
   return v;
 }
 
-// Frame samples widen in registers (VPMOVZX, VCVTDQ2PS): GCC 12 widens vector-extension lanes
-// of 8 or 16 bits one at a time, so the kernel uses intrinsics here. The
-// zero-masking forms with every lane kept, because the plain ones trip GCC 12's
-// -Wmaybe-uninitialized on their own _mm512_undefined operand.
+// Frame samples widen in registers (VPMOVZX, VCVTDQ2PS): GCC 12 widens vector-extension lanes of
+// 8 or 16 bits one at a time, so the kernel uses intrinsics here. The zero-masking forms with
+// every lane kept, because the plain ones trip GCC 12's -Wmaybe-uninitialized on their own
+// _mm512_undefined operand.
 GRIDSCAN_DECODE_INLINE Floats loadFloats(const std::uint8_t* p) {
   const __m512 x = _mm512_maskz_cvtepi32_ps(
       kAllLanes,
@@ -104,7 +104,7 @@ GRIDSCAN_DECODE_INLINE bool anySet(Floats flags) {
   return _mm512_test_epi32_mask(bits, bits) != 0;
 }
 
-// One pixel (V = float) or 16 (V = Floats); `load(row)` gives the row's value(s) at the pixel.
+// Pixel u (V = float) or the 16 from u (V = Floats); `load(row)` gives the row's value(s) there.
 // Every expression is the row passes' own (phase_shift.h, temporal_unwrap.h,
 // projector_triangulation.h, and FringeDecoder's last pass), in their order.
 template <int N, int F, typename V, typename T, typename Load>
@@ -112,6 +112,7 @@ GRIDSCAN_DECODE_INLINE void decodePixels(const FusedHeterodyne& f, int newton_st
                                          const T* const* samples, const float* rx, const float* ry,
                                          int u, Load&& load, V& depth, V& texture, V& confidence) {
   const float scale = 1.0f / float(F);
+  // The sums' own peak goes unused (GCC drops its float maxima): peakOf takes it on the samples.
   V s[F], c[F], background{}, modulation{}, unused_peak{};
 #pragma GCC unroll 4
   for (int k = 0; k < F; ++k) {
