@@ -108,9 +108,9 @@ GRIDSCAN_DECODE_INLINE bool anySet(Floats flags) {
 // Every expression is the row passes' own (phase_shift.h, temporal_unwrap.h,
 // projector_triangulation.h, and FringeDecoder's last pass), in their order.
 template <int N, int F, typename V, typename T, typename Load>
-GRIDSCAN_DECODE_INLINE void decodePixels(const FusedHeterodyne& f, int newton_steps,
-                                         const T* const* samples, const float* rx, const float* ry,
-                                         int u, Load&& load, V& depth, V& texture, V& confidence) {
+GRIDSCAN_DECODE_INLINE void decodePixels(const FusedHeterodyne& f, const T* const* samples,
+                                         const float* rx, const float* ry, int u, Load&& load,
+                                         V& depth, V& texture, V& confidence) {
   const float scale = 1.0f / float(F);
   // The sums' own peak goes unused (GCC drops its float maxima): peakOf takes it on the samples.
   V s[F], c[F], background{}, modulation{}, unused_peak{};
@@ -136,7 +136,7 @@ GRIDSCAN_DECODE_INLINE void decodePixels(const FusedHeterodyne& f, int newton_st
 #pragma GCC unroll 4
   for (int k = 0; k < F; ++k) phase[k] = atan2Approx(s[k], c[k]);
   const V cu = heterodynePixel<F>(*f.plan, phase);
-  const V z = columnPixel(*f.triangulation, load(rx), load(ry), cu, newton_steps);
+  const V z = columnPixel(*f.triangulation, load(rx), load(ry), cu, f.newton_steps);
   const V in_range =
       ifLessEqual(splat<V>(-0.5f), cu,
                   ifLessEqual(cu, splat<V>(f.extent_u - 0.5f), ifLess(zero, z, z, nan), nan), nan);
@@ -144,34 +144,32 @@ GRIDSCAN_DECODE_INLINE void decodePixels(const FusedHeterodyne& f, int newton_st
 }
 
 template <int N, int F, typename T>
-GRIDSCAN_DECODE_INLINE void row(const FusedHeterodyne& f, int newton_steps, const T* const* samples,
-                                const float* rx, const float* ry, int width,
-                                float* __restrict depth, float* __restrict texture,
-                                float* __restrict confidence) {
+GRIDSCAN_DECODE_INLINE void row(const FusedHeterodyne& f, const T* const* samples, const float* rx,
+                                const float* ry, int width, float* __restrict depth,
+                                float* __restrict texture, float* __restrict confidence) {
   int u = 0;
   for (; u + kLanes <= width; u += kLanes) {
     Floats d, t, c;
     decodePixels<N, F>(
-        f, newton_steps, samples, rx, ry, u,
-        [&](auto p) GRIDSCAN_DECODE_LAMBDA { return loadFloats(p + u); }, d, t, c);
+        f, samples, rx, ry, u, [&](auto p) GRIDSCAN_DECODE_LAMBDA { return loadFloats(p + u); }, d,
+        t, c);
     storeFloats(depth + u, d);
     storeFloats(texture + u, t);
     storeFloats(confidence + u, c);
   }
   for (; u < width; ++u)
     decodePixels<N, F>(
-        f, newton_steps, samples, rx, ry, u,
-        [&](auto p) GRIDSCAN_DECODE_LAMBDA { return float(p[u]); }, depth[u], texture[u],
-        confidence[u]);
+        f, samples, rx, ry, u, [&](auto p) GRIDSCAN_DECODE_LAMBDA { return float(p[u]); }, depth[u],
+        texture[u], confidence[u]);
 }
 
 template <typename T>
-void fusedRow(const FusedHeterodyne& f, int newton_steps, const T* const* samples, const float* rx,
-              const float* ry, int width, float* __restrict depth, float* __restrict texture,
+void fusedRow(const FusedHeterodyne& f, const T* const* samples, const float* rx, const float* ry,
+              int width, float* __restrict depth, float* __restrict texture,
               float* __restrict confidence) {
   withCount<3, kMaxFusedSteps>(f.steps, [&](auto n) GRIDSCAN_DECODE_LAMBDA {
     withCount<2, 4>(f.frequencies, [&](auto k) GRIDSCAN_DECODE_LAMBDA {
-      row<n, k>(f, newton_steps, samples, rx, ry, width, depth, texture, confidence);
+      row<n, k>(f, samples, rx, ry, width, depth, texture, confidence);
     });
   });
 }
@@ -183,13 +181,13 @@ void fusedRow(const FusedHeterodyne& f, int newton_steps, const T* const* sample
 void fusedHeterodyneRowX86V4(const FusedHeterodyne& f, const std::uint8_t* const* samples,
                              const float* rx, const float* ry, int width, float* depth,
                              float* texture, float* confidence) {
-  fusedRow(f, f.newton_steps, samples, rx, ry, width, depth, texture, confidence);
+  fusedRow(f, samples, rx, ry, width, depth, texture, confidence);
 }
 
 void fusedHeterodyneRowX86V4(const FusedHeterodyne& f, const std::uint16_t* const* samples,
                              const float* rx, const float* ry, int width, float* depth,
                              float* texture, float* confidence) {
-  fusedRow(f, f.newton_steps, samples, rx, ry, width, depth, texture, confidence);
+  fusedRow(f, samples, rx, ry, width, depth, texture, confidence);
 }
 
 }  // namespace gridscan::detail
