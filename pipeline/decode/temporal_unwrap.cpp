@@ -13,11 +13,6 @@ namespace {
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
-// Fraction of a cycle in [-0.5, 0.5] from a phase in [-pi, pi].
-inline float cycles(float phase) {
-  return phase * (1.0f / kTwoPi);
-}
-
 // Pixels [u0, u0 + n) of the row.
 template <int F, typename Count>
 GRIDSCAN_DECODE_INLINE void heterodyne(const HeterodynePlan& p, const float* const* phases, int u0,

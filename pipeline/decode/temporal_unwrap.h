@@ -34,18 +34,25 @@ struct NumberTheoreticPlan {
   float order_tolerance = 0;
 };
 
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"  // see simd.h
+
+// Fraction of a cycle in [-0.5, 0.5] from a phase in [-pi, pi], of one pixel or of 16.
+template <typename V>
+GRIDSCAN_DECODE_INLINE V cycles(V phase) {
+  return phase * (1.0f / kTwoPi);
+}
+
 // The heterodyne coordinate of one pixel, or of 16 (V = Floats, simd.h), from its F wrapped
 // phases in [-pi, pi]; NaN where a level's orders disagree. The loops over levels and frequencies
 // are unrolled (their counts are constants) so that in a row loop only the loop over pixels
 // remains, and it vectorises.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wpsabi"  // see simd.h
 template <int F, typename V>
 GRIDSCAN_DECODE_INLINE V heterodynePixel(const HeterodynePlan& p, const V (&phase)[F]) {
   const float top = p.period[F - 1][0];
   V f[F][F];
 #pragma GCC unroll 8
-  for (int i = 0; i < F; ++i) f[0][i] = phase[i] * (1.0f / kTwoPi);  // in cycles
+  for (int i = 0; i < F; ++i) f[0][i] = cycles(phase[i]);
 #pragma GCC unroll 8
   for (int l = 1; l < F; ++l)
 #pragma GCC unroll 8
