@@ -1,9 +1,13 @@
-// Shared set-up of the decoder tests: the simulated rig, a scene's frames and the noise model's
-// prediction of the phase error.
+// Shared set-up of the decoder tests: the simulated rig, a scene's frames, the noise model's
+// prediction of the phase error, and bitwise comparison of decoded grids.
 #pragma once
 
+#include <gtest/gtest.h>
+
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <string_view>
 
 #include "pipeline/decode/fringe_decoder.h"
@@ -68,6 +72,19 @@ inline PhaseError phaseError(const sim::Rig& rig, const sim::ViewRenderer& view,
   e.rms = std::sqrt(error2 / double(e.pixels));
   e.floor = std::sqrt(floor2 / double(e.pixels));
   return e;
+}
+
+// Bitwise equality of two float grids, NaN included (not merely close).
+inline void expectSameBits(const Grid<float>& a, const Grid<float>& b, const char* what) {
+  ASSERT_EQ(a.size(), b.size()) << what;
+  std::size_t differ = 0, first = a.size();
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (std::memcmp(&a[i], &b[i], sizeof(float)) != 0) {
+      ++differ;
+      first = std::min(first, i);
+    }
+  EXPECT_EQ(differ, 0u) << what << ": first at pixel " << first << " (" << a[first] << " vs "
+                        << b[first] << ")";
 }
 
 }  // namespace gridscan::testing

@@ -187,12 +187,6 @@ TEST(Decode, AnyThreadCountGivesTheSamePatch) {
   const sim::ViewRenderer view(rig, sim::namedScene("sphere-on-plane"), 0);
   const PatternSequence sequence = compensatedSequence(rig);
   const FrameSet frames = sim::renderFrameSet(view, sequence, 5);
-  auto same = [](const Grid<float>& a, const Grid<float>& b) {
-    std::size_t differ = 0;
-    for (std::size_t i = 0; i < a.size(); ++i)
-      differ += !((std::isnan(a[i]) && std::isnan(b[i])) || a[i] == b[i]);
-    return differ;
-  };
   for (const bool with_maps : {false, true}) {
     DecodeMaps maps;
     const DepthPatch one = FringeDecoder(rig.model(), sequence, {.threads = 1})
@@ -201,9 +195,10 @@ TEST(Decode, AnyThreadCountGivesTheSamePatch) {
     for (const int threads : {2, 3}) {
       const DepthPatch many = FringeDecoder(rig.model(), sequence, {.threads = threads})
                                   .decode(frames, with_maps ? &maps : nullptr);
-      EXPECT_EQ(same(one.depth(), many.depth()), 0u) << threads << " threads, maps " << with_maps;
-      EXPECT_EQ(same(*one.texture(), *many.texture()), 0u) << threads;
-      EXPECT_EQ(same(*one.confidence(), *many.confidence()), 0u) << threads;
+      SCOPED_TRACE(std::to_string(threads) + " threads, maps " + (with_maps ? "yes" : "no"));
+      testing::expectSameBits(one.depth(), many.depth(), "depth");
+      testing::expectSameBits(*one.texture(), *many.texture(), "texture");
+      testing::expectSameBits(*one.confidence(), *many.confidence(), "confidence");
     }
   }
 }

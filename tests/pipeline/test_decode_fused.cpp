@@ -19,19 +19,7 @@ namespace gridscan {
 namespace {
 
 using testing::compensatedSequence;
-
-// Bitwise equality of two float grids, NaN included (the fused path must not merely be close).
-void expectSameBits(const Grid<float>& a, const Grid<float>& b, const char* what) {
-  ASSERT_EQ(a.size(), b.size()) << what;
-  std::size_t differ = 0, first = a.size();
-  for (std::size_t i = 0; i < a.size(); ++i)
-    if (std::memcmp(&a[i], &b[i], sizeof(float)) != 0) {
-      ++differ;
-      first = std::min(first, i);
-    }
-  EXPECT_EQ(differ, 0u) << what << ": first at pixel " << first << " (" << a[first] << " vs "
-                        << b[first] << ")";
-}
+using testing::expectSameBits;
 
 // Distance in units in the last place between two finite floats of the same sign.
 std::int64_t ulps(float a, float b) {
