@@ -174,6 +174,8 @@ TEST(SimcamGige, AGrabWithoutATriggerTimesOutWithNoFrame) {
   const SimcamProcess simcam;
   auto camera = makeCamera(kCamera);
   camera->start();
+  // The timeout's contract, not a speed goal: a lower bound only (the grab waited, rather than
+  // giving up at once); a slow machine can only make it pass.
   const auto start = std::chrono::steady_clock::now();
   EXPECT_FALSE(camera->grab(milliseconds(200)));
   EXPECT_GE(std::chrono::steady_clock::now() - start, milliseconds(200));

@@ -130,6 +130,8 @@ TEST_F(SimulatedDevices, FreeRunImagesWhatIsShown) {
 
 TEST_F(SimulatedDevices, AGrabWithoutATriggerTimesOutWithNoFrame) {
   camera_.start();
+  // The timeout's contract, not a speed goal: a lower bound only (the grab waited, rather than
+  // giving up at once); a slow machine can only make it pass.
   const auto start = std::chrono::steady_clock::now();
   EXPECT_FALSE(camera_.grab(milliseconds(50)));
   EXPECT_GE(std::chrono::steady_clock::now() - start, milliseconds(50));
