@@ -14,9 +14,12 @@ namespace {
 using Constants = ProjectorTriangulation::Constants;
 constexpr int kMaxSteps = 6;
 // A step count is enough when every sampled solution's point projects within this many projector
-// pixels of the exact one's: far below the phase noise (hundredths of a pixel), and above the few
-// 1e-5 px that float rounding alone leaves.
+// pixels of the exact one's, far below the phase noise (hundredths of a pixel), or within
+// kRoundingUlps units in the last place of its float depth where those move the point further:
+// near the camera an ulp of depth is nearly 1e-4 px, and no step count beats the float solve's
+// few roundings.
 constexpr double kStepTolerancePx = 2e-4;
+constexpr double kRoundingUlps = 4;
 
 template <int kSteps, typename Count>
 GRIDSCAN_DECODE_INLINE void column(const Constants& k, const float* rx, const float* ry,
@@ -147,14 +150,24 @@ ProjectorTriangulation::ProjectorTriangulation(const RigModel& rig) : rig_(rig) 
         exact.push_back(z);
       }
     }
-  // The error in projector pixels of a depth, through the projection of its point.
+  // Each sample's allowance in projector pixels (see kRoundingUlps), and the largest ratio of a
+  // solution's error, through the projection of its point, to it.
+  std::vector<double> allowed(exact.size());
+  for (std::size_t n = 0; n < exact.size(); ++n) {
+    const Eigen::Vector3d ray(rx[n], ry[n], 1);
+    const float z = float(exact[n]);
+    const double ulp = double(std::nextafter(z, HUGE_VALF)) - double(z);
+    const Eigen::Vector2d a = p.project(pose * (ray * exact[n]));
+    const Eigen::Vector2d b = p.project(pose * (ray * (exact[n] + kRoundingUlps * ulp)));
+    allowed[n] = std::max(kStepTolerancePx, (b - a).norm());
+  }
   auto worst = [&](const std::vector<float>& depth) {
     double e = 0;
     for (std::size_t n = 0; n < depth.size(); ++n) {
       const Eigen::Vector3d ray(rx[n], ry[n], 1);
       const Eigen::Vector2d a = p.project(pose * (ray * double(depth[n])));
       const Eigen::Vector2d b = p.project(pose * (ray * exact[n]));
-      e = std::max(e, std::isfinite(depth[n]) ? (a - b).norm() : HUGE_VAL);
+      e = std::max(e, std::isfinite(depth[n]) ? (a - b).norm() / allowed[n] : HUGE_VAL);
     }
     return e;
   };
@@ -163,7 +176,7 @@ ProjectorTriangulation::ProjectorTriangulation(const RigModel& rig) : rig_(rig) 
   auto choose = [&](auto&& run, const char* what) {
     for (int steps = 1; steps <= kMaxSteps; ++steps) {
       run(steps);
-      if (worst(depth) <= kStepTolerancePx) return steps;
+      if (worst(depth) <= 1) return steps;
     }
     throw Error(std::string("rig: the projector's distortion is too strong for ") + what +
                 ": Newton steps do not converge within " + std::to_string(kMaxSteps));

@@ -24,6 +24,15 @@ inline PatternSequence compensatedSequence(const sim::Rig& rig, PatternSpec spec
   return PatternSequence(spec);
 }
 
+// The default rig with camera rows `width` pixels wide, the view kept centred.
+inline sim::Rig rigOfWidth(int width, int bit_depth) {
+  sim::Rig rig;
+  rig.camera.bit_depth = bit_depth;
+  rig.camera.intrinsics.cx -= (rig.camera.intrinsics.width - width) / 2.0;
+  rig.camera.intrinsics.width = width;
+  return rig;
+}
+
 // The variance of one sample (DN^2) of mean `mean_dn` under sim/rig.h's noise model: shot noise
 // of the electrons, read noise, and the camera's rounding to whole DN (1/12).
 inline double sampleVariance(const sim::Rig& rig, double mean_dn) {

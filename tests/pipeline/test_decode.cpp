@@ -16,6 +16,7 @@ namespace {
 
 using testing::compensatedSequence;
 using testing::errorOf;
+using testing::rigOfWidth;
 
 struct CodecResult {
   std::size_t decoded = 0;
@@ -120,6 +121,15 @@ TEST(Decode, TriangulationIsExactUnderBothLensesDistortion) {
   sim::Rig strong;
   strong.projector.intrinsics.distortion = {-0.25, 0.12, 1e-3, -8e-4, 0};
   expectExactTriangulation(strong);
+}
+
+// This rig's step-count samples include a point 195 mm from the camera on the projector's first
+// column, where 2e-4 projector px is under 3 ulps of its float depth: the step choice allows for
+// the float solve's rounding there (it used to find no count good enough and refuse the rig).
+TEST(Decode, TriangulationStepsAllowForTheFloatDepthsRounding) {
+  const sim::Rig rig = rigOfWidth(1016, 8);
+  EXPECT_EQ(detail::ProjectorTriangulation(rig.model()).columnSteps(), 1);
+  expectExactTriangulation(rig);
 }
 
 TEST(Decode, SaturatedPixelsAreMaskedNotMeasured) {
