@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <random>
 #include <string>
 
 #include "pipeline/decode/fused_heterodyne.h"
@@ -20,6 +21,7 @@ namespace {
 
 using testing::compensatedSequence;
 using testing::expectSameBits;
+using testing::rigOfWidth;
 
 // Distance in units in the last place between two finite floats of the same sign.
 std::int64_t ulps(float a, float b) {
@@ -51,22 +53,29 @@ void expectSameDepths(const Grid<float>& a, const Grid<float>& b) {
   EXPECT_EQ(far, 0u) << "depths more than " << kMaxUlps << " ulps apart; the worst " << worst;
 }
 
+// Decodes `frames` without maps (the fused kernel) and with them (the row passes) and compares;
+// returns the kernel's patch.
+DepthPatch expectSameDecodes(const sim::Rig& rig, const PatternSequence& sequence,
+                             const FrameSet& frames) {
+  const FringeDecoder decoder(rig.model(), sequence, {.threads = 2});
+  DepthPatch fused = decoder.decode(frames);
+  DecodeMaps maps;
+  const DepthPatch rows = decoder.decode(frames, &maps);
+  SCOPED_TRACE(sequence.text() + ", " + std::to_string(frames.bit_depth) + "-bit, " +
+               std::to_string(fused.width()) + " px wide");
+  expectSameDepths(fused.depth(), rows.depth());
+  expectSameBits(*fused.confidence(), *rows.confidence(), "confidence");
+  expectSameBits(*fused.texture(), *rows.texture(), "texture");
+  return fused;
+}
+
 void expectFusedMatchesRowPasses(const sim::Rig& rig, const std::string& sequence_text) {
   if (!detail::fusedHeterodyneAvailable())
     GTEST_SKIP() << "no AVX-512 here: every decode takes the row passes";
   const sim::ViewRenderer view(rig, sim::namedScene("sphere-on-plane"), 0);
   const PatternSequence sequence =
       compensatedSequence(rig, PatternSequence::parse(sequence_text).spec());
-  const FringeDecoder decoder(rig.model(), sequence, {.threads = 2});
-  const FrameSet frames = sim::renderFrameSet(view, sequence, 7);
-  const DepthPatch fused = decoder.decode(frames);
-  DecodeMaps maps;
-  const DepthPatch rows = decoder.decode(frames, &maps);
-  SCOPED_TRACE(sequence_text + ", " + std::to_string(rig.camera.bit_depth) + "-bit, " +
-               std::to_string(fused.width()) + " px wide");
-  expectSameDepths(fused.depth(), rows.depth());
-  expectSameBits(*fused.confidence(), *rows.confidence(), "confidence");
-  expectSameBits(*fused.texture(), *rows.texture(), "texture");
+  const DepthPatch fused = expectSameDecodes(rig, sequence, sim::renderFrameSet(view, sequence, 7));
   // The comparison is of a real decode: most of the sphere and plane are measured.
   EXPECT_GT(fused.acquisitionRatio(), 0.4);
 }
@@ -78,15 +87,46 @@ TEST(DecodeFused, MatchesTheRowPassesForTheDefaultSequence) {
 TEST(DecodeFused, MatchesTheRowPassesForOtherStepAndFrequencyCounts) {
   expectFusedMatchesRowPasses(sim::Rig{}, "het:steps=3;periods=32,33");
   expectFusedMatchesRowPasses(sim::Rig{}, "het:steps=8;periods=18,20,22,24");
+  // 8-bit 4-step frames take the kernel's 16-bit integer sums at every frequency count.
+  expectFusedMatchesRowPasses(sim::Rig{}, "het:steps=4;periods=30,31");
+  expectFusedMatchesRowPasses(sim::Rig{}, "het:steps=4;periods=18,20,22,24");
 }
 
 TEST(DecodeFused, MatchesTheRowPassesForTwelveBitsAndARowThatIsNotWholeVectors) {
-  sim::Rig rig;
-  rig.camera.bit_depth = 12;
   // 1000 columns: 62 vectors of 16 and 8 pixels for the kernel's one-pixel tail.
-  rig.camera.intrinsics.width = 1000;
-  rig.camera.intrinsics.cx -= 140;
-  expectFusedMatchesRowPasses(rig, "het:steps=4;periods=20,22,24");
+  expectFusedMatchesRowPasses(rigOfWidth(1000, 12), "het:steps=4;periods=20,22,24");
+}
+
+TEST(DecodeFused, MatchesTheRowPassesForEightBitsAndARowThatIsNotWholeVectors) {
+  // 1016 columns: 31 blocks of the 32 pixels the 8-bit 4-step sums take, one vector of 16 and 8
+  // pixels for the one-pixel tail.
+  expectFusedMatchesRowPasses(rigOfWidth(1016, 8), "het:steps=4;periods=20,22,24");
+}
+
+// Samples over the whole 8-bit range, 0 and 255 included, at the most frequencies the kernel
+// takes: the integer sums' largest values (|S|, |C| = 255, A summed over 16 frames, B^2 over
+// four) must still be the float sums' to the bit.
+TEST(DecodeFused, EightBitSumsAreExactOverTheWholeSampleRange) {
+  if (!detail::fusedHeterodyneAvailable())
+    GTEST_SKIP() << "no AVX-512 here: every decode takes the row passes";
+  const sim::Rig rig = rigOfWidth(1016, 8);
+  const PatternSequence sequence =
+      compensatedSequence(rig, PatternSequence::parse("het:steps=4;periods=18,20,22,24").spec());
+  FrameSet frames;
+  frames.sequence = sequence;
+  frames.bit_depth = 8;
+  std::mt19937 random(11);
+  const int width = rig.camera.intrinsics.width, height = rig.camera.intrinsics.height;
+  for (int n = 0; n < sequence.count(); ++n) {
+    Image8 frame(width, height);
+    for (std::size_t i = 0; i < frame.size(); ++i) {
+      // A third of the samples at either end of the range, so whole pixels reach the extremes.
+      const unsigned r = random() % 768;
+      frame[i] = std::uint8_t(r < 256 ? 0 : r < 512 ? 255 : r - 512);
+    }
+    frames.frames.emplace_back(std::move(frame));
+  }
+  expectSameDecodes(rig, sequence, frames);
 }
 
 }  // namespace
