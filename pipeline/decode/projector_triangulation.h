@@ -106,10 +106,20 @@ GRIDSCAN_DECODE_INLINE void epipolarLine(const ProjectorTriangulation::Constants
   c = l2 * inv;
 }
 
-// The depth of camera ray (rx, ry) from the distorted projector column up. The column solve has
-// one division left (the depth) besides the line's: 1 / (1 + e) for the start and for the Newton
-// step is the series 1 - e + e^2 (- e^3), exact to the fourth order of the distortion's few
-// percent; the constructor's step count check covers what it leaves. `steps` is an
+// radial(k, r2) - 1, which the column solve uses without the 1 (IEEE arithmetic keeps
+// (1 + x) - 1 as written).
+template <typename V>
+GRIDSCAN_DECODE_INLINE V radialExcess(const ProjectorTriangulation::Constants& k, V r2) {
+  return r2 * (k.k1 + r2 * (k.k2 + r2 * k.k3));
+}
+
+// The depth of camera ray (rx, ry) from the distorted projector column up. Each approximation
+// here leaves an error that the next Newton step squares: the start is the radial inverse to first
+// order, s = ud (1 - e) for ud / (1 + e) with r taken at (ud, y0), up to 0.075 projector px off for
+// the default rig; the step's slope leaves out the tangential terms (about 1e-4 of it)
+// and divides by 1 + delta as 1 - delta (delta is the distortion's few percent). The constructor's
+// step count check covers what they leave: one step for the default rig, two for k1 = -0.25. One
+// division is left, the depth's, besides the epipolar line's. `steps` is an
 // std::integral_constant in the row loops (a constant count vectorises) or an int.
 template <typename V, typename Steps>
 GRIDSCAN_DECODE_INLINE V columnPixel(const ProjectorTriangulation::Constants& k, V rx, V ry, V up,
@@ -120,18 +130,16 @@ GRIDSCAN_DECODE_INLINE V columnPixel(const ProjectorTriangulation::Constants& k,
   epipolarLine(k, w, m, c);
   const V ud = (up - k.cx) * inv_fx;
   const V y0 = m * ud + c;
-  const V e = radial(k, ud * ud + y0 * y0) - 1;
-  V s = ud * (1 - e * (1 - e * (1 - e)));
+  V s = ud - ud * radialExcess(k, ud * ud + y0 * y0);
   for (int i = 0; i < steps; ++i) {
     const V yn = m * s + c;
-    const V r2 = s * s + yn * yn;
-    const V rad = radial(k, r2);
+    const V s2 = s * s;
+    const V r2 = s2 + yn * yn;
+    const V e = radialExcess(k, r2);
     const V drad = k.k1 + r2 * (2 * k.k2 + 3 * k.k3 * r2);
-    const V f = s * rad + 2 * k.p1 * s * yn + k.p2 * (r2 + 2 * s * s) - ud;
-    const V j00 = rad + 2 * s * s * drad + 2 * k.p1 * yn + 6 * k.p2 * s;
-    const V j01 = 2 * s * yn * drad + 2 * k.p1 * s + 2 * k.p2 * yn;
-    const V d = j00 + m * j01 - 1;
-    s -= f * (1 - d * (1 - d));
+    const V f = s + s * e + 2 * k.p1 * s * yn + k.p2 * (r2 + 2 * s2) - ud;
+    const V delta = e + 2 * s * drad * (s + m * yn);
+    s -= f - f * delta;
   }
   return depthAt(k, w, s);
 }
