@@ -135,7 +135,7 @@ GRIDSCAN_DECODE_INLINE Floats smaller(Floats a, Floats b) {
 }
 #endif
 
-// atan2(y, x) in [-pi, pi] to within 2e-6 rad: a degree-11 odd minimax polynomial for atan on
+// atan2(y, x) in [-pi, pi] to within 1.2e-5 rad: a degree-9 odd minimax polynomial for atan on
 // [0, 1] and the octant folded back by selects, the sign of y copied last (as std::atan2 has it,
 // atan2(-0, -1) = -pi). atan2(0, 0) is NaN (the pixel has no modulation and is masked anyway).
 template <typename V>
@@ -144,9 +144,8 @@ GRIDSCAN_DECODE_INLINE V atan2Approx(V y, V x) {
   const V ax = absValue(x), ay = absValue(y);
   const V big = larger(ay, ax), small = smaller(ay, ax);
   const V t = small / big, s = t * t;
-  V r = t * (0.99997726f +
-             s * (-0.33262347f +
-                  s * (0.19354346f + s * (-0.11643287f + s * (0.05265332f + s * -0.01172120f)))));
+  V r = t * (0.99986632f +
+             s * (-0.33030470f + s * (0.18015894f + s * (-0.08515579f + s * 0.02084483f))));
   r = ifLess(ax, ay, kPi / 2 - r, r);
   r = ifLess(x, zero, kPi - r, r);
   return withSignOf(r, y);

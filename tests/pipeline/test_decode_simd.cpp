@@ -12,6 +12,9 @@
 namespace gridscan {
 namespace {
 
+// The bound is the degree-9 minimax polynomial's (1.15e-5 rad) with float rounding: at a 20 px
+// period 4e-5 projector px, under the triangulation's 2e-4 px and a thousandth of the phase noise
+// (about 0.017 rad at the default noise).
 TEST(DecodeSimd, Atan2IsWithinItsBoundOfTheExactOneAllAround) {
   double worst = 0;
   for (int i = 0; i < 100000; ++i) {
@@ -22,7 +25,7 @@ TEST(DecodeSimd, Atan2IsWithinItsBoundOfTheExactOneAllAround) {
           worst, std::abs(double(detail::atan2Approx(y, x)) - std::atan2(double(y), double(x))));
     }
   }
-  EXPECT_LT(worst, 2e-6);
+  EXPECT_LT(worst, 1.2e-5);
 }
 
 TEST(DecodeSimd, Atan2TakesTheSignOfYLikeStdAtan2) {
