@@ -192,19 +192,18 @@ TemporalUnwrap::TemporalUnwrap(const PatternSequence& sequence, PatternAxis axis
       for (std::size_t i = 0; i + l < std::size_t(n); ++i) {
         const double period = plan.period[l][i];
         plan.inverse_period[l][i] = float(1 / period);
-        plan.weight[l][i] = float(1.0 / (period * period * total));
-        // Beat levels get half the tolerance. When the level above picks the wrong order for
-        // two neighbours at once, their coordinates shift by their own periods, which differ by
-        // about a fifth (220, 264): each lands about a tenth of a period from the mean, right at
-        // the base tolerance, and the whole pixel would pass consistently wrong.
-        plan.tolerance[l][i] = float(max_period_residual_ * period * (l == 0 ? 1 : 0.5));
+        plan.weight[l][i] = float(1.0 / (period * total));
       }
+      // Beat levels get half the tolerance. When the level above picks the wrong order for two
+      // neighbours at once, their coordinates shift by their own periods, which differ by about
+      // a fifth (220, 264): each lands about a tenth of a period from the mean, right at the base
+      // tolerance, and the whole pixel would pass consistently wrong.
+      plan.tolerance[l] = max_period_residual_ * (l == 0 ? 1.0f : 0.5f);
     }
     // Split the top period's unused span (beyond the axis) at its middle: a little below zero
     // (the border pixels' centres at -0.5 and blur) stays below zero.
-    const float top = plan.period[std::size_t(n - 1)][0];
-    plan.top_low = 0.5f * (extent_ - top) - 0.5f;
-    plan.inverse_top = 1 / top;
+    const double top = plan.period[std::size_t(n - 1)][0];
+    plan.top_shift = float((0.5 * (extent_ - top) - 0.5) / top + 0.5);
     return;
   }
   if (codec_ != PatternCodec::kNumberTheoretic) return;

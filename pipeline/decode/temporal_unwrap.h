@@ -17,12 +17,14 @@ constexpr int kMaxFrequencies = 8;
 
 // The heterodyne levels: level 0 holds the F periods, level l + 1 the beats of level l's
 // neighbours, the top level one period covering the axis. Weights are 1/P^2 normalised per level
-// (a coordinate's noise scales with its period); tolerances are residual * P.
+// (a coordinate's noise scales with its period) times P: they weigh coordinates counted in cycles
+// of their own period. Tolerances are fractions of a cycle.
 struct HeterodynePlan {
   std::array<std::array<float, kMaxFrequencies>, kMaxFrequencies> period{}, inverse_period{},
-      weight{}, tolerance{};
-  float top_low = 0;  // the top level's coordinate is wrapped into [top_low, top_low + P_top)
-  float inverse_top = 0;
+      weight{};
+  std::array<float, kMaxFrequencies> tolerance{};  // per level
+  // The top level's coordinate is wrapped into [low, low + P_top); this is low / P_top + 1/2.
+  float top_shift = 0;
 };
 
 struct NumberTheoreticPlan {
@@ -60,22 +62,22 @@ GRIDSCAN_DECODE_INLINE V heterodynePixel(const HeterodynePlan& p, const V (&phas
       const V d = f[l - 1][i] - f[l - 1][i + 1];
       f[l][i] = minusNearest(d);
     }
-  V estimate = top * f[F - 1][0];
-  estimate -= top * roundNearest((estimate - p.top_low) * p.inverse_top - 0.5f);
+  const V f_top = f[F - 1][0];
+  V estimate = top * (f_top - roundNearest(f_top - p.top_shift));
   MaskOf<V> ok = V{} == V{};
 #pragma GCC unroll 8
   for (int l = F - 2; l >= 0; --l) {
-    V c[F];
+    V n[F];
     V mean{};
 #pragma GCC unroll 8
     for (int i = 0; i < F - l; ++i) {
-      const float period = p.period[l][i];
-      c[i] = period * (roundNearest(estimate * p.inverse_period[l][i] - f[l][i]) + f[l][i]);
-      mean += p.weight[l][i] * c[i];
+      n[i] = roundNearest(estimate * p.inverse_period[l][i] - f[l][i]) + f[l][i];
+      mean += p.weight[l][i] * n[i];
     }
+    const V tolerance = splat<V>(p.tolerance[l]);
 #pragma GCC unroll 8
     for (int i = 0; i < F - l; ++i)
-      ok = ok & (absValue(c[i] - mean) <= splat<V>(p.tolerance[l][i]));
+      ok = ok & (absValue(n[i] - mean * p.inverse_period[l][i]) <= tolerance);
     estimate = mean;
   }
   return select(ok, estimate, splat<V>(std::numeric_limits<float>::quiet_NaN()));
