@@ -120,9 +120,9 @@ GRIDSCAN_DECODE_INLINE V depthOf(const FusedHeterodyne& f, V texture, V confiden
   for (int k = 0; k < F; ++k) phase[k] = phaseOf(k);
   const V cu = heterodynePixel<F>(*f.plan, phase);
   const V z = columnPixel(*f.triangulation, load(rx), load(ry), cu, f.newton_steps);
+  // The last pass's depth > 0 is columnPixel's own: its depth is positive or NaN.
   const V in_range =
-      ifLessEqual(splat<V>(-0.5f), cu,
-                  ifLessEqual(cu, splat<V>(f.extent_u - 0.5f), ifLess(zero, z, z, nan), nan), nan);
+      ifLessEqual(splat<V>(-0.5f), cu, ifLessEqual(cu, splat<V>(f.extent_u - 0.5f), z, nan), nan);
   return ifLess(zero, unmasked, in_range, nan);
 }
 
@@ -168,7 +168,7 @@ GRIDSCAN_DECODE_INLINE int rowOf4Steps8Bit(const FusedHeterodyne& f,
                                            float* __restrict texture,
                                            float* __restrict confidence) {
   constexpr __mmask32 kAllWords = 0xffffffff;
-  const float scale = 1.0f / float(F);
+  const float quarter_scale = 0.25f * (1.0f / float(F));
   // VPUNPCK{L,H}WD pair S and C within 128-bit lanes: the low half holds pixels 0-3 of each
   // lane's 8, the high half 4-7. These gather pixels 0-15 and 16-31 back in order.
   const __m512i order[2] = {
@@ -203,8 +203,9 @@ GRIDSCAN_DECODE_INLINE int rowOf4Steps8Bit(const FusedHeterodyne& f,
       const int at = u + h * kLanes;
       const Floats squares = (Floats)_mm512_maskz_cvtepi32_ps(
           kAllLanes, _mm512_permutex2var_epi32(squares_low, order[h], squares_high));
-      const Floats t = halfAsFloats(total, h) * 0.25f * scale;
-      const Floats b = sqrtValue(squares * 0.25f * scale);
+      // x * (0.25 * scale) rounds as (x * 0.25) * scale, the float sums' order: a power of two.
+      const Floats t = halfAsFloats(total, h) * quarter_scale;
+      const Floats b = sqrtValue(squares * quarter_scale);
       const __m128i peak_bytes =
           h == 0 ? _mm256_extracti128_si256(peak, 0) : _mm256_extracti128_si256(peak, 1);
       const Floats p = (Floats)_mm512_maskz_cvtepi32_ps(
