@@ -340,7 +340,7 @@ int run(const char* out_path) {
       {"decode_1_thread_new_patch", fresh1_ms, "ms",
        "memory floor: read the 12 frames once, 1 thread", floor_ms,
        format("FringeDecoder::decode(frames) returning a new DepthPatch each time (its grids "
-              "allocated, the depth NaN-filled by DepthPatch(camera), then overwritten; "
+              "allocated uninitialised, as the decode writes every value; "
               "%.0f minor page faults per decode once warm, as the allocator hands the "
               "freed blocks back); all threads: %.2f ms. Goal 1 (<= 5 ms) on this path: "
               "%s; goal 2 (<= 4x floor): %.2fx the floor, %s",
