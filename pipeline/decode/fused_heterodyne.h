@@ -3,10 +3,11 @@
 // decoded 16 pixels at a time in explicit vectors (simd.h) from its 8- or 16-bit frame rows
 // (widened in registers) straight to the patch's depth, texture and confidence: the N-step sums and
 // the masks, and only where the masks leave a pixel the atan2s, the unwrapping and the
-// triangulation. It computes what the row passes of FringeDecoder compute with the same
-// expressions: texture and confidence to the bit, depth to a few ulps (GCC contracts to FMA
-// differently in the two builds). The row passes remain for every other sequence, for DecodeMaps
-// and for CPUs without AVX-512.
+// triangulation; 8-bit frames in 4 steps take their sums 32 pixels at a time in 16-bit integers,
+// which hold the float sums' exact values. It computes what the row passes of FringeDecoder
+// compute with the same expressions: texture and confidence to the bit, depth to a few ulps (GCC
+// contracts to FMA differently in the two builds). The row passes remain for every other sequence,
+// for DecodeMaps and for CPUs without AVX-512.
 #pragma once
 
 #include "pipeline/decode/phase_shift.h"
