@@ -30,4 +30,13 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID STREQ
   target_compile_options(gridscan_fused_kernel PRIVATE ${decode_flags} -march=x86-64-v4)
   target_compile_definitions(gridscan_pipeline PRIVATE GRIDSCAN_FUSED_KERNEL)
   target_sources(gridscan_pipeline PRIVATE $<TARGET_OBJECTS:gridscan_fused_kernel>)
+  # UBSan's instrumentation of the kernel's always-inline vector code takes GCC 12 over six minutes
+  # of the asan build (a fifth of `make test`); with ASan alone the file takes under one. UBSan has
+  # little to check there besides loop indices; ASan still guards its loads and stores, and
+  # DecodeFused ties its output to the row passes', which keep both. A source property, so that
+  # the flag comes after gridscan_options' -fsanitize.
+  if(GRIDSCAN_SANITIZE)
+    set_source_files_properties(decode/fused_heterodyne_kernel.cpp PROPERTIES COMPILE_OPTIONS
+                                -fno-sanitize=undefined)
+  endif()
 endif()
