@@ -103,9 +103,10 @@ TEST(DecodeFused, MatchesTheRowPassesForEightBitsAndARowThatIsNotWholeVectors) {
   expectFusedMatchesRowPasses(rigOfWidth(1016, 8), "het:steps=4;periods=20,22,24");
 }
 
-// Samples over the whole 8-bit range, 0 and 255 included, at the most frequencies the kernel
-// takes: the integer sums' largest values (|S|, |C| = 255, A summed over 16 frames, B^2 over
-// four) must still be the float sums' to the bit.
+// Samples over the whole 8-bit range at the most frequencies the kernel takes, a third of them 0
+// and a third 255, so that many pixels reach |S| or |C| = 255: the integer sums must be the float
+// sums' to the bit there too. (Their largest possible values, A summed over 16 frames 4080 and B^2
+// over four frequencies 520200, fit the 16- and 32-bit lanes and stay below 2^24.)
 TEST(DecodeFused, EightBitSumsAreExactOverTheWholeSampleRange) {
   if (!detail::fusedHeterodyneAvailable())
     GTEST_SKIP() << "no AVX-512 here: every decode takes the row passes";
@@ -120,7 +121,6 @@ TEST(DecodeFused, EightBitSumsAreExactOverTheWholeSampleRange) {
   for (int n = 0; n < sequence.count(); ++n) {
     Image8 frame(width, height);
     for (std::size_t i = 0; i < frame.size(); ++i) {
-      // A third of the samples at either end of the range, so whole pixels reach the extremes.
       const unsigned r = random() % 768;
       frame[i] = std::uint8_t(r < 256 ? 0 : r < 512 ? 255 : r - 512);
     }
