@@ -34,22 +34,20 @@ GRIDSCAN_DECODE_INLINE Floats loadFloats(const float* p) {
 // 8 or 16 bits one at a time, so the kernel uses intrinsics here. The zero-masking forms with
 // every lane kept, because the plain ones trip GCC 12's -Wmaybe-uninitialized on their own
 // _mm512_undefined operand.
+GRIDSCAN_DECODE_INLINE Floats asFloats(__m128i bytes) {
+  return (Floats)_mm512_maskz_cvtepi32_ps(kAllLanes, _mm512_maskz_cvtepu8_epi32(kAllLanes, bytes));
+}
+
+GRIDSCAN_DECODE_INLINE Floats asFloats(__m256i words) {
+  return (Floats)_mm512_maskz_cvtepi32_ps(kAllLanes, _mm512_maskz_cvtepu16_epi32(kAllLanes, words));
+}
+
 GRIDSCAN_DECODE_INLINE Floats loadFloats(const std::uint8_t* p) {
-  const __m512 x = _mm512_maskz_cvtepi32_ps(
-      kAllLanes,
-      _mm512_maskz_cvtepu8_epi32(kAllLanes, _mm_loadu_si128(reinterpret_cast<const __m128i*>(p))));
-  Floats v;
-  std::memcpy(&v, &x, sizeof v);
-  return v;
+  return asFloats(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)));
 }
 
 GRIDSCAN_DECODE_INLINE Floats loadFloats(const std::uint16_t* p) {
-  const __m512 x = _mm512_maskz_cvtepi32_ps(
-      kAllLanes, _mm512_maskz_cvtepu16_epi32(
-                     kAllLanes, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p))));
-  Floats v;
-  std::memcpy(&v, &x, sizeof v);
-  return v;
+  return asFloats(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)));
 }
 
 // The largest of kCount frame rows' samples at pixel u (V = float) or at u..u+15 (V = Floats), the
@@ -66,13 +64,13 @@ GRIDSCAN_DECODE_INLINE V peakOf(const T* const* rows, int u) {
 #pragma GCC unroll 32
     for (int n = 0; n < kCount; ++n)
       m = _mm_max_epu8(m, _mm_loadu_si128(reinterpret_cast<const __m128i*>(rows[n] + u)));
-    return (Floats)_mm512_maskz_cvtepi32_ps(kAllLanes, _mm512_maskz_cvtepu8_epi32(kAllLanes, m));
+    return asFloats(m);
   } else {
     __m256i m = _mm256_setzero_si256();
 #pragma GCC unroll 32
     for (int n = 0; n < kCount; ++n)
       m = _mm256_max_epu16(m, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(rows[n] + u)));
-    return (Floats)_mm512_maskz_cvtepi32_ps(kAllLanes, _mm512_maskz_cvtepu16_epi32(kAllLanes, m));
+    return asFloats(m);
   }
 }
 
@@ -206,10 +204,8 @@ GRIDSCAN_DECODE_INLINE int rowOf4Steps8Bit(const FusedHeterodyne& f,
       // x * (0.25 * scale) rounds as (x * 0.25) * scale, the float sums' order: a power of two.
       const Floats t = halfAsFloats(total, h) * quarter_scale;
       const Floats b = sqrtValue(squares * quarter_scale);
-      const __m128i peak_bytes =
-          h == 0 ? _mm256_extracti128_si256(peak, 0) : _mm256_extracti128_si256(peak, 1);
-      const Floats p = (Floats)_mm512_maskz_cvtepi32_ps(
-          kAllLanes, _mm512_maskz_cvtepu8_epi32(kAllLanes, peak_bytes));
+      const Floats p =
+          asFloats(h == 0 ? _mm256_extracti128_si256(peak, 0) : _mm256_extracti128_si256(peak, 1));
       const Floats d = depthOf<F>(
           f, t, b, p, rx, ry,
           [&](const float* row) GRIDSCAN_DECODE_LAMBDA { return loadFloats(row + at); },
