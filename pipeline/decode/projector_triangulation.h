@@ -77,9 +77,16 @@ GRIDSCAN_DECODE_INLINE ProjectorRay<V> rotate(const ProjectorTriangulation::Cons
           k.r[6] * x + k.r[7] * y + k.r[8]};
 }
 
+// radial(k, r2) - 1, which the column solve uses without the 1 (IEEE arithmetic keeps
+// (1 + x) - 1 as written).
+template <typename V>
+GRIDSCAN_DECODE_INLINE V radialExcess(const ProjectorTriangulation::Constants& k, V r2) {
+  return r2 * (k.k1 + r2 * (k.k2 + r2 * k.k3));
+}
+
 template <typename V>
 GRIDSCAN_DECODE_INLINE V radial(const ProjectorTriangulation::Constants& k, V r2) {
-  return 1 + r2 * (k.k1 + r2 * (k.k2 + r2 * k.k3));
+  return 1 + radialExcess(k, r2);
 }
 
 // Depth of the point on the camera ray whose projector x_n is s, or NaN when it is not in front of
@@ -104,13 +111,6 @@ GRIDSCAN_DECODE_INLINE void epipolarLine(const ProjectorTriangulation::Constants
   const V inv = -1 / l1;
   m = l0 * inv;
   c = l2 * inv;
-}
-
-// radial(k, r2) - 1, which the column solve uses without the 1 (IEEE arithmetic keeps
-// (1 + x) - 1 as written).
-template <typename V>
-GRIDSCAN_DECODE_INLINE V radialExcess(const ProjectorTriangulation::Constants& k, V r2) {
-  return r2 * (k.k1 + r2 * (k.k2 + r2 * k.k3));
 }
 
 // The depth of camera ray (rx, ry) from the distorted projector column up. Each approximation
