@@ -8,19 +8,42 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(GRIDSCAN_WERROR "Treat compiler warnings as errors" OFF)
 option(GRIDSCAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(GRIDSCAN_BUILD_TESTS "Build the tests" ON)
 option(GRIDSCAN_BENCH_PEERS "Build the benchmark peers (needs PCL, Open3D, OpenCV contrib)" OFF)
+
+# A compiler cache where there is one: the presets build the same sources several times.
+find_program(GRIDSCAN_CCACHE ccache)
+if(GRIDSCAN_CCACHE)
+  set(CMAKE_C_COMPILER_LAUNCHER ${GRIDSCAN_CCACHE})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${GRIDSCAN_CCACHE})
+endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(GridscanWarnings)
 include(GridscanDependencies)
+include(GridscanBackends)
+
+# What is built on the simulator beyond its library: the simulated devices, gridscan-simcam, and
+# gridscan's demo and sim commands. A rig's build can leave them out, and its programs then carry
+# no ray tracer. The library itself is built wherever Embree is, for the tests and benchmarks.
+gridscan_optional_feature(GRIDSCAN_WITH_SIMULATOR
+  "Build the simulated devices, gridscan-simcam and gridscan's demo and sim commands"
+  embree_FOUND "Embree 3 (libembree-dev)")
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 enable_testing()
 
+# Bottom to top, as docs/architecture.md lays out the layers.
 add_subdirectory(pipeline)
-add_subdirectory(sim)
+if(embree_FOUND)
+  add_subdirectory(sim)
+endif()
 add_subdirectory(drivers)
+add_subdirectory(daemon)
 add_subdirectory(clients)
-add_subdirectory(tests)
+add_subdirectory(tools)
+if(GRIDSCAN_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
 add_subdirectory(bench)

@@ -1,4 +1,10 @@
 # Benchmarks: each suite is one binary that writes build/bench/<suite>.json (format in DESIGN.md).
+# Every suite measures on the simulator's scenes.
+if(NOT TARGET gridscan_sim)
+  message(STATUS "Embree not found: the benchmarks, which measure on simulated scenes, are not built")
+  return()
+endif()
+
 add_library(gridscan_bench_report STATIC report.cpp)
 target_link_libraries(gridscan_bench_report PUBLIC gridscan_options PRIVATE nlohmann_json::nlohmann_json)
 target_include_directories(gridscan_bench_report PUBLIC ${PROJECT_SOURCE_DIR})

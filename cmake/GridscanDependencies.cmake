@@ -1,12 +1,11 @@
-# Every third-party dependency is found here, once. scripts/install-deps installs them.
+# Every third-party dependency is found here, once. scripts/install-deps installs them. The
+# required ones first; the optional ones each make an option default to ON where they are found.
 find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(ZLIB REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
-find_package(spdlog REQUIRED)
-find_package(GTest REQUIRED)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 
 # Debian ships OpenCV's CMake config only with libopencv-dev, which drags in contrib (a benchmark
@@ -19,9 +18,27 @@ foreach(module core imgproc imgcodecs calib3d)
   target_link_libraries(gridscan_opencv INTERFACE ${OPENCV_${module}_LIBRARY})
 endforeach()
 
+if(GRIDSCAN_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()
+
+# Embree: the simulator's ray tracer. Without it there is no simulator, so neither the programs
+# built on it nor the tests, which measure against its truth.
+find_package(embree 3.13 QUIET)
+
 # Aravis 0.8: the GigE/USB3 Vision client (drivers/camera/aravis) and the fake GigE camera that
 # gridscan-simcam is built on. Its headers and glib's come in as SYSTEM through the imported target.
-pkg_check_modules(ARAVIS REQUIRED IMPORTED_TARGET aravis-0.8)
-# Aravis's own client (aravis-tools), which the driver tests point at gridscan-simcam. When it is
-# missing those tests skip and say so.
+pkg_check_modules(ARAVIS QUIET IMPORTED_TARGET aravis-0.8)
+# Aravis's own client (aravis-tools), which the simcam tests point at gridscan-simcam.
 find_program(ARV_CAMERA_TEST_EXECUTABLE arv-camera-test-0.8)
+
+# An option for an optional part, ON by default where its library is found; asked for without
+# the library, the configure stops and says what is missing.
+# `found` is the name of the variable that says whether the library was found.
+function(gridscan_optional_feature option description found what)
+  option(${option} "${description}" ${${found}})
+  if(${option} AND NOT ${found})
+    message(FATAL_ERROR "${option} is ON but ${what} was not found (scripts/install-deps installs "
+                        "it; or configure with -D${option}=OFF)")
+  endif()
+endfunction()

@@ -1,5 +1,13 @@
-# The Camera and Projector interfaces, one folder per backend, and the factory that makes them
-# from URIs. The sim backends image the simulated rig, so drivers depend on sim.
-file(GLOB_RECURSE drivers_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_library(gridscan_drivers STATIC ${drivers_sources})
-target_link_libraries(gridscan_drivers PUBLIC gridscan_pipeline gridscan_sim PRIVATE PkgConfig::ARAVIS)
+# The Camera and Projector interfaces, the frame types and the factory: no backend's library. Each
+# backend is a folder of its own below, behind an option (docs/architecture.md: adding one).
+add_library(gridscan_drivers STATIC camera.cpp camera_config.cpp factory.cpp projector.cpp)
+target_link_libraries(gridscan_drivers PUBLIC gridscan_pipeline)
+
+gridscan_optional_feature(GRIDSCAN_WITH_ARAVIS
+  "Build the Aravis camera backend (GigE Vision, USB3 Vision)" ARAVIS_FOUND "aravis-0.8")
+if(GRIDSCAN_WITH_ARAVIS)
+  add_subdirectory(camera/aravis)
+endif()
+if(GRIDSCAN_WITH_SIMULATOR)
+  add_subdirectory(sim)
+endif()

@@ -1,6 +1,7 @@
-// Camera: the interface every camera backend implements (Aravis GigE/USB3 Vision, V4L2, the
-// in-process simulation). It is small on purpose: configure while stopped, start, trigger, grab
-// with a timeout, stop.
+// Camera: what every camera backend is (Aravis GigE/USB3 Vision, V4L2, the simulation). It is
+// small on purpose: configure while stopped, start, trigger, grab with a timeout, stop. The state
+// rules are checked here, once, before a backend's do*() is called, as libcamera's Camera checks
+// before it calls its pipeline handler.
 //
 // Ownership: whoever makes a camera owns it (std::unique_ptr from the factory); it owns its device
 // handle and buffers and releases them in its destructor, stopping first if started. A Camera is
@@ -11,6 +12,7 @@
 #include <chrono>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "drivers/camera_config.h"
 #include "drivers/frame.h"
@@ -29,35 +31,55 @@ class Camera {
   Camera& operator=(const Camera&) = delete;
 
   // The URI the camera was made from ("sim", "aravis:127.0.0.1"): names it in errors and logs.
-  virtual const std::string& id() const = 0;
+  const std::string& id() const { return id_; }
   // The full sensor: the bound of every region of interest.
-  virtual SensorSize sensor() const = 0;
+  SensorSize sensor() const { return sensor_; }
   // The configuration in force, as the device applied it (it may round exposure or gain). After
   // opening, the full sensor in Mono8 with software trigger.
-  virtual const CameraConfig& config() const = 0;
+  const CameraConfig& config() const { return config_; }
 
-  // Only while stopped. Checks every field against the device first and throws naming the field
-  // (an unknown pixel format, a region beyond the sensor); the previous configuration then stays.
-  virtual void configure(const CameraConfig& config) = 0;
+  // Only while stopped. Checks every field first, here (a region beyond the sensor, a non-positive
+  // exposure) and against the device (a pixel format or trigger line it lacks), and throws naming
+  // the field; the previous configuration then stays.
+  void configure(const CameraConfig& config);
 
-  // Starts acquisition; frames exist only between start() and stop(). stop() drops frames not yet
-  // grabbed and is a no-op when stopped.
-  virtual void start() = 0;
-  virtual void stop() = 0;
-  virtual bool started() const = 0;
+  // Starts acquisition; frames exist only between start() and stop(). start() is a no-op when
+  // started. stop() drops frames not yet grabbed and is a no-op when stopped; the camera counts as
+  // stopped even when the device fails to stop (the error is still thrown).
+  void start();
+  void stop();
+  bool started() const { return started_; }
 
   // Software trigger mode, started: one exposure now. `pattern_index` is the pattern the caller's
   // projector shows, recorded in the frame; a backend that sees the projector itself (the
-  // simulation) records what was really shown instead, so a mismatch shows up in tests.
-  virtual void trigger(int pattern_index) = 0;
+  // simulation) records what was really shown instead, so a mismatch shows up.
+  void trigger(int pattern_index);
 
-  // The next frame, waiting at most `timeout`. std::nullopt means no frame came in time (a timeout
-  // is an answer, not an error: the caller decides whether to retrigger). Throws when the device
-  // fails or delivers a broken frame; the camera stays started and the next grab may succeed.
-  virtual std::optional<Frame> grab(std::chrono::milliseconds timeout) = 0;
+  // Started only: the next frame, waiting at most `timeout`. std::nullopt means no frame came in
+  // time (a timeout is an answer, not an error: the caller decides whether to retrigger). Throws
+  // when the device fails or delivers a broken frame, or one whose size or pixel format is not the
+  // configuration's; the camera stays started and the next grab may succeed.
+  std::optional<Frame> grab(std::chrono::milliseconds timeout);
 
  protected:
-  Camera() = default;
+  // A backend opens its device, then calls init() with what it found there.
+  explicit Camera(std::string id) : id_(std::move(id)) {}
+  // The sensor and the configuration the device starts with (through configure()'s checks).
+  void init(SensorSize sensor, const CameraConfig& initial);
+
+ private:
+  // The backend's part of configure(): checks `config` against the device (throwing as
+  // configure() says) and applies it; returns what the device made of it.
+  virtual CameraConfig doConfigure(const CameraConfig& config) = 0;
+  virtual void doStart() = 0;
+  virtual void doStop() = 0;
+  virtual void doTrigger(int pattern_index) = 0;
+  virtual std::optional<Frame> doGrab(std::chrono::milliseconds timeout) = 0;
+
+  std::string id_;
+  SensorSize sensor_;
+  CameraConfig config_;
+  bool started_ = false;
 };
 
 }  // namespace gridscan::drivers

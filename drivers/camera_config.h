@@ -4,7 +4,7 @@
 #include <string>
 #include <string_view>
 
-#include "drivers/pixel_format.h"
+#include "pipeline/core/pixel_format.h"
 
 namespace gridscan::drivers {
 

@@ -1,69 +1,90 @@
 #include "drivers/factory.h"
 
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <string>
 
-#include "drivers/camera/aravis/aravis_camera.h"
-#include "drivers/camera/sim/simulated_camera.h"
-#include "drivers/projector/sim/simulated_projector.h"
+#include "drivers/backend_registration.h"
 #include "pipeline/core/error.h"
 
 namespace gridscan::drivers {
 namespace {
 
-template <typename Device>
+template <typename Maker>
 struct Backend {
   std::string_view name;
-  std::unique_ptr<Device> (*make)(std::string_view argument, const DeviceContext& context);
+  Maker make;
 };
 
-constexpr Backend<Camera> kCameraBackends[] = {
-    {"sim", makeSimulatedCamera},
-    {"aravis", makeAravisCamera},
-};
+// Function-local statics: registrations run during static initialisation, in no set order, so
+// the tables must exist before the first of them.
+template <typename Maker>
+std::vector<Backend<Maker>>& backends() {
+  static std::vector<Backend<Maker>> table;
+  return table;
+}
 
-constexpr Backend<Projector> kProjectorBackends[] = {
-    {"sim", makeSimulatedProjector},
-    {"simcam", makeSimcamProjector},
-};
+template <typename Maker>
+void add(std::string_view kind, std::string_view name, Maker make) {
+  auto& table = backends<Maker>();
+  for (const auto& b : table)
+    if (b.name == name) {
+      // Before main(), so there is no caller to throw to.
+      std::fprintf(stderr, "gridscan: two %.*s backends are named '%.*s'\n", int(kind.size()),
+                   kind.data(), int(name.size()), name.data());
+      std::abort();
+    }
+  table.push_back({name, make});
+  std::sort(table.begin(), table.end(),
+            [](const auto& a, const auto& b) { return a.name < b.name; });
+}
 
-template <typename Device, std::size_t N>
-std::unique_ptr<Device> make(const Backend<Device> (&backends)[N], std::string_view kind,
-                             std::string_view uri, const DeviceContext& context) {
+template <typename Maker>
+std::vector<std::string> names() {
+  std::vector<std::string> out;
+  for (const auto& backend : backends<Maker>()) out.emplace_back(backend.name);
+  return out;
+}
+
+template <typename Maker>
+auto make(std::string_view kind, std::string_view uri, const DeviceContext& context) {
   const std::size_t colon = uri.find(':');
   const std::string_view name = uri.substr(0, colon);
   const std::string_view argument =
       colon == std::string_view::npos ? std::string_view{} : uri.substr(colon + 1);
-  std::string known;
-  for (const auto& backend : backends) {
+  for (const auto& backend : backends<Maker>())
     if (backend.name == name) return backend.make(argument, context);
-    known += (known.empty() ? "" : ", ") + std::string(backend.name);
-  }
-  throw Error(std::string(kind) + " '" + std::string(uri) + "': unknown backend '" +
-              std::string(name) + "' (known: " + known + ")");
-}
-
-template <typename Device, std::size_t N>
-std::vector<std::string> names(const Backend<Device> (&backends)[N]) {
-  std::vector<std::string> out;
-  for (const auto& backend : backends) out.emplace_back(backend.name);
-  return out;
+  std::string built;
+  for (const std::string& n : names<Maker>()) built += (built.empty() ? "" : ", ") + n;
+  throw Error(std::string(kind) + " '" + std::string(uri) + "': this program has no backend '" +
+              std::string(name) + "' (it has: " + (built.empty() ? "none" : built) + ")");
 }
 
 }  // namespace
 
+CameraRegistration::CameraRegistration(std::string_view name, CameraMaker make) {
+  add("camera", name, make);
+}
+
+ProjectorRegistration::ProjectorRegistration(std::string_view name, ProjectorMaker make) {
+  add("projector", name, make);
+}
+
 std::unique_ptr<Camera> makeCamera(std::string_view uri, const DeviceContext& context) {
-  return make(kCameraBackends, "camera", uri, context);
+  return make<CameraMaker>("camera", uri, context);
 }
 
 std::unique_ptr<Projector> makeProjector(std::string_view uri, const DeviceContext& context) {
-  return make(kProjectorBackends, "projector", uri, context);
+  return make<ProjectorMaker>("projector", uri, context);
 }
 
 std::vector<std::string> cameraBackends() {
-  return names(kCameraBackends);
+  return names<CameraMaker>();
 }
+
 std::vector<std::string> projectorBackends() {
-  return names(kProjectorBackends);
+  return names<ProjectorMaker>();
 }
 
 }  // namespace gridscan::drivers

@@ -1,15 +1,14 @@
 // Makes cameras and projectors from the URIs configs name them by: "<backend>" or
-// "<backend>:<argument>".
+// "<backend>:<argument>". The backends are those built into the program (docs/drivers.md lists
+// them and their arguments):
 //
-//   cameras     sim                         the in-process simulated camera (context.sim_rig)
+//   cameras     sim                         the in-process simulated camera (context.virtual_rig)
 //               aravis:<device-id>          a GigE Vision or USB3 Vision camera through Aravis,
 //                                           gridscan-simcam included; <device-id> as Aravis takes
 //                                           it (IP address or vendor-model-serial), empty: first
-//   projectors  sim                         the in-process simulated projector (context.sim_rig)
+//   projectors  sim                         the in-process simulated projector
+//   (context.virtual_rig)
 //               simcam:<address>[:<port>]   the simulated projector of a gridscan-simcam process
-//
-// A backend is a folder under drivers/camera/ or drivers/projector/ with one maker function; the
-// tables in factory.cpp list them, one line each.
 #pragma once
 
 #include <memory>
@@ -23,11 +22,12 @@
 
 namespace gridscan::drivers {
 
-// Throw gridscan::Error naming the URI: an unknown backend (listing the known ones), a bad
+// Throw gridscan::Error naming the URI: a backend this program lacks (listing those it has), a bad
 // argument, or the backend's own failure to open the device.
 std::unique_ptr<Camera> makeCamera(std::string_view uri, const DeviceContext& context = {});
 std::unique_ptr<Projector> makeProjector(std::string_view uri, const DeviceContext& context = {});
 
+// The backends built into this program, by name, sorted.
 std::vector<std::string> cameraBackends();
 std::vector<std::string> projectorBackends();
 

@@ -5,13 +5,10 @@
 #include <cstdint>
 #include <variant>
 
-#include "drivers/pixel_format.h"
 #include "pipeline/core/grid.h"
+#include "pipeline/core/pixel_format.h"
 
 namespace gridscan::drivers {
-
-// Image8 for Mono8; Image16 for Mono12 (12 bits in the low bits) and Mono16.
-using FrameImage = std::variant<Image8, Image16>;
 
 struct Frame {
   static constexpr int kUnknownPattern = -1;
@@ -28,7 +25,7 @@ struct Frame {
   // hardware trigger the camera cannot attribute; the caller then pairs frames by order).
   int pattern_index = kUnknownPattern;
   PixelFormat pixel_format = PixelFormat::Mono8;
-  FrameImage image;
+  FrameImage image;  // Image8 for Mono8; Image16 for Mono12 (low 12 bits) and Mono16
 
   int width() const {
     return std::visit([](const auto& i) { return i.width(); }, image);

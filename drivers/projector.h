@@ -1,5 +1,6 @@
-// Projector: the interface every projector backend implements (DLPC350 over USB HID, a GPIO-
-// triggered projector, the simulation). Load a PatternSequence, start, show pattern k, stop.
+// Projector: what every projector backend is (DLPC350 over USB HID, a GPIO-triggered projector,
+// the simulation). Load a PatternSequence, start, show pattern k, stop. The state rules are checked
+// here, once, before a backend's do*() is called.
 //
 // Ownership as for Camera: the maker owns it (std::unique_ptr from the factory); it owns its device
 // handle and goes dark in its destructor. Driven from one thread at a time. Errors are
@@ -8,6 +9,7 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "pipeline/patterns/pattern_sequence.h"
 
@@ -20,28 +22,41 @@ class Projector {
   Projector& operator=(const Projector&) = delete;
 
   // The URI it was made from ("sim", "simcam:127.0.0.1"): names it in errors and logs.
-  virtual const std::string& id() const = 0;
+  const std::string& id() const { return id_; }
 
   // Only while stopped. The projector keeps what it needs (a DLPC350 uploads the images), so the
   // caller's sequence need not outlive the call.
-  virtual void load(const PatternSequence& sequence) = 0;
+  void load(const PatternSequence& sequence);
   // The loaded sequence's pattern count, 0 before load().
-  virtual int patternCount() const = 0;
+  int patternCount() const { return pattern_count_; }
 
-  // start() needs a loaded sequence and leaves the projector dark until show(); stop() goes dark
-  // and is a no-op when stopped.
-  virtual void start() = 0;
-  virtual void stop() = 0;
-  virtual bool started() const = 0;
+  // start() needs a loaded sequence and leaves the projector dark until show(); it is a no-op when
+  // started. stop() goes dark and is a no-op when stopped; the projector counts as stopped even
+  // when the device fails to go dark (the error is still thrown).
+  void start();
+  void stop();
+  bool started() const { return started_; }
 
   // Started only; k in 0..patternCount()-1. Returns once pattern k is what a camera triggered from
   // now on sees.
-  virtual void show(int pattern_index) = 0;
+  void show(int pattern_index);
   // The pattern on the screen, std::nullopt while dark.
-  virtual std::optional<int> showing() const = 0;
+  std::optional<int> showing() const { return showing_; }
 
  protected:
-  Projector() = default;
+  explicit Projector(std::string id) : id_(std::move(id)) {}
+
+ private:
+  virtual void doLoad(const PatternSequence& sequence) = 0;
+  // Both leave the projector dark.
+  virtual void doStart() = 0;
+  virtual void doStop() = 0;
+  virtual void doShow(int pattern_index) = 0;
+
+  std::string id_;
+  int pattern_count_ = 0;
+  bool started_ = false;
+  std::optional<int> showing_;
 };
 
 }  // namespace gridscan::drivers

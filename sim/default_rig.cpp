@@ -45,10 +45,4 @@ Pose defaultCameraToProjector() {
   return camera_to_projector;
 }
 
-RigModel defaultRigModel() {
-  return {CameraModel::shared(defaultCameraIntrinsics()),
-          {defaultProjectorIntrinsics()},
-          defaultCameraToProjector()};
-}
-
 }  // namespace gridscan::sim

@@ -6,7 +6,6 @@
 
 #include "pipeline/core/camera_intrinsics.h"
 #include "pipeline/core/pose.h"
-#include "pipeline/core/rig_model.h"
 
 namespace gridscan::sim {
 
@@ -17,7 +16,5 @@ CameraIntrinsics defaultCameraIntrinsics();
 CameraIntrinsics defaultProjectorIntrinsics();
 // Maps camera-frame points into the projector frame.
 Pose defaultCameraToProjector();
-// The three above as a rig model (the camera through CameraModel::shared).
-RigModel defaultRigModel();
 
 }  // namespace gridscan::sim

@@ -32,11 +32,11 @@ void LightTable::build(const std::vector<float>& light, std::vector<float>& tabl
   }
 }
 
-double projectorLight(const SimProjector& projector, double drive) {
+double projectorLight(const ProjectorSpec& projector, double drive) {
   return projector.black_level + projector.contrast * std::pow(drive, projector.gamma);
 }
 
-std::vector<float> projectorLight(const SimProjector& projector,
+std::vector<float> projectorLight(const ProjectorSpec& projector,
                                   const std::vector<std::uint16_t>& levels, int max_level) {
   std::vector<float> light(levels.size());
   for (std::size_t j = 0; j < levels.size(); ++j)

@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "sim/rig.h"
+#include "sim/rig_spec.h"
 
 namespace gridscan::sim {
 
@@ -40,9 +40,9 @@ class LightTable {
 };
 
 // The light curve for a drive value in [0, 1].
-double projectorLight(const SimProjector& projector, double drive);
+double projectorLight(const ProjectorSpec& projector, double drive);
 // The light of each projector pixel along pattern levels 0..max_level.
-std::vector<float> projectorLight(const SimProjector& projector,
+std::vector<float> projectorLight(const ProjectorSpec& projector,
                                   const std::vector<std::uint16_t>& levels, int max_level);
 
 }  // namespace gridscan::sim

@@ -8,7 +8,7 @@
 #include <thread>
 
 #include "pipeline/core/error.h"
-#include "sim/format_number.h"
+#include "pipeline/core/format_number.h"
 #include "sim/normal_rng.h"
 #include "sim/projector_light.h"
 #include "sim/ray_caster.h"
@@ -16,7 +16,7 @@
 namespace gridscan::sim {
 
 struct ViewRenderer::State {
-  Rig rig;
+  RigSpec rig;
   Pose camera_to_world;
   ViewTruth truth;
   // Per camera pixel, from the ray cast: the projector coordinates (0 where unlit, which reads
@@ -140,7 +140,7 @@ void castView(ViewRenderer::State& s, const Scene& scene) {
 template <bool kNoisy, typename Pixel>
 void shade(const ViewRenderer::State& s, const std::vector<float>& table, const LightTable& layout,
            const Grid<float>& coord, std::uint64_t frame_seed, GridView<Pixel> out) {
-  const SimCamera& cam = s.rig.camera;
+  const CameraSpec& cam = s.rig.camera;
   const float projector_e = float(cam.exposure_us * s.rig.projector.brightness_e_per_us);
   const float ambient_e = float(cam.exposure_us * s.rig.ambient_e_per_us);
   const float max_dn = float((1 << cam.bit_depth) - 1);
@@ -206,7 +206,7 @@ std::vector<float> patternTable(const ViewRenderer::State& s, const PatternSeque
   return table;
 }
 
-ViewRenderer::Frame emptyFrame(const ViewRenderer::State& s) {
+FrameImage emptyFrame(const ViewRenderer::State& s) {
   const int w = s.coord_u.width(), h = s.coord_u.height();
   if (s.rig.camera.bit_depth == 8) return Image8(w, h);
   return Image16(w, h);
@@ -214,7 +214,7 @@ ViewRenderer::Frame emptyFrame(const ViewRenderer::State& s) {
 
 }  // namespace
 
-ViewRenderer::ViewRenderer(const Rig& rig, const Scene& scene, const Pose& camera_to_world) {
+ViewRenderer::ViewRenderer(const RigSpec& rig, const Scene& scene, const Pose& camera_to_world) {
   rig.validate("sim rig");
   if (!camera_to_world.isRigid())
     throw Error("sim render: camera_to_world is not a rigid transform");
@@ -228,16 +228,16 @@ ViewRenderer::ViewRenderer(const Rig& rig, const Scene& scene, const Pose& camer
   castView(*state_, scene);
 }
 
-ViewRenderer::ViewRenderer(const Rig& rig, const Scene& scene, int view)
+ViewRenderer::ViewRenderer(const RigSpec& rig, const Scene& scene, int view)
     : ViewRenderer(rig, scene, scene.view(view)) {}
 
 ViewRenderer::~ViewRenderer() = default;
 ViewRenderer::ViewRenderer(ViewRenderer&&) noexcept = default;
 ViewRenderer& ViewRenderer::operator=(ViewRenderer&&) noexcept = default;
 
-ViewRenderer::Frame ViewRenderer::render(const PatternSequence& sequence, int k,
-                                         std::uint64_t noise_seed) const {
-  Frame frame = emptyFrame(*state_);
+FrameImage ViewRenderer::render(const PatternSequence& sequence, int k,
+                                std::uint64_t noise_seed) const {
+  FrameImage frame = emptyFrame(*state_);
   std::visit([&](auto& image) { render(sequence, k, noise_seed, image.view()); }, frame);
   return frame;
 }
@@ -254,7 +254,7 @@ void ViewRenderer::render(const PatternSequence& sequence, int k, std::uint64_t 
               NormalRng::mix(noise_seed, std::uint64_t(k)), out);
 }
 
-ViewRenderer::Frame ViewRenderer::renderFlat(double drive, std::uint64_t noise_seed) const {
+FrameImage ViewRenderer::renderFlat(double drive, std::uint64_t noise_seed) const {
   if (!(drive >= 0 && drive <= 1))
     throw Error("sim render: flat drive " + formatNumber(drive) + " is outside 0..1");
   const State& s = *state_;
@@ -262,14 +262,14 @@ ViewRenderer::Frame ViewRenderer::renderFlat(double drive, std::uint64_t noise_s
   s.table_u.build(std::vector<float>(std::size_t(s.table_u.extent()),
                                      float(projectorLight(s.rig.projector, drive))),
                   table);
-  Frame frame = emptyFrame(s);
+  FrameImage frame = emptyFrame(s);
   const std::uint64_t seed = NormalRng::mix(noise_seed, ~std::uint64_t(0));  // pattern index -1
   std::visit([&](auto& image) { renderTable(s, table, PatternAxis::kU, seed, image.view()); },
              frame);
   return frame;
 }
 
-void ViewRenderer::setShading(const Rig& rig) {
+void ViewRenderer::setShading(const RigSpec& rig) {
   rig.validate("sim rig");
   if (!rig.sameGeometry(state_->rig))
     throw Error(
@@ -283,7 +283,7 @@ void ViewRenderer::setShading(const Rig& rig) {
 const ViewTruth& ViewRenderer::truth() const {
   return state_->truth;
 }
-const Rig& ViewRenderer::rig() const {
+const RigSpec& ViewRenderer::rig() const {
   return state_->rig;
 }
 const Pose& ViewRenderer::cameraToWorld() const {

@@ -15,13 +15,12 @@
 #include <array>
 #include <cstdint>
 #include <memory>
-#include <variant>
 
 #include "pipeline/core/depth_patch.h"
 #include "pipeline/core/grid.h"
 #include "pipeline/core/pose.h"
 #include "pipeline/patterns/pattern_sequence.h"
-#include "sim/rig.h"
+#include "sim/rig_spec.h"
 #include "sim/scene/scene.h"
 
 namespace gridscan::sim {
@@ -45,19 +44,17 @@ struct ViewTruth {
 
 class ViewRenderer {
  public:
-  using Frame = std::variant<Image8, Image16>;
-
   // Validates the rig (gridscan::Error) and ray-casts the view, using all cores.
-  ViewRenderer(const Rig& rig, const Scene& scene, const Pose& camera_to_world);
+  ViewRenderer(const RigSpec& rig, const Scene& scene, const Pose& camera_to_world);
   // View `view` of the scene (gridscan::Error when out of range).
-  ViewRenderer(const Rig& rig, const Scene& scene, int view);
+  ViewRenderer(const RigSpec& rig, const Scene& scene, int view);
   ~ViewRenderer();
   ViewRenderer(ViewRenderer&&) noexcept;
   ViewRenderer& operator=(ViewRenderer&&) noexcept;
 
   // The camera image of pattern k: Image8 for an 8-bit camera, Image16 (0..4095) for 12-bit.
   // Throws gridscan::Error when k is out of range or the sequence's size is not the projector's.
-  Frame render(const PatternSequence& sequence, int k, std::uint64_t noise_seed) const;
+  FrameImage render(const PatternSequence& sequence, int k, std::uint64_t noise_seed) const;
   // The same into caller memory of the camera's size: GridView<uint8_t> needs an 8-bit camera,
   // GridView<uint16_t> a 12-bit one (gridscan::Error otherwise).
   void render(const PatternSequence& sequence, int k, std::uint64_t noise_seed,
@@ -66,14 +63,14 @@ class ViewRenderer {
               GridView<std::uint16_t> out) const;
   // The projector showing one drive value everywhere (0 = dark, 1 = white), with the noise of
   // pattern index -1: a white image for board detection, a dark one while the projector is off.
-  Frame renderFlat(double drive, std::uint64_t noise_seed) const;
+  FrameImage renderFlat(double drive, std::uint64_t noise_seed) const;
 
   // Takes rig's sensor and light settings (exposure, gain, bit depth, noise, gamma, blur, levels,
   // ambient) without casting again. Its geometry must be the cast one (gridscan::Error otherwise).
-  void setShading(const Rig& rig);
+  void setShading(const RigSpec& rig);
 
   const ViewTruth& truth() const;
-  const Rig& rig() const;
+  const RigSpec& rig() const;
   const Pose& cameraToWorld() const;
 
   struct State;  // the cast view; defined in view_renderer.cpp

@@ -1,19 +1,87 @@
-# One GoogleTest binary per folder under test; its ctest label is the folder (ctest -L sim).
+# One GoogleTest binary per folder under test, built where what it tests is built; its ctest label
+# is the folder (ctest -L drivers/sim).
 include(GoogleTest)
 
-function(gridscan_test_suite name label)
-  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${label}/*.cpp)
-  add_executable(${name} ${sources})
-  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
-  target_compile_definitions(${name} PRIVATE
-    GRIDSCAN_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
-    GRIDSCAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+# gridscan_test_suite(<name> <folder> [LINK <target>...] [SUPPORT <tests/support source>...]
+#                     [BACKENDS <backend>...] [RUNS <program target>...])
+# RUNS: the programs the tests start (gridscan, gridscan-simcam); they are built first, and
+# test_environment.h finds them. That file's source is generated per test program, the one source
+# that holds the build's paths.
+function(gridscan_test_suite name folder)
+  cmake_parse_arguments(arg "" "" "LINK;SUPPORT;BACKENDS;RUNS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  list(TRANSFORM arg_SUPPORT PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/support/)
+
+  set(test_tmp ${CMAKE_CURRENT_BINARY_DIR}/tmp)
+  set(test_simcam "")
+  set(test_cli "")
+  set(test_arv_camera_test "${ARV_CAMERA_TEST_EXECUTABLE}")
+  if(NOT test_arv_camera_test)
+    set(test_arv_camera_test "")
+  endif()
+  if(gridscan-simcam IN_LIST arg_RUNS)
+    set(test_simcam "$<TARGET_FILE:gridscan-simcam>")
+  endif()
+  if(gridscan IN_LIST arg_RUNS)
+    set(test_cli "$<TARGET_FILE:gridscan>")
+  endif()
+  set(environment ${CMAKE_CURRENT_BINARY_DIR}/${name}_environment.cpp)
+  configure_file(support/test_environment.cpp.in ${environment}.in @ONLY)
+  file(GENERATE OUTPUT ${environment} INPUT ${environment}.in)
+
+  add_executable(${name} ${sources} ${arg_SUPPORT} ${environment})
+  target_link_libraries(${name} PRIVATE ${arg_LINK} gridscan_pipeline GTest::gtest GTest::gtest_main)
+  if(arg_BACKENDS)
+    gridscan_link_backends(${name} ${arg_BACKENDS})
+  endif()
+  if(arg_RUNS)
+    add_dependencies(${name} ${arg_RUNS})
+  endif()
+  # Until every test reads the scratch directory through tmpDir(), some take it as a macro.
+  target_compile_definitions(${name} PRIVATE GRIDSCAN_TEST_TMP="${test_tmp}")
+  gtest_discover_tests(${name} PROPERTIES LABELS ${folder} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-gridscan_test_suite(test_pipeline pipeline gridscan_pipeline gridscan_opencv gridscan_sim nlohmann_json::nlohmann_json)
-gridscan_test_suite(test_sim sim gridscan_sim)
-gridscan_test_suite(test_drivers drivers gridscan_drivers gridscan_simcam_runtime)
-gridscan_test_suite(test_clients clients gridscan_pipeline nlohmann_json::nlohmann_json)
-target_compile_definitions(test_clients PRIVATE GRIDSCAN_CLI_BINARY="$<TARGET_FILE:gridscan>")
-add_dependencies(test_clients gridscan)
+# The layering check and its own test (a planted upward include must fail).
+find_program(PYTEST_EXECUTABLE NAMES pytest-3 pytest)
+if(PYTEST_EXECUTABLE)
+  add_test(NAME scripts.check_layers_tree COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-layers)
+  add_test(NAME scripts.check_layers_rules
+           COMMAND ${PYTEST_EXECUTABLE} -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_check_layers.py)
+  set_tests_properties(scripts.check_layers_tree scripts.check_layers_rules PROPERTIES
+                       LABELS scripts ENVIRONMENT
+                       "GRIDSCAN_CHECK_LAYERS=${PROJECT_SOURCE_DIR}/scripts/check-layers")
+else()
+  message(WARNING "pytest not found: the layering check's own test is not registered")
+endif()
+
+gridscan_test_suite(test_drivers drivers LINK gridscan_drivers)
+
+if(NOT TARGET gridscan_sim)
+  message(STATUS "Embree not found: the tests that measure against the simulator are not built")
+  return()
+endif()
+
+gridscan_test_suite(test_pipeline pipeline LINK gridscan_sim gridscan_opencv
+                    nlohmann_json::nlohmann_json)
+gridscan_test_suite(test_sim sim LINK gridscan_sim)
+
+if(GRIDSCAN_WITH_SIMULATOR)
+  gridscan_test_suite(test_sim_devices drivers/sim SUPPORT frame_check.cpp
+                      BACKENDS gridscan_sim_devices)
+  gridscan_test_suite(test_clients clients LINK nlohmann_json::nlohmann_json RUNS gridscan)
+  gridscan_test_suite(test_acquisition daemon/acquisition LINK gridscan_acquisition
+                      BACKENDS gridscan_sim_devices)
+endif()
+
+if(GRIDSCAN_WITH_ARAVIS)
+  gridscan_test_suite(test_camera_aravis drivers/aravis BACKENDS gridscan_camera_aravis)
+endif()
+
+if(TARGET gridscan-simcam)
+  # gridscan-simcam through the Aravis backend, and the acquisition library through both.
+  gridscan_test_suite(test_simcam tools/simcam LINK gridscan_acquisition
+                      SUPPORT frame_check.cpp child_process.cpp simcam_process.cpp
+                      BACKENDS gridscan_camera_aravis gridscan_sim_devices RUNS gridscan-simcam)
+endif()

@@ -30,7 +30,7 @@
 #include "pipeline/decode/simd.h"
 #include "pipeline/decode/temporal_unwrap.h"
 #include "sim/frame_set_render.h"
-#include "sim/rig.h"
+#include "sim/rig_spec.h"
 #include "sim/scene/named_scenes.h"
 #include "sim/view_renderer.h"
 
@@ -238,7 +238,7 @@ int run(const char* out_path) {
   Report report("decode");
 
   // ---- Input: the sphere-on-plane seen by the default rig, het 20,22,24 x 4 steps ----
-  const sim::Rig rig;  // default rig: 1280x1024 8-bit camera, 912x1140 projector
+  const sim::RigSpec rig;  // default rig: 1280x1024 8-bit camera, 912x1140 projector
   PatternSpec spec;
   spec.codec = PatternCodec::kHeterodyne;
   spec.steps = 4;
@@ -256,7 +256,8 @@ int run(const char* out_path) {
   }
   const double frame_mb = double(frame_bytes.size() * frame_bytes[0].size()) / 1e6;
   const std::string input = format(
-      "input: sphere-on-plane view 0, %dx%d 8-bit, default sim::Rig, sequence \"%s\" (%d frames, "
+      "input: sphere-on-plane view 0, %dx%d 8-bit, default sim::RigSpec, sequence \"%s\" (%d "
+      "frames, "
       "%.1f MB), gamma pre-compensated",
       width, height, sequence.text().c_str(), sequence.count(), frame_mb);
   std::printf("%s\n", input.c_str());

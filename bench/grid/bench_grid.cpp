@@ -23,7 +23,7 @@
 #include "pipeline/geometry/normals.h"
 #include "pipeline/geometry/triangulate.h"
 #include "sim/default_rig.h"
-#include "sim/rig.h"
+#include "sim/rig_spec.h"
 #include "sim/scene/named_scenes.h"
 #include "sim/sphere_on_plane.h"
 #include "sim/view_renderer.h"
@@ -552,7 +552,7 @@ int run(const char* out_path) {
 
   // ---- The `part` scene: views 0 and 1 of its turntable (45 degrees apart), true depth ----
   const sim::Scene part = sim::namedScene("part");
-  const sim::Rig rig;
+  const sim::RigSpec rig;
   const DepthPatch part0 = sim::ViewRenderer(rig, part, 0).truth().depth;
   const DepthPatch part1 = sim::ViewRenderer(rig, part, 1).truth().depth;
   const std::string part_input =

@@ -53,7 +53,7 @@ std::shared_ptr<const sim::TriangleMesh> heightField(int n) {
 
 int run(const char* out_path) {
   Report report("sim");
-  const sim::Rig rig;  // 1280x1024, 8 bits, shot and read noise on
+  const sim::RigSpec rig;  // 1280x1024, 8 bits, shot and read noise on
   const PatternSequence sequence;
   const int threads = int(std::thread::hardware_concurrency());
 
@@ -68,7 +68,7 @@ int run(const char* out_path) {
       std::memset(frame.data(), i & 0xff, frame.bytes());
       sink = frame[std::size_t(i) % frame.size()];
     });
-    sim::Rig quiet = rig;
+    sim::RigSpec quiet = rig;
     quiet.camera.shot_noise = false, quiet.camera.read_noise_e = 0;
     sim::ViewRenderer silent(quiet, sim::namedScene("part"), 0);
     const double noiseless = secondsPerCall(

@@ -1,5 +1,11 @@
-# `gridscan`, the command-line client.
-file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_executable(gridscan ${cli_sources})
-target_link_libraries(gridscan PRIVATE gridscan_pipeline gridscan_sim CLI11::CLI11 gridscan_opencv
+# `gridscan`, the command-line client. Its demo and sim commands are built on the simulator and
+# come with GRIDSCAN_WITH_SIMULATOR; without it the program carries no ray tracer.
+add_executable(gridscan main.cpp decode_command.cpp decode_summary.cpp)
+target_link_libraries(gridscan PRIVATE gridscan_pipeline CLI11::CLI11 gridscan_opencv
   nlohmann_json::nlohmann_json)
+if(GRIDSCAN_WITH_SIMULATOR)
+  target_sources(gridscan PRIVATE demo_command.cpp sim_command.cpp)
+  target_compile_definitions(gridscan PRIVATE GRIDSCAN_WITH_SIMULATOR)
+  target_link_libraries(gridscan PRIVATE gridscan_acquisition gridscan_sim)
+  gridscan_link_backends(gridscan gridscan_sim_devices)
+endif()

@@ -1,8 +1,10 @@
-// `gridscan demo`: one measurement on the simulated rig. The projector's gamma is measured from
-// flat frames, the `part` scene's view 0 is rendered for every pattern of a heterodyne sequence
-// that pre-compensates it, the frames are decoded with the rig's true model, the patch is
-// triangulated on its grid, and out/part.gsp and out/part.ply are written. It prints the
-// acquisition ratio, the depth error against the simulator's truth and the time of each stage.
+// `gridscan demo`: one measurement on the simulated rig, through the path a real scan takes. The
+// projector's gamma is measured from flat frames; the `part` scene's view 0 is then scanned by the
+// simulated projector and camera on a virtual rig with a heterodyne sequence that pre-compensates
+// it (the acquisition library: frames paired with patterns, a FrameSet, a patch decoded with the
+// rig's true model); the patch is triangulated on its grid, and out/part.gsp and out/part.ply are
+// written. It prints the acquisition ratio, the depth error against the simulator's truth and the
+// time of each stage.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -13,22 +15,25 @@
 
 #include "clients/cli/commands.h"
 #include "clients/cli/decode_summary.h"
+#include "daemon/acquisition/view_scanner.h"
+#include "drivers/factory.h"
 #include "pipeline/core/error.h"
 #include "pipeline/decode/fringe_decoder.h"
 #include "pipeline/decode/projector_gamma.h"
 #include "pipeline/geometry/triangulate.h"
 #include "pipeline/io/gsp_file.h"
 #include "pipeline/io/ply_export.h"
-#include "sim/frame_set_render.h"
-#include "sim/rig.h"
+#include "sim/rig_spec.h"
 #include "sim/scene/named_scenes.h"
 #include "sim/view_renderer.h"
+#include "sim/virtual_rig/virtual_rig.h"
 
 namespace gridscan::cli {
 namespace {
 
 constexpr int kView = 0;
-constexpr std::uint64_t kNoiseSeed = 1;
+// The flat frames' noise seeds; the camera seeds each frame with its frame id, from 1.
+constexpr std::uint64_t kFlatNoiseSeed = 1001;
 
 struct DepthError {
   std::size_t both = 0;          // valid in the decode and the truth
@@ -64,19 +69,21 @@ DepthError depthError(const Grid<float>& decoded, const Grid<float>& truth) {
 }
 
 void runDemo(const std::filesystem::path& out_dir) {
-  const sim::Rig rig;  // the default rig: 1280x1024 8-bit camera, 912x1140 projector, gamma 2.2
-  const sim::Scene scene = sim::namedScene("part");
+  // The default rig: 1280x1024 8-bit camera, 912x1140 projector, gamma 2.2.
+  const sim::RigSpec rig;
   auto start = std::chrono::steady_clock::now();
-  const sim::ViewRenderer renderer(rig, scene, kView);
+  sim::VirtualRig virtual_rig(rig, sim::namedScene("part"));
+  const sim::ViewRenderer& renderer = virtual_rig.imager().viewRenderer(kView);
   const double t_cast = secondsSince(start);
 
-  // The projector's gamma, measured as a scanner would: flat frames at 9 drive levels.
+  // The projector's gamma, measured as a scanner would: flat frames at 9 drive levels. The
+  // projector drivers cannot show a flat level, so the simulator renders them.
   start = std::chrono::steady_clock::now();
   std::vector<double> drives;
   std::vector<FrameImage> flats;
   for (int k = 0; k <= 8; ++k) {
     drives.push_back(k / 8.0);
-    flats.push_back(renderer.renderFlat(k / 8.0, kNoiseSeed + 1000 + std::uint64_t(k)));
+    flats.push_back(renderer.renderFlat(k / 8.0, kFlatNoiseSeed + std::uint64_t(k)));
   }
   const ProjectorResponse response = measureProjectorResponse(drives, flats, rig.camera.bit_depth);
   const double t_gamma = secondsSince(start);
@@ -87,19 +94,25 @@ void runDemo(const std::filesystem::path& out_dir) {
   spec.gamma = response.gamma;  // pre-compensated with the measured gamma
   const PatternSequence sequence(spec);
 
+  // The devices as a config names them.
   start = std::chrono::steady_clock::now();
-  FrameSet frames = sim::renderFrameSet(renderer, sequence, kNoiseSeed);
-  frames.metadata.view = kView;
-  const double t_render = secondsSince(start);
+  const drivers::DeviceContext context{&virtual_rig};
+  const auto projector = drivers::makeProjector("sim", context);
+  const auto camera = drivers::makeCamera("sim", context);
+  acquisition::ScanOptions options;
+  options.decode.threads = 0;
+  acquisition::ViewScanner scanner(*projector, *camera, rig.model(), sequence, options);
+  const double t_setup = secondsSince(start);
 
   start = std::chrono::steady_clock::now();
-  DecodeOptions options;
-  options.threads = 0;
-  const FringeDecoder decoder(rig.model(), sequence, options);
-  const double t_setup = secondsSince(start);
+  PatchMetadata metadata;
+  metadata.view = kView;
+  const FrameSet frames = scanner.capture(metadata);
+  const double t_capture = secondsSince(start);
+
   start = std::chrono::steady_clock::now();
   DecodeMaps maps;
-  DepthPatch patch = decoder.decode(frames, &maps);
+  DepthPatch patch = scanner.decode(frames, &maps);
   patch.setPose(renderer.cameraToWorld());
   const double t_decode = secondsSince(start);
 
@@ -124,12 +137,16 @@ void runDemo(const std::filesystem::path& out_dir) {
 
   std::printf("gridscan demo: the part scene, view %d, measured on the simulated rig\n", kView);
   std::printf("  patterns     %s, %d frames\n", sequence.text().c_str(), sequence.count());
+  std::printf("  devices      projector %s, camera %s, on a virtual rig\n", projector->id().c_str(),
+              camera->id().c_str());
   std::printf(
       "  gamma        %.3f measured from 9 flat frames over %zu pixels (the simulator's is %.2f); "
       "the patterns pre-compensate it\n",
       response.gamma, response.pixels, rig.projector.gamma);
-  std::printf("  decoded with the rig's true model (rig.model()), %d-bit camera, noise seed %ju\n",
-              rig.camera.bit_depth, std::uintmax_t(kNoiseSeed));
+  std::printf(
+      "  decoded with the rig's true model (rig.model()), %d-bit camera, noise seeded by frame "
+      "id\n",
+      rig.camera.bit_depth);
   printDecodeSummary(patch, maps);
   std::printf("  truth        %zu valid pixels (e = %.3f); decoded %.1f%% of them, missed %zu\n",
               truth_valid, double(truth_valid) / double(pixels),
@@ -146,9 +163,9 @@ void runDemo(const std::filesystem::path& out_dir) {
               std::uintmax_t(std::filesystem::file_size(gsp)), ply.c_str(),
               std::uintmax_t(std::filesystem::file_size(ply)));
   std::printf(
-      "  time         ray cast %.0f ms, gamma %.0f ms, render %.0f ms, decoder setup %.0f ms, "
-      "decode %.0f ms, triangulate %.0f ms, write %.0f ms\n",
-      1e3 * t_cast, 1e3 * t_gamma, 1e3 * t_render, 1e3 * t_setup, 1e3 * t_decode, 1e3 * t_mesh,
+      "  time         ray cast %.0f ms, gamma %.0f ms, devices and decoder setup %.0f ms, capture "
+      "%.0f ms, decode %.0f ms, triangulate %.0f ms, write %.0f ms\n",
+      1e3 * t_cast, 1e3 * t_gamma, 1e3 * t_setup, 1e3 * t_capture, 1e3 * t_decode, 1e3 * t_mesh,
       1e3 * t_write);
 }
 

@@ -10,8 +10,10 @@ int main(int argc, char** argv) {
   CLI::App app{"gridscan: areal 3D scanner tools"};
   app.require_subcommand(1);
   gridscan::cli::addDecodeCommand(app);
+#ifdef GRIDSCAN_WITH_SIMULATOR
   gridscan::cli::addDemoCommand(app);
   gridscan::cli::addSimCommand(app);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

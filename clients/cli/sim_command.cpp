@@ -34,7 +34,7 @@ struct RenderOptions {
   std::uint64_t seed = 1;
   int bits = 8;
   bool no_noise = false;
-  double exposure_us = sim::SimCamera().exposure_us;
+  double exposure_us = sim::CameraSpec().exposure_us;
 };
 
 // Projector coordinates in 16-bit PNG: value = (c + 1) * 32, so 1/32 px steps and 0 = no value.
@@ -86,7 +86,7 @@ void runRender(const RenderOptions& o) {
   const Pose camera_to_world = forOption("--view", [&] { return scene.view(o.view); });
   const PatternSequence sequence =
       forOption("--patterns", [&] { return PatternSequence::parse(o.patterns); });
-  sim::Rig rig;
+  sim::RigSpec rig;
   rig.camera.bit_depth = o.bits;
   rig.camera.exposure_us = o.exposure_us;
   if (o.no_noise) rig.camera.shot_noise = false, rig.camera.read_noise_e = 0;

@@ -10,6 +10,7 @@
 #include <new>
 #include <type_traits>
 #include <utility>
+#include <variant>
 
 namespace gridscan {
 
@@ -137,6 +138,8 @@ class Grid {
 
 using Image8 = Grid<std::uint8_t>;
 using Image16 = Grid<std::uint16_t>;
+// A camera frame's samples: Image8 for an 8-bit sensor, Image16 (low bits significant) otherwise.
+using FrameImage = std::variant<Image8, Image16>;
 using ImageView8 = GridView<const std::uint8_t>;
 using ImageView16 = GridView<const std::uint16_t>;
 

@@ -4,7 +4,6 @@
 #pragma once
 
 #include <string_view>
-#include <variant>
 #include <vector>
 
 #include "pipeline/core/depth_patch.h"
@@ -12,9 +11,6 @@
 #include "pipeline/patterns/pattern_sequence.h"
 
 namespace gridscan {
-
-// Image8 for an 8-bit camera; Image16 with `bit_depth` significant (low) bits otherwise.
-using FrameImage = std::variant<Image8, Image16>;
 
 struct FrameSet {
   PatternSequence sequence;

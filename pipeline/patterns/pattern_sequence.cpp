@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "pipeline/core/error.h"
+#include "pipeline/core/format_number.h"
 
 namespace gridscan {
 namespace {
@@ -28,12 +29,6 @@ std::string_view codecName(PatternCodec codec) {
   for (const auto& [c, name] : kCodecNames)
     if (c == codec) return name;
   return "?";
-}
-
-std::string formatNumber(double value) {
-  char buffer[32];
-  const auto end = std::to_chars(buffer, buffer + sizeof buffer, value).ptr;
-  return std::string(buffer, end);
 }
 
 std::string formatPeriods(const std::vector<double>& periods) {

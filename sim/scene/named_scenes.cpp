@@ -8,7 +8,7 @@
 #include <numbers>
 
 #include "pipeline/core/error.h"
-#include "sim/format_number.h"
+#include "pipeline/core/format_number.h"
 #include "sim/scene/views.h"
 #include "sim/sphere_on_plane.h"
 

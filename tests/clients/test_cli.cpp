@@ -21,6 +21,7 @@
 #include "pipeline/io/gsp_file.h"
 #include "pipeline/io/ply_export.h"
 #include "tests/support/error_text.h"
+#include "tests/support/test_environment.h"
 
 namespace gridscan {
 namespace {
@@ -45,7 +46,7 @@ std::string slurp(const fs::path& path) {
 RunResult gridscan(const std::vector<std::string>& args, const fs::path& log_dir) {
   fs::create_directories(log_dir);
   const fs::path out = log_dir / "stdout", err = log_dir / "stderr";
-  std::vector<std::string> argv_text{GRIDSCAN_CLI_BINARY};
+  std::vector<std::string> argv_text{testing::cliExecutable()};
   argv_text.insert(argv_text.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (std::string& a : argv_text) argv.push_back(a.data());
@@ -93,9 +94,7 @@ void expectFailure(const RunResult& run, const std::string& file, const std::str
 class Cli : public ::testing::Test {
  protected:
   // Per process: ctest runs each test in its own process, two at a time.
-  static fs::path base() {
-    return fs::path(GRIDSCAN_TEST_TMP) / ("cli-" + std::to_string(::getpid()));
-  }
+  static fs::path base() { return testing::tmpDir() / ("cli-" + std::to_string(::getpid())); }
   static fs::path frames() { return base() / "plane"; }
 
   // One render per process: the plane, the default rig, gamma pre-compensated.
@@ -144,6 +143,23 @@ TEST_F(Cli, SimRenderWritesADecodableFrameSet) {
   // Nothing staged is left beside it.
   for (const auto& entry : fs::directory_iterator(base()))
     EXPECT_NE(entry.path().filename().string().front(), '.') << entry.path();
+}
+
+TEST_F(Cli, DemoScansThePartThroughTheSimulatedDevices) {
+  const fs::path out = dir / "demo";
+  const RunResult run = gridscan({"demo", "--out", out.string()}, dir / "demo-log");
+  ASSERT_EQ(run.status, 0) << run.out << run.err;
+  EXPECT_EQ(run.err, "");
+  EXPECT_CONTAINS(run.out, "devices      projector sim, camera sim, on a virtual rig");
+  EXPECT_CONTAINS(run.out, "depth error");
+  EXPECT_CONTAINS(run.out, "capture");
+  // The capture filled in the metadata, and the patch holds the part (the truth has e = 0.93).
+  const DepthPatch patch = readPatchFile(out / "part.gsp");
+  EXPECT_EQ(patch.metadata().pattern.rfind("het:", 0), 0u) << patch.metadata().pattern;
+  EXPECT_GT(patch.metadata().timestamp_ns, 0);
+  EXPECT_EQ(patch.metadata().exposure_us, 10000);
+  EXPECT_GT(patch.acquisitionRatio(), 0.9);
+  EXPECT_FALSE(readPly(out / "part.ply").faces.empty());
 }
 
 TEST_F(Cli, DecodeWritesThePatch) {

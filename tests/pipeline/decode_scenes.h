@@ -12,21 +12,21 @@
 
 #include "pipeline/decode/fringe_decoder.h"
 #include "sim/frame_set_render.h"
-#include "sim/rig.h"
+#include "sim/rig_spec.h"
 #include "sim/scene/named_scenes.h"
 #include "sim/view_renderer.h"
 
 namespace gridscan::testing {
 
 // A sequence whose drive levels pre-compensate the rig's true projector gamma.
-inline PatternSequence compensatedSequence(const sim::Rig& rig, PatternSpec spec = {}) {
+inline PatternSequence compensatedSequence(const sim::RigSpec& rig, PatternSpec spec = {}) {
   spec.gamma = rig.projector.gamma;
   return PatternSequence(spec);
 }
 
 // The default rig with camera rows `width` pixels wide, the view kept centred.
-inline sim::Rig rigOfWidth(int width, int bit_depth) {
-  sim::Rig rig;
+inline sim::RigSpec rigOfWidth(int width, int bit_depth) {
+  sim::RigSpec rig;
   rig.camera.bit_depth = bit_depth;
   rig.camera.intrinsics.cx -= (rig.camera.intrinsics.width - width) / 2.0;
   rig.camera.intrinsics.width = width;
@@ -35,7 +35,7 @@ inline sim::Rig rigOfWidth(int width, int bit_depth) {
 
 // The variance of one sample (DN^2) of mean `mean_dn` under sim/rig.h's noise model: shot noise
 // of the electrons, read noise, and the camera's rounding to whole DN (1/12).
-inline double sampleVariance(const sim::Rig& rig, double mean_dn) {
+inline double sampleVariance(const sim::RigSpec& rig, double mean_dn) {
   const double dn_per_e =
       rig.camera.gain * ((1 << rig.camera.bit_depth) - 1) / rig.camera.full_well_e;
   const double read = rig.camera.read_noise_e * dn_per_e;
@@ -44,7 +44,8 @@ inline double sampleVariance(const sim::Rig& rig, double mean_dn) {
 
 // The N-step least-squares phase floor at one pixel: sigma_phi^2 = 2 sigma^2 / (N B^2), sigma^2
 // the sample variance at the pixel's mean intensity A.
-inline double phaseVariance(const sim::Rig& rig, int steps, double background, double modulation) {
+inline double phaseVariance(const sim::RigSpec& rig, int steps, double background,
+                            double modulation) {
   return 2 * sampleVariance(rig, background) / (steps * modulation * modulation);
 }
 
@@ -60,7 +61,7 @@ struct PhaseError {
   std::size_t pixels = 0;
 };
 
-inline PhaseError phaseError(const sim::Rig& rig, const sim::ViewRenderer& view,
+inline PhaseError phaseError(const sim::RigSpec& rig, const sim::ViewRenderer& view,
                              const PatternSequence& sequence, std::uint64_t seed) {
   const FringeDecoder decoder(rig.model(), sequence, {.threads = 0});
   DecodeMaps maps;

@@ -26,7 +26,7 @@ struct CodecResult {
 };
 
 CodecResult decodeSphere(const std::string& sequence_text) {
-  const sim::Rig rig;
+  const sim::RigSpec rig;
   const sim::ViewRenderer view(rig, sim::namedScene("sphere-on-plane"), 0);
   PatternSpec spec = PatternSequence::parse(sequence_text).spec();
   const PatternSequence sequence = compensatedSequence(rig, spec);
@@ -87,7 +87,7 @@ TEST(Decode, BothOrientationsTriangulateRayToRay) {
 // Exactness under distortion: the truth's projector coordinates (exact, from the renderer's
 // projector lens model) go through the float row solvers; the depth must come back to float
 // precision (400 mm * 2^-24 is 0.02 um; a few ulps of the intermediate terms give 0.1-0.3 um).
-void expectExactTriangulation(const sim::Rig& rig) {
+void expectExactTriangulation(const sim::RigSpec& rig) {
   const sim::ViewRenderer view(rig, sim::namedScene("sphere-on-plane"), 0);
   const detail::ProjectorTriangulation triangulation(rig.model());
   const sim::ViewTruth& truth = view.truth();
@@ -117,8 +117,8 @@ void expectExactTriangulation(const sim::Rig& rig) {
 }
 
 TEST(Decode, TriangulationIsExactUnderBothLensesDistortion) {
-  expectExactTriangulation(sim::Rig());
-  sim::Rig strong;
+  expectExactTriangulation(sim::RigSpec());
+  sim::RigSpec strong;
   strong.projector.intrinsics.distortion = {-0.25, 0.12, 1e-3, -8e-4, 0};
   expectExactTriangulation(strong);
 }
@@ -127,13 +127,13 @@ TEST(Decode, TriangulationIsExactUnderBothLensesDistortion) {
 // column, where 2e-4 projector px is under 3 ulps of its float depth: the step choice allows for
 // the float solve's rounding there (it used to find no count good enough and refuse the rig).
 TEST(Decode, TriangulationStepsAllowForTheFloatDepthsRounding) {
-  const sim::Rig rig = rigOfWidth(1016, 8);
+  const sim::RigSpec rig = rigOfWidth(1016, 8);
   EXPECT_EQ(detail::ProjectorTriangulation(rig.model()).columnSteps(), 1);
   expectExactTriangulation(rig);
 }
 
 TEST(Decode, SaturatedPixelsAreMaskedNotMeasured) {
-  sim::Rig rig;
+  sim::RigSpec rig;
   rig.camera.exposure_us *= 3;  // the brightest fringes clip
   const sim::ViewRenderer view(rig, sim::namedScene("sphere-on-plane"), 0);
   const PatternSequence sequence = compensatedSequence(rig);
@@ -159,7 +159,7 @@ TEST(Decode, SaturatedPixelsAreMaskedNotMeasured) {
 }
 
 TEST(Decode, TwelveBitFramesDecode) {
-  sim::Rig rig;
+  sim::RigSpec rig;
   rig.camera.bit_depth = 12;
   const sim::ViewRenderer view(rig, sim::namedScene("plane:tilt=10,15"), 0);
   const testing::PhaseError e = testing::phaseError(rig, view, compensatedSequence(rig), 9);
@@ -168,7 +168,7 @@ TEST(Decode, TwelveBitFramesDecode) {
 }
 
 TEST(Decode, DecodingIntoAPatchReusesItAndGivesTheSameResult) {
-  const sim::Rig rig;
+  const sim::RigSpec rig;
   const sim::ViewRenderer view(rig, sim::namedScene("sphere-on-plane"), 0);
   const PatternSequence sequence = compensatedSequence(rig);
   const FringeDecoder decoder(rig.model(), sequence, {.threads = 2});
@@ -193,7 +193,7 @@ TEST(Decode, DecodingIntoAPatchReusesItAndGivesTheSameResult) {
 // Threads take chunks of rows as they finish; every row decodes alone, so the patch is the same
 // for any thread count, by the fused kernel and by the row passes (with maps).
 TEST(Decode, AnyThreadCountGivesTheSamePatch) {
-  const sim::Rig rig;
+  const sim::RigSpec rig;
   const sim::ViewRenderer view(rig, sim::namedScene("sphere-on-plane"), 0);
   const PatternSequence sequence = compensatedSequence(rig);
   const FrameSet frames = sim::renderFrameSet(view, sequence, 5);
@@ -214,7 +214,7 @@ TEST(Decode, AnyThreadCountGivesTheSamePatch) {
 }
 
 TEST(Decode, BadInputIsAClearError) {
-  const sim::Rig rig;
+  const sim::RigSpec rig;
   const PatternSequence sequence = compensatedSequence(rig);
   const FringeDecoder decoder(rig.model(), sequence);
   const int w = rig.camera.intrinsics.width, h = rig.camera.intrinsics.height;

@@ -16,7 +16,7 @@ using testing::phaseVariance;
 
 // Phase RMS on a plane against sqrt(2/N) sigma / B, the pixel's floor from its measured A and B.
 void expectPhaseAtTheFloor(int steps) {
-  const sim::Rig rig;
+  const sim::RigSpec rig;
   const sim::ViewRenderer view(rig, sim::namedScene("plane:tilt=10,15"), 0);
   PatternSpec spec;
   spec.steps = steps;
@@ -48,7 +48,7 @@ struct PartCounts {
   std::size_t valid = 0, unwrap_errors = 0, valid_not_lit = 0, lit = 0;
 };
 
-PartCounts decodePartView(const sim::Rig& rig, const sim::Scene& part, int view_index) {
+PartCounts decodePartView(const sim::RigSpec& rig, const sim::Scene& part, int view_index) {
   const sim::ViewRenderer view(rig, part, view_index);
   const PatternSequence sequence = compensatedSequence(rig);
   const FringeDecoder decoder(rig.model(), sequence, {.threads = 0});
@@ -72,7 +72,7 @@ PartCounts decodePartView(const sim::Rig& rig, const sim::Scene& part, int view_
 }
 
 TEST(DecodeAccuracy, PartHasAtMostOneUnwrappingErrorPerMillionValidPixels) {
-  const sim::Rig rig;
+  const sim::RigSpec rig;
   const sim::Scene part = sim::namedScene("part");
   PartCounts total;
   for (int view = 0; view < 8; view += 3) {
@@ -93,7 +93,7 @@ TEST(DecodeAccuracy, PartHasAtMostOneUnwrappingErrorPerMillionValidPixels) {
 }
 
 TEST(DecodeAccuracy, ShadowedAndOccludedPixelsAreNeverValid) {
-  const sim::Rig rig;
+  const sim::RigSpec rig;
   const sim::Scene part = sim::namedScene("part");
   for (int view : {1, 5}) {
     const PartCounts c = decodePartView(rig, part, view);
@@ -106,7 +106,7 @@ TEST(DecodeAccuracy, ShadowedAndOccludedPixelsAreNeverValid) {
 // does (weights 1/P^2: sigma_u^2 = sigma_phi^2 / (4 pi^2 sum 1/P^2)), times |dz/du_p| from the
 // exact triangulation.
 TEST(DecodeAccuracy, SphereOnPlaneDepthErrorIsWhatThePhaseFloorPredicts) {
-  const sim::Rig rig;
+  const sim::RigSpec rig;
   const sim::ViewRenderer view(rig, sim::namedScene("sphere-on-plane"), 0);
   const PatternSequence sequence = compensatedSequence(rig);
   const FringeDecoder decoder(rig.model(), sequence, {.threads = 0});

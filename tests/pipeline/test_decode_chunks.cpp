@@ -10,7 +10,7 @@
 #include "pipeline/decode/projector_triangulation.h"
 #include "pipeline/decode/simd.h"
 #include "pipeline/decode/temporal_unwrap.h"
-#include "sim/rig.h"
+#include "sim/rig_spec.h"
 
 namespace gridscan {
 namespace {
@@ -56,7 +56,7 @@ TEST(DecodeChunks, EachMaskAloneKillsAChunk) {
 }
 
 TEST(DecodeChunks, DeadChunksAreNaNAndLiveOnesAsIfNoneWereDead) {
-  const sim::Rig rig;
+  const sim::RigSpec rig;
   PatternSpec spec;
   spec.codec = PatternCodec::kHeterodyne;
   spec.steps = 4;

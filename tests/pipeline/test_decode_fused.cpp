@@ -55,7 +55,7 @@ void expectSameDepths(const Grid<float>& a, const Grid<float>& b) {
 
 // Decodes `frames` without maps (the fused kernel) and with them (the row passes) and compares;
 // returns the kernel's patch.
-DepthPatch expectSameDecodes(const sim::Rig& rig, const PatternSequence& sequence,
+DepthPatch expectSameDecodes(const sim::RigSpec& rig, const PatternSequence& sequence,
                              const FrameSet& frames) {
   const FringeDecoder decoder(rig.model(), sequence, {.threads = 2});
   DepthPatch fused = decoder.decode(frames);
@@ -69,7 +69,7 @@ DepthPatch expectSameDecodes(const sim::Rig& rig, const PatternSequence& sequenc
   return fused;
 }
 
-void expectFusedMatchesRowPasses(const sim::Rig& rig, const std::string& sequence_text) {
+void expectFusedMatchesRowPasses(const sim::RigSpec& rig, const std::string& sequence_text) {
   if (!detail::fusedHeterodyneAvailable())
     GTEST_SKIP() << "no AVX-512 here: every decode takes the row passes";
   const sim::ViewRenderer view(rig, sim::namedScene("sphere-on-plane"), 0);
@@ -81,15 +81,15 @@ void expectFusedMatchesRowPasses(const sim::Rig& rig, const std::string& sequenc
 }
 
 TEST(DecodeFused, MatchesTheRowPassesForTheDefaultSequence) {
-  expectFusedMatchesRowPasses(sim::Rig{}, "het:steps=4;periods=20,22,24");
+  expectFusedMatchesRowPasses(sim::RigSpec{}, "het:steps=4;periods=20,22,24");
 }
 
 TEST(DecodeFused, MatchesTheRowPassesForOtherStepAndFrequencyCounts) {
-  expectFusedMatchesRowPasses(sim::Rig{}, "het:steps=3;periods=32,33");
-  expectFusedMatchesRowPasses(sim::Rig{}, "het:steps=8;periods=18,20,22,24");
+  expectFusedMatchesRowPasses(sim::RigSpec{}, "het:steps=3;periods=32,33");
+  expectFusedMatchesRowPasses(sim::RigSpec{}, "het:steps=8;periods=18,20,22,24");
   // 8-bit 4-step frames take the kernel's 16-bit integer sums at every frequency count.
-  expectFusedMatchesRowPasses(sim::Rig{}, "het:steps=4;periods=30,31");
-  expectFusedMatchesRowPasses(sim::Rig{}, "het:steps=4;periods=18,20,22,24");
+  expectFusedMatchesRowPasses(sim::RigSpec{}, "het:steps=4;periods=30,31");
+  expectFusedMatchesRowPasses(sim::RigSpec{}, "het:steps=4;periods=18,20,22,24");
 }
 
 TEST(DecodeFused, MatchesTheRowPassesForTwelveBitsAndARowThatIsNotWholeVectors) {
@@ -110,7 +110,7 @@ TEST(DecodeFused, MatchesTheRowPassesForEightBitsAndARowThatIsNotWholeVectors) {
 TEST(DecodeFused, EightBitSumsAreExactOverTheWholeSampleRange) {
   if (!detail::fusedHeterodyneAvailable())
     GTEST_SKIP() << "no AVX-512 here: every decode takes the row passes";
-  const sim::Rig rig = rigOfWidth(1016, 8);
+  const sim::RigSpec rig = rigOfWidth(1016, 8);
   const PatternSequence sequence =
       compensatedSequence(rig, PatternSequence::parse("het:steps=4;periods=18,20,22,24").spec());
   FrameSet frames;

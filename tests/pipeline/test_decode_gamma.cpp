@@ -27,7 +27,7 @@ ProjectorResponse measureOn(const sim::ViewRenderer& view) {
 // camera's rounding at the dim levels (d = 1/8 gives about 2 DN), a few thousandths of gamma.
 TEST(ProjectorGamma, MeasuresTheSimulatedProjectorsGamma) {
   for (double gamma : {1.0, 1.8, 2.2, 2.6}) {
-    sim::Rig rig;
+    sim::RigSpec rig;
     rig.projector.gamma = gamma;
     const sim::ViewRenderer view(rig, sim::namedScene("plane"), 0);
     const ProjectorResponse r = measureOn(view);
@@ -42,7 +42,7 @@ TEST(ProjectorGamma, MeasuresTheSimulatedProjectorsGamma) {
 // mod N. With gamma 2.2 the second harmonic dominates, so 3 steps show the ripple (4 steps alias
 // only the small third and fifth harmonics).
 TEST(ProjectorGamma, CompensationRemovesThePhaseRippleOfGammaTwoPointTwo) {
-  const sim::Rig rig;  // projector gamma 2.2
+  const sim::RigSpec rig;  // projector gamma 2.2
   ASSERT_EQ(rig.projector.gamma, 2.2);
   const sim::ViewRenderer view(rig, sim::namedScene("plane:tilt=10,15"), 0);
   PatternSpec spec;

@@ -49,7 +49,7 @@ TEST(LightTable, BlurConservesLightAndDampsAFringeAsTheGaussianDoes) {
 }
 
 TEST(LightTable, LightCurveAddsBlackLevelAndAppliesGamma) {
-  SimProjector p;
+  ProjectorSpec p;
   p.black_level = 0.01, p.contrast = 0.9, p.gamma = 2.2;
   EXPECT_DOUBLE_EQ(projectorLight(p, 0), 0.01);
   EXPECT_DOUBLE_EQ(projectorLight(p, 1), 0.91);

@@ -25,20 +25,21 @@ CameraIntrinsics smallCamera() {
   return c;
 }
 
-Rig noiselessRig() {
-  Rig rig;
+RigSpec noiselessRig() {
+  RigSpec rig;
   rig.camera.shot_noise = false;
   rig.camera.read_noise_e = 0;
   return rig;
 }
 
 template <typename Pixel>
-Grid<Pixel> as(ViewRenderer::Frame frame) {
+Grid<Pixel> as(FrameImage frame) {
   return std::get<Grid<Pixel>>(std::move(frame));
 }
 
 // The radiometry of sim/rig.h, written out again: the mean DN before rounding.
-double expectedDn(const Rig& rig, double light, double albedo, double cos_theta, double distance) {
+double expectedDn(const RigSpec& rig, double light, double albedo, double cos_theta,
+                  double distance) {
   const double ref = rig.projector.reference_distance_mm;
   double e = rig.camera.exposure_us * (rig.projector.brightness_e_per_us * light * albedo *
                                            cos_theta * (ref / distance) * (ref / distance) +
@@ -48,7 +49,7 @@ double expectedDn(const Rig& rig, double light, double albedo, double cos_theta,
   return std::clamp(e * rig.camera.gain * max_dn / rig.camera.full_well_e, 0.0, max_dn);
 }
 
-double lightCurve(const Rig& rig, double drive) {
+double lightCurve(const RigSpec& rig, double drive) {
   return rig.projector.black_level + rig.projector.contrast * std::pow(drive, rig.projector.gamma);
 }
 
@@ -59,7 +60,7 @@ struct PlanePoint {
 };
 
 // Where pixel (u, v)'s ray meets the plane through (0, 0, 400) with camera-frame normal n.
-PlanePoint onPlane(const Rig& rig, const CameraModel& camera, int u, int v,
+PlanePoint onPlane(const RigSpec& rig, const CameraModel& camera, int u, int v,
                    const Eigen::Vector3d& n) {
   const Eigen::Vector3d ray = camera.ray(u, v).cast<double>();
   const Eigen::Vector3d point = ray * (n.dot(Eigen::Vector3d(0, 0, 400)) / n.dot(ray));
@@ -71,7 +72,7 @@ PlanePoint onPlane(const Rig& rig, const CameraModel& camera, int u, int v,
 }
 
 TEST(ViewRenderer, PlaneIntensitiesMatchTheAnalyticFormulaToQuantisation) {
-  Rig rig = noiselessRig();
+  RigSpec rig = noiselessRig();
   rig.camera.intrinsics = smallCamera();
   rig.projector.blur_sigma_px = 0;  // the staircase of projector pixels, exactly
   const auto camera = CameraModel::shared(rig.camera.intrinsics);
@@ -105,7 +106,7 @@ TEST(ViewRenderer, PlaneIntensitiesMatchTheAnalyticFormulaToQuantisation) {
 }
 
 TEST(ViewRenderer, NoiseHasTheMeanAndVarianceOfTheModel) {
-  Rig rig;
+  RigSpec rig;
   rig.camera.intrinsics = smallCamera();
   rig.camera.bit_depth = 12;
   const auto camera = CameraModel::shared(rig.camera.intrinsics);
@@ -132,7 +133,7 @@ TEST(ViewRenderer, NoiseHasTheMeanAndVarianceOfTheModel) {
 }
 
 TEST(ViewRenderer, NoiseIsReproduciblePerSeedAndPattern) {
-  Rig rig;
+  RigSpec rig;
   rig.camera.intrinsics = smallCamera();
   const ViewRenderer renderer(rig, namedScene("plane"), 0);
   const PatternSequence seq;
@@ -155,7 +156,7 @@ double clearance(const Eigen::Vector3d& point, const Eigen::Vector3d& to,
 }
 
 TEST(ViewRenderer, SphereOnPlaneDepthShadowsAndProjectorCoordinatesAreExact) {
-  const Rig rig = noiselessRig();
+  const RigSpec rig = noiselessRig();
   const SphereOnPlane geometry;
   const ViewRenderer renderer(rig, namedScene("sphere-on-plane"), 0);
   const ViewTruth& truth = renderer.truth();
@@ -209,7 +210,7 @@ TEST(ViewRenderer, SphereOnPlaneDepthShadowsAndProjectorCoordinatesAreExact) {
 }
 
 TEST(ViewRenderer, TriangleMeshMatchesTheAnalyticPlane) {
-  Rig rig = noiselessRig();
+  RigSpec rig = noiselessRig();
   rig.camera.intrinsics = smallCamera();
   auto mesh = std::make_shared<TriangleMesh>();
   mesh->vertices = {{-200, -200, 0}, {200, -200, 0}, {200, 200, 0}, {-200, 200, 0}};
@@ -232,7 +233,7 @@ TEST(ViewRenderer, TriangleMeshMatchesTheAnalyticPlane) {
 }
 
 TEST(ViewRenderer, PartViewHasShadowsOcclusionAndConsistentTruth) {
-  Rig rig = noiselessRig();
+  RigSpec rig = noiselessRig();
   rig.camera.intrinsics = smallCamera();
   const Scene part = namedScene("part");
   const ViewRenderer renderer(rig, part, 3);
@@ -262,7 +263,7 @@ TEST(ViewRenderer, PartViewHasShadowsOcclusionAndConsistentTruth) {
 }
 
 TEST(ViewRenderer, SaturatesAndQuantisesToTwelveBits) {
-  Rig rig = noiselessRig();
+  RigSpec rig = noiselessRig();
   rig.camera.intrinsics = smallCamera();
   rig.camera.bit_depth = 12;
   rig.camera.exposure_us = 1e6;
@@ -272,7 +273,7 @@ TEST(ViewRenderer, SaturatesAndQuantisesToTwelveBits) {
 }
 
 TEST(ViewRenderer, BadRequestsThrowClearErrors) {
-  Rig rig;
+  RigSpec rig;
   rig.camera.intrinsics = smallCamera();
   const Scene scene = namedScene("plane");
   const ViewRenderer renderer(rig, scene, 0);
@@ -299,23 +300,23 @@ TEST(ViewRenderer, BadRequestsThrowClearErrors) {
             std::string::npos);
   EXPECT_NE(errorOf([&] { ViewRenderer(rig, scene, 1); }).find("view 1 is outside 0..0"),
             std::string::npos);
-  Rig other = rig;
+  RigSpec other = rig;
   other.projector.intrinsics.cx += 1;
   ViewRenderer changed(rig, scene, 0);
   EXPECT_NE(errorOf([&] { changed.setShading(other); }).find("setShading needs the rig"),
             std::string::npos);
-  Rig bad = rig;
+  RigSpec bad = rig;
   bad.camera.bit_depth = 16;
   EXPECT_NE(errorOf([&] { ViewRenderer(bad, scene, 0); }).find("camera.bit_depth = 16"),
             std::string::npos);
 }
 
 TEST(ViewRenderer, SetShadingChangesExposureWithoutCasting) {
-  Rig rig = noiselessRig();
+  RigSpec rig = noiselessRig();
   rig.camera.intrinsics = smallCamera();
   ViewRenderer renderer(rig, namedScene("plane"), 0);
   const Image8 before = as<std::uint8_t>(renderer.renderFlat(0.5, 0));
-  Rig brighter = rig;
+  RigSpec brighter = rig;
   brighter.camera.exposure_us *= 2;
   renderer.setShading(brighter);
   const Image8 after = as<std::uint8_t>(renderer.renderFlat(0.5, 0));

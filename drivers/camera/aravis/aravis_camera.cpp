@@ -1,5 +1,6 @@
-#include "drivers/camera/aravis/aravis_camera.h"
-
+// The Aravis backend: GigE Vision and USB3 Vision cameras through Aravis 0.8, gridscan-simcam
+// included. URI "aravis:<device-id>", the device as Aravis names it: an IP address ("127.0.0.1") or
+// "<vendor>-<model>-<serial>" as arv-tool lists them; empty for the first device found.
 #include <arv.h>
 
 #include <algorithm>
@@ -10,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "drivers/backend_registration.h"
 #include "drivers/camera/aravis/glib_handles.h"
 #include "pipeline/core/error.h"
 
@@ -93,60 +95,54 @@ class AravisCamera final : public Camera {
   explicit AravisCamera(const std::string& device_id);
   ~AravisCamera() override;
 
-  const std::string& id() const override { return id_; }
-  SensorSize sensor() const override { return sensor_; }
-  const CameraConfig& config() const override { return config_; }
-  void configure(const CameraConfig& config) override;
-  void start() override;
-  void stop() override;
-  bool started() const override { return stream_ != nullptr; }
-  void trigger(int pattern_index) override;
-  std::optional<Frame> grab(std::chrono::milliseconds timeout) override;
-
  private:
+  CameraConfig doConfigure(const CameraConfig& config) override;
+  void doStart() override;
+  void doStop() override;
+  void doTrigger(int pattern_index) override;
+  std::optional<Frame> doGrab(std::chrono::milliseconds timeout) override;
+
   void checkRegion(const CameraConfig& c);
   void checkPixelFormat(const CameraConfig& c);
   void checkExposureAndGain(const CameraConfig& c);
   void checkTrigger(const CameraConfig& c);
-  void apply(const CameraConfig& c);
+  CameraConfig apply(const CameraConfig& c);
   Frame copyFrame(ArvBuffer* buffer, int pattern_index) const;
 
-  std::string id_;
   GObjectPtr<ArvCamera> camera_;
   GObjectPtr<ArvStream> stream_;  // exists exactly while started
-  SensorSize sensor_;
   bool has_gain_ = false;
-  CameraConfig config_;
   // Patterns of the software triggers whose frames grab() has not returned yet, oldest first.
   std::deque<int> pending_patterns_;
 };
 
-AravisCamera::AravisCamera(const std::string& device_id) : id_("aravis:" + device_id) {
+AravisCamera::AravisCamera(const std::string& device_id) : Camera("aravis:" + device_id) {
   GErrorSink err;
   camera_.reset(arv_camera_new(device_id.empty() ? nullptr : device_id.c_str(), err.out()));
-  err.check(id_, "cannot open the device");
-  if (!camera_) throw Error(id_ + ": cannot open the device: no device answered");
+  err.check(id(), "cannot open the device");
+  if (!camera_) throw Error(id() + ": cannot open the device: no device answered");
   if (loopbackDeviceFoundElsewhere(camera_.get()))
     arv_camera_gv_set_stream_options(camera_.get(), ARV_GV_STREAM_OPTION_PACKET_SOCKET_DISABLED);
 
-  arv_camera_get_sensor_size(camera_.get(), &sensor_.width, &sensor_.height, err.out());
-  err.check(id_, "reading the sensor size");
+  SensorSize sensor;
+  arv_camera_get_sensor_size(camera_.get(), &sensor.width, &sensor.height, err.out());
+  err.check(id(), "reading the sensor size");
   const bool has_exposure = arv_camera_is_exposure_time_available(camera_.get(), err.out());
-  err.check(id_, "looking for the exposure time feature");
-  if (!has_exposure) throw Error(id_ + ": the device has no exposure time feature");
+  err.check(id(), "looking for the exposure time feature");
+  if (!has_exposure) throw Error(id() + ": the device has no exposure time feature");
   has_gain_ = arv_camera_is_gain_available(camera_.get(), err.out());
-  err.check(id_, "looking for the gain feature");
+  err.check(id(), "looking for the gain feature");
 
   CameraConfig initial;
-  initial.width = sensor_.width;
-  initial.height = sensor_.height;
+  initial.width = sensor.width;
+  initial.height = sensor.height;
   initial.exposure_us = arv_camera_get_exposure_time(camera_.get(), err.out());
-  err.check(id_, "reading the exposure time");
+  err.check(id(), "reading the exposure time");
   if (has_gain_) {
     initial.gain = arv_camera_get_gain(camera_.get(), err.out());
-    err.check(id_, "reading the gain");
+    err.check(id(), "reading the gain");
   }
-  configure(initial);
+  init(sensor, initial);
 }
 
 AravisCamera::~AravisCamera() {
@@ -154,16 +150,13 @@ AravisCamera::~AravisCamera() {
   if (stream_) arv_camera_stop_acquisition(camera_.get(), nullptr);
 }
 
+// The region fits the sensor (Camera::configure checked); the device may still restrict it.
 void AravisCamera::checkRegion(const CameraConfig& c) {
-  if (c.width < 1 || c.height < 1 || c.offset_x < 0 || c.offset_y < 0 ||
-      c.offset_x + c.width > sensor_.width || c.offset_y + c.height > sensor_.height)
-    throw Error(id_ + ": region " + regionText(c) + " does not fit the " +
-                std::to_string(sensor_.width) + "x" + std::to_string(sensor_.height) + " sensor");
   GErrorSink err;
   const bool has_offset = arv_camera_is_region_offset_available(camera_.get(), err.out());
-  err.check(id_, "looking for the region offset feature");
+  err.check(id(), "looking for the region offset feature");
   if (!has_offset && (c.offset_x != 0 || c.offset_y != 0))
-    throw Error(id_ + ": region " + regionText(c) + ": the device cannot offset its region");
+    throw Error(id() + ": region " + regionText(c) + ": the device cannot offset its region");
   struct Step {
     const char* name;
     int value;
@@ -177,9 +170,9 @@ void AravisCamera::checkRegion(const CameraConfig& c) {
   }
   for (const Step& s : steps) {
     const gint increment = s.increment(camera_.get(), err.out());
-    err.check(id_, std::string("reading the ") + s.name + " increment");
+    err.check(id(), std::string("reading the ") + s.name + " increment");
     if (increment > 1 && s.value % increment != 0)
-      throw Error(id_ + ": " + s.name + " " + std::to_string(s.value) +
+      throw Error(id() + ": " + s.name + " " + std::to_string(s.value) +
                   " is not a multiple of the device's increment " + std::to_string(increment));
   }
 }
@@ -190,10 +183,10 @@ void AravisCamera::checkPixelFormat(const CameraConfig& c) {
   const char** list =
       arv_camera_dup_available_pixel_formats_as_strings(camera_.get(), &n, err.out());
   const std::vector<std::string> offered = takeStrings(list, n);
-  err.check(id_, "listing pixel formats");
+  err.check(id(), "listing pixel formats");
   const std::string wanted(pixelFormatName(c.pixel_format));
   if (std::find(offered.begin(), offered.end(), wanted) == offered.end())
-    throw Error(id_ + ": pixel format " + wanted + " is not offered by the device (it offers " +
+    throw Error(id() + ": pixel format " + wanted + " is not offered by the device (it offers " +
                 joined(offered) + ")");
 }
 
@@ -201,19 +194,19 @@ void AravisCamera::checkExposureAndGain(const CameraConfig& c) {
   GErrorSink err;
   double lo = 0, hi = 0;
   arv_camera_get_exposure_time_bounds(camera_.get(), &lo, &hi, err.out());
-  err.check(id_, "reading the exposure time bounds");
+  err.check(id(), "reading the exposure time bounds");
   if (!(c.exposure_us >= lo && c.exposure_us <= hi))
-    throw Error(id_ + ": exposure " + std::to_string(c.exposure_us) +
+    throw Error(id() + ": exposure " + std::to_string(c.exposure_us) +
                 " us is outside the device's " + std::to_string(lo) + " .. " + std::to_string(hi) +
                 " us");
   if (!has_gain_) {
-    if (c.gain != 0) throw Error(id_ + ": the device has no gain feature; gain must be 0");
+    if (c.gain != 0) throw Error(id() + ": the device has no gain feature; gain must be 0");
     return;
   }
   arv_camera_get_gain_bounds(camera_.get(), &lo, &hi, err.out());
-  err.check(id_, "reading the gain bounds");
+  err.check(id(), "reading the gain bounds");
   if (!(c.gain >= lo && c.gain <= hi))
-    throw Error(id_ + ": gain " + std::to_string(c.gain) + " is outside the device's " +
+    throw Error(id() + ": gain " + std::to_string(c.gain) + " is outside the device's " +
                 std::to_string(lo) + " .. " + std::to_string(hi));
 }
 
@@ -221,41 +214,40 @@ void AravisCamera::checkTrigger(const CameraConfig& c) {
   GErrorSink err;
   if (c.trigger_mode == TriggerMode::Software) {
     const bool supported = arv_camera_is_software_trigger_supported(camera_.get(), err.out());
-    err.check(id_, "looking for the software trigger");
-    if (!supported) throw Error(id_ + ": the device has no software trigger");
+    err.check(id(), "looking for the software trigger");
+    if (!supported) throw Error(id() + ": the device has no software trigger");
   } else if (c.trigger_mode == TriggerMode::Hardware) {
     guint n = 0;
     const char** list = arv_camera_dup_available_trigger_sources(camera_.get(), &n, err.out());
     const std::vector<std::string> sources = takeStrings(list, n);
-    err.check(id_, "listing trigger sources");
+    err.check(id(), "listing trigger sources");
     if (std::find(sources.begin(), sources.end(), c.trigger_line) == sources.end())
-      throw Error(id_ + ": trigger line '" + c.trigger_line +
+      throw Error(id() + ": trigger line '" + c.trigger_line +
                   "' is not offered by the device (it offers " + joined(sources) + ")");
   }
 }
 
-void AravisCamera::configure(const CameraConfig& config) {
-  if (stream_) throw Error(id_ + ": configure while started (stop first)");
+CameraConfig AravisCamera::doConfigure(const CameraConfig& config) {
   checkRegion(config);
   checkPixelFormat(config);
   checkExposureAndGain(config);
   checkTrigger(config);
-  apply(config);
+  return apply(config);
 }
 
-void AravisCamera::apply(const CameraConfig& c) {
+CameraConfig AravisCamera::apply(const CameraConfig& c) {
   ArvCamera* cam = camera_.get();
   GErrorSink err;
   arv_camera_set_region(cam, c.offset_x, c.offset_y, c.width, c.height, err.out());
-  err.check(id_, "setting region " + regionText(c));
+  err.check(id(), "setting region " + regionText(c));
   arv_camera_set_pixel_format_from_string(cam, std::string(pixelFormatName(c.pixel_format)).c_str(),
                                           err.out());
-  err.check(id_, "setting the pixel format");
+  err.check(id(), "setting the pixel format");
   arv_camera_set_exposure_time(cam, c.exposure_us, err.out());
-  err.check(id_, "setting the exposure time");
+  err.check(id(), "setting the exposure time");
   if (has_gain_) {
     arv_camera_set_gain(cam, c.gain, err.out());
-    err.check(id_, "setting the gain");
+    err.check(id(), "setting the gain");
   }
   switch (c.trigger_mode) {
     case TriggerMode::Software:
@@ -268,63 +260,56 @@ void AravisCamera::apply(const CameraConfig& c) {
       arv_camera_clear_triggers(cam, err.out());
       break;
   }
-  err.check(id_, "setting " + std::string(triggerModeName(c.trigger_mode)) + " trigger");
+  err.check(id(), "setting " + std::string(triggerModeName(c.trigger_mode)) + " trigger");
   arv_camera_set_acquisition_mode(cam, ARV_ACQUISITION_MODE_CONTINUOUS, err.out());
-  err.check(id_, "setting continuous acquisition");
+  err.check(id(), "setting continuous acquisition");
 
   // What the device made of it: it may round the region, exposure or gain to its own steps.
   CameraConfig applied = c;
   arv_camera_get_region(cam, &applied.offset_x, &applied.offset_y, &applied.width, &applied.height,
                         err.out());
-  err.check(id_, "reading back the region");
+  err.check(id(), "reading back the region");
   applied.exposure_us = arv_camera_get_exposure_time(cam, err.out());
-  err.check(id_, "reading back the exposure time");
+  err.check(id(), "reading back the exposure time");
   if (has_gain_) {
     applied.gain = arv_camera_get_gain(cam, err.out());
-    err.check(id_, "reading back the gain");
+    err.check(id(), "reading back the gain");
   }
-  config_ = applied;
+  return applied;
 }
 
-void AravisCamera::start() {
-  if (stream_) return;
+void AravisCamera::doStart() {
   GErrorSink err;
   GObjectPtr<ArvStream> stream(
       arv_camera_create_stream(camera_.get(), nullptr, nullptr, err.out()));
-  err.check(id_, "creating the stream");
-  if (!stream) throw Error(id_ + ": creating the stream failed");
+  err.check(id(), "creating the stream");
+  if (!stream) throw Error(id() + ": creating the stream failed");
   const guint payload = arv_camera_get_payload(camera_.get(), err.out());
-  err.check(id_, "reading the payload size");
+  err.check(id(), "reading the payload size");
   for (int i = 0; i < kStreamBuffers; ++i)
     arv_stream_push_buffer(stream.get(), arv_buffer_new_allocate(payload));
   arv_camera_start_acquisition(camera_.get(), err.out());
-  err.check(id_, "starting acquisition");
+  err.check(id(), "starting acquisition");
   pending_patterns_.clear();
   stream_ = std::move(stream);
 }
 
-void AravisCamera::stop() {
-  if (!stream_) return;
+void AravisCamera::doStop() {
   GErrorSink err;
   arv_camera_stop_acquisition(camera_.get(), err.out());
   stream_.reset();  // joins the stream thread and frees its buffers
   pending_patterns_.clear();
-  err.check(id_, "stopping acquisition");
+  err.check(id(), "stopping acquisition");
 }
 
-void AravisCamera::trigger(int pattern_index) {
-  if (!stream_) throw Error(id_ + ": trigger while stopped");
-  if (config_.trigger_mode != TriggerMode::Software)
-    throw Error(id_ + ": trigger() needs software trigger mode (configured: " +
-                std::string(triggerModeName(config_.trigger_mode)) + ")");
+void AravisCamera::doTrigger(int pattern_index) {
   GErrorSink err;
   arv_camera_software_trigger(camera_.get(), err.out());
-  err.check(id_, "software trigger");
+  err.check(id(), "software trigger");
   pending_patterns_.push_back(pattern_index);
 }
 
-std::optional<Frame> AravisCamera::grab(std::chrono::milliseconds timeout) {
-  if (!stream_) throw Error(id_ + ": grab while stopped");
+std::optional<Frame> AravisCamera::doGrab(std::chrono::milliseconds timeout) {
   const auto timeout_us = guint64(std::max<std::int64_t>(0, timeout.count())) * 1000;
   ArvBuffer* buffer = arv_stream_timeout_pop_buffer(stream_.get(), timeout_us);
   if (!buffer) return std::nullopt;
@@ -337,7 +322,7 @@ std::optional<Frame> AravisCamera::grab(std::chrono::milliseconds timeout) {
 
   // A broken frame still answered its trigger, so it takes that trigger's pattern with it.
   int pattern_index = Frame::kUnknownPattern;
-  if (config_.trigger_mode == TriggerMode::Software && !pending_patterns_.empty()) {
+  if (config().trigger_mode == TriggerMode::Software && !pending_patterns_.empty()) {
     pattern_index = pending_patterns_.front();
     pending_patterns_.pop_front();
   }
@@ -345,7 +330,7 @@ std::optional<Frame> AravisCamera::grab(std::chrono::milliseconds timeout) {
 }
 
 Frame AravisCamera::copyFrame(ArvBuffer* buffer, int pattern_index) const {
-  const std::string which = id_ + ": frame " + std::to_string(arv_buffer_get_frame_id(buffer));
+  const std::string which = id() + ": frame " + std::to_string(arv_buffer_get_frame_id(buffer));
   const ArvBufferStatus status = arv_buffer_get_status(buffer);
   if (status != ARV_BUFFER_STATUS_SUCCESS) throw Error(which + " is broken: " + statusName(status));
   if (arv_buffer_get_payload_type(buffer) != ARV_BUFFER_PAYLOAD_TYPE_IMAGE)
@@ -397,10 +382,12 @@ Frame AravisCamera::copyFrame(ArvBuffer* buffer, int pattern_index) const {
   return frame;
 }
 
-}  // namespace
-
 std::unique_ptr<Camera> makeAravisCamera(std::string_view device_id, const DeviceContext&) {
   return std::make_unique<AravisCamera>(std::string(device_id));
 }
+
+const CameraRegistration kRegistration{"aravis", makeAravisCamera};
+
+}  // namespace
 
 }  // namespace gridscan::drivers

@@ -1,0 +1,32 @@
+# Device backends: one folder and one static library each, which registers its devices with the
+# factory (drivers/backend_registration.h). Nothing in a program refers to a registration, so a
+# program links each backend it asks for whole; that also makes the program's backends exactly
+# those it asks for.
+
+# gridscan_backend(<target> [LIBRARIES <lib>...]): the backend in the current folder, from its
+# .cpp files, linking gridscan_drivers and its own libraries privately.
+function(gridscan_backend target)
+  cmake_parse_arguments(arg "" "" "LIBRARIES" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+  add_library(${target} STATIC ${sources})
+  target_link_libraries(${target} PUBLIC gridscan_drivers PRIVATE ${arg_LIBRARIES})
+  set_property(GLOBAL APPEND PROPERTY GRIDSCAN_BACKENDS ${target})
+endfunction()
+
+# gridscan_link_backends(<target> ALL | <backend>...): links the named backends, or every one this
+# configuration builds, whole into <target>. Naming a backend this configuration does not build is
+# an error, so that a program never lacks one silently.
+function(gridscan_link_backends target)
+  if(ARGN STREQUAL "ALL")
+    get_property(backends GLOBAL PROPERTY GRIDSCAN_BACKENDS)
+  else()
+    set(backends ${ARGN})
+  endif()
+  foreach(backend IN LISTS backends)
+    if(NOT TARGET ${backend})
+      message(FATAL_ERROR "${target} asks for backend ${backend}, which this configuration does "
+                          "not build")
+    endif()
+    target_link_libraries(${target} PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,${backend}>")
+  endforeach()
+endfunction()

@@ -1,0 +1,152 @@
+#include "daemon/acquisition/sequence_capture.h"
+
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+
+#include "pipeline/core/error.h"
+#include "pipeline/core/format_number.h"
+
+namespace gridscan::acquisition {
+namespace {
+
+std::int64_t realtimeNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+// "pattern 5 of 12 (phase, u axis, period 22 px, step 1)": what a user finds in the sequence.
+std::string patternName(const PatternSequence& sequence, int k) {
+  const PatternInfo& info = sequence.info(k);
+  std::string what = "pattern " + std::to_string(k) + " of " + std::to_string(sequence.count()) +
+                     " (" + (info.kind == PatternKind::kPhase ? "phase" : "gray") + ", " +
+                     (info.axis == PatternAxis::kU ? "u" : "v") + " axis, ";
+  if (info.kind == PatternKind::kPhase)
+    return what + "period " + formatNumber(info.period) + " px, step " + std::to_string(info.step) +
+           ")";
+  return what + "bit " + std::to_string(info.gray_bit) + ")";
+}
+
+// GigE Vision block ids are 16 bits and skip 0 when they wrap; other counters just count.
+bool follows(std::uint64_t previous, std::uint64_t id) {
+  return id == previous + 1 || (previous == 0xffff && id == 1);
+}
+
+// Stops both devices however the capture ends. A stop that fails while an error is already on its
+// way must not replace it; after a good capture its error is the capture's.
+class Running {
+ public:
+  Running(drivers::Projector& projector, drivers::Camera& camera)
+      : projector_(projector), camera_(camera) {}
+  ~Running() {
+    if (!stopped_) try {
+        stopNow();
+      } catch (const Error&) {
+      }
+  }
+  Running(const Running&) = delete;
+  Running& operator=(const Running&) = delete;
+
+  void stopNow() {
+    stopped_ = true;
+    // The camera first: it may be mid-exposure on the projector's light.
+    try {
+      camera_.stop();
+    } catch (const Error&) {
+      projector_.stop();
+      throw;
+    }
+    projector_.stop();
+  }
+
+ private:
+  drivers::Projector& projector_;
+  drivers::Camera& camera_;
+  bool stopped_ = false;
+};
+
+// The checks that pair one frame with pattern k; `previous_id` is the frame id of pattern k - 1.
+void checkFrame(const drivers::Frame& frame, std::optional<std::uint64_t> previous_id, int k,
+                std::int64_t shown_ns, const std::string& where) {
+  if (frame.pattern_index != drivers::Frame::kUnknownPattern && frame.pattern_index != k)
+    throw Error(where + ": the camera's frame " + std::to_string(frame.id) + " shows pattern " +
+                std::to_string(frame.pattern_index));
+  if (previous_id && frame.id == *previous_id)
+    throw Error(where + ": the camera delivered frame " + std::to_string(frame.id) +
+                " again (it was the previous pattern's)");
+  if (previous_id && !follows(*previous_id, frame.id))
+    throw Error(where + ": frame id " + std::to_string(frame.id) + " does not follow " +
+                std::to_string(*previous_id) +
+                ", the previous pattern's: frames were lost or came out of order");
+  // One microsecond of slack: Aravis stamps arrivals in microseconds.
+  if (frame.host_timestamp_ns + 1000 < shown_ns)
+    throw Error(where + ": frame " + std::to_string(frame.id) + " reached the host " +
+                std::to_string((shown_ns - frame.host_timestamp_ns) / 1000) +
+                " us before the pattern was shown: it is the frame of an earlier trigger");
+}
+
+}  // namespace
+
+int frameSetBitDepth(PixelFormat format) {
+  switch (format) {
+    case PixelFormat::Mono8:
+      return 8;
+    case PixelFormat::Mono12:
+      return 12;
+    case PixelFormat::Mono16:
+      return 16;
+  }
+  throw Error("pixel format " + std::to_string(int(format)) + " has no frame-set bit depth");
+}
+
+FrameSet captureFrameSet(drivers::Projector& projector, drivers::Camera& camera,
+                         const PatternSequence& sequence, const PatchMetadata& metadata,
+                         const CaptureOptions& options, std::vector<FrameRecord>* records) {
+  const drivers::CameraConfig& config = camera.config();
+  if (config.trigger_mode == drivers::TriggerMode::FreeRun)
+    throw Error(camera.id() +
+                ": a free-running camera's frames cannot be paired with patterns; configure "
+                "software or hardware trigger");
+  camera.stop();
+  projector.stop();
+  projector.load(sequence);
+
+  FrameSet set;
+  set.sequence = sequence;
+  set.bit_depth = frameSetBitDepth(config.pixel_format);
+  set.metadata = metadata;
+  set.metadata.timestamp_ns = realtimeNs();
+  set.metadata.exposure_us = config.exposure_us;
+  set.metadata.pattern = sequence.text();
+  set.frames.reserve(std::size_t(sequence.count()));
+
+  std::vector<FrameRecord> paired;
+  paired.reserve(std::size_t(sequence.count()));
+  Running running(projector, camera);
+  camera.start();
+  projector.start();
+  std::optional<std::uint64_t> previous_id;
+  for (int k = 0; k < sequence.count(); ++k) {
+    projector.show(k);
+    const std::int64_t shown_ns = realtimeNs();
+    if (config.trigger_mode == drivers::TriggerMode::Software) camera.trigger(k);
+    std::optional<drivers::Frame> frame = camera.grab(options.frame_timeout);
+    const std::string where = camera.id() + ": " + patternName(sequence, k);
+    if (!frame)
+      throw Error(where + ": no frame within " + std::to_string(options.frame_timeout.count()) +
+                  " ms of its trigger");
+    checkFrame(*frame, previous_id, k, shown_ns, where);
+    previous_id = frame->id;
+    paired.push_back({frame->id, frame->device_timestamp_ns, frame->host_timestamp_ns});
+    set.frames.push_back(std::move(frame->image));
+  }
+  running.stopNow();
+  set.validate("frames captured by " + camera.id());
+  if (records) *records = std::move(paired);
+  return set;
+}
+
+}  // namespace gridscan::acquisition

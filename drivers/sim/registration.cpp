@@ -1,0 +1,66 @@
+// The simulated devices' factory entries: "sim" for the in-process camera and projector on the
+// context's virtual rig, "simcam:<address>[:<port>]" for the projector of a gridscan-simcam
+// process.
+#include <charconv>
+#include <memory>
+#include <string>
+#include <string_view>
+
+#include "drivers/backend_registration.h"
+#include "drivers/sim/simulated_camera.h"
+#include "drivers/sim/simulated_projector.h"
+#include "pipeline/core/error.h"
+#include "sim/virtual_rig/control_protocol.h"
+#include "sim/virtual_rig/remote_screen.h"
+#include "sim/virtual_rig/virtual_rig.h"
+
+namespace gridscan::drivers {
+namespace {
+
+std::unique_ptr<Camera> makeSimulatedCamera(std::string_view argument,
+                                            const DeviceContext& context) {
+  if (!argument.empty())
+    throw Error("camera 'sim:" + std::string(argument) +
+                "': the simulated camera takes no argument");
+  if (!context.virtual_rig)
+    throw Error("camera 'sim': no virtual rig to image (DeviceContext::virtual_rig is not set)");
+  return std::make_unique<SimulatedCamera>("sim", *context.virtual_rig);
+}
+
+std::unique_ptr<Projector> makeSimulatedProjector(std::string_view argument,
+                                                  const DeviceContext& context) {
+  if (!argument.empty())
+    throw Error(
+        "projector 'sim:" + std::string(argument) +
+        "': the simulated projector takes no argument (for a simcam process: simcam:<address>)");
+  if (!context.virtual_rig)
+    throw Error("projector 'sim': no virtual rig to light (DeviceContext::virtual_rig is not set)");
+  return std::make_unique<SimulatedProjector>("sim", *context.virtual_rig);
+}
+
+std::unique_ptr<Projector> makeSimcamProjector(std::string_view argument, const DeviceContext&) {
+  const std::string uri = "simcam:" + std::string(argument);
+  const std::size_t colon = argument.find(':');
+  const std::string address(argument.substr(0, colon));
+  int port = sim::control::kDefaultPort;
+  if (colon != std::string_view::npos) {
+    const std::string_view digits = argument.substr(colon + 1);
+    const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), port);
+    if (ec != std::errc() || end != digits.data() + digits.size())
+      throw Error("projector '" + uri + "': '" + std::string(digits) + "' is not a port number");
+  }
+  if (address.empty()) throw Error("projector '" + uri + "': needs the simcam's address");
+  try {
+    return std::make_unique<SimulatedProjector>(uri,
+                                                std::make_unique<sim::RemoteScreen>(address, port));
+  } catch (const Error& e) {
+    throw Error("projector '" + uri + "': " + e.what());
+  }
+}
+
+const CameraRegistration kCamera{"sim", makeSimulatedCamera};
+const ProjectorRegistration kProjector{"sim", makeSimulatedProjector};
+const ProjectorRegistration kSimcamProjector{"simcam", makeSimcamProjector};
+
+}  // namespace
+}  // namespace gridscan::drivers

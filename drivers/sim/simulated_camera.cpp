@@ -1,0 +1,114 @@
+#include "drivers/sim/simulated_camera.h"
+
+#include <algorithm>
+#include <string>
+#include <thread>
+#include <utility>
+
+#include "pipeline/core/error.h"
+
+namespace gridscan::drivers {
+
+SimulatedCamera::SimulatedCamera(std::string id, const sim::VirtualRig& rig)
+    : Camera(std::move(id)), rig_(rig) {
+  CameraConfig initial;
+  initial.width = rig_.imager().width();
+  initial.height = rig_.imager().height();
+  initial.trigger_line = kTriggerLine;
+  init({initial.width, initial.height}, initial);
+}
+
+CameraConfig SimulatedCamera::doConfigure(const CameraConfig& c) {
+  if (!(c.exposure_us >= sim::Imager::kMinExposureUs &&
+        c.exposure_us <= sim::Imager::kMaxExposureUs))
+    throw Error(id() + ": exposure " + std::to_string(c.exposure_us) +
+                " us is outside 10 .. 10000000 us");
+  if (!(c.gain >= 0 && c.gain <= sim::Imager::kMaxGainDb))
+    throw Error(id() + ": gain " + std::to_string(c.gain) + " dB is outside 0 .. 10 dB");
+  if (c.trigger_mode == TriggerMode::Hardware && c.trigger_line != kTriggerLine)
+    throw Error(id() + ": trigger line '" + c.trigger_line + "' does not exist (the simulated " +
+                "projector's trigger output is wired to " + kTriggerLine + ")");
+  return c;
+}
+
+void SimulatedCamera::doStart() {
+  pending_.clear();
+  last_pulse_ = rig_.lastPulse();  // pulses before start() found no camera listening
+  next_free_run_ = std::chrono::steady_clock::now();
+}
+
+void SimulatedCamera::doStop() {
+  pending_.clear();
+}
+
+void SimulatedCamera::doTrigger(int /*pattern_index*/) {
+  if (pending_.size() >= kMaxPendingTriggers)
+    throw Error(id() + ": " + std::to_string(kMaxPendingTriggers) +
+                " triggered frames are not grabbed yet; trigger refused");
+  pending_.push_back(rig_.showing());
+}
+
+std::optional<Frame> SimulatedCamera::doGrab(std::chrono::milliseconds timeout) {
+  const auto now = std::chrono::steady_clock::now();
+  switch (config().trigger_mode) {
+    case TriggerMode::Software: {
+      if (pending_.empty()) {
+        // Nothing is exposing, so nothing can arrive; wait as a real camera would.
+        std::this_thread::sleep_for(timeout);
+        return std::nullopt;
+      }
+      const sim::VirtualRig::Showing showing = std::move(pending_.front());
+      pending_.pop_front();
+      return image(showing);
+    }
+    case TriggerMode::Hardware: {
+      const auto pulse = rig_.waitForPulse(last_pulse_, now + timeout);
+      if (!pulse) return std::nullopt;
+      last_pulse_ = pulse->number;
+      return image(pulse->showing);
+    }
+    case TriggerMode::FreeRun: {
+      // A slow grabber gets the latest image, not a backlog: the sensor does not queue frames.
+      const auto due = std::max(next_free_run_, now);
+      if (due > now + timeout) {
+        std::this_thread::sleep_for(timeout);
+        return std::nullopt;
+      }
+      std::this_thread::sleep_until(due);
+      next_free_run_ = due + kFreeRunPeriod;
+      return image(rig_.showing());
+    }
+  }
+  return std::nullopt;
+}
+
+Frame SimulatedCamera::image(const sim::VirtualRig::Showing& showing) {
+  const CameraConfig& config = this->config();
+  sim::Shot shot;
+  shot.sequence = showing.sequence;
+  shot.pattern = showing.pattern;
+  shot.view = showing.view;
+  shot.noise_seed = next_frame_id_;
+  shot.exposure_us = config.exposure_us;
+  shot.gain_db = config.gain;
+  shot.pixel_format = config.pixel_format;
+  shot.offset_x = config.offset_x;
+  shot.offset_y = config.offset_y;
+  shot.width = config.width;
+  shot.height = config.height;
+
+  Frame frame;
+  frame.id = next_frame_id_++;
+  frame.device_timestamp_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                  std::chrono::steady_clock::now() - opened_)
+                                  .count();
+  frame.host_timestamp_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                std::chrono::system_clock::now().time_since_epoch())
+                                .count();
+  frame.pattern_index = showing.pattern.value_or(Frame::kUnknownPattern);
+  frame.pixel_format = config.pixel_format;
+  frame.image = rig_.imager().render(shot);
+  return frame;
+}
+
+}  // namespace gridscan::drivers

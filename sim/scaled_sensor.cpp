@@ -1,0 +1,26 @@
+#include "sim/scaled_sensor.h"
+
+#include <string>
+
+#include "pipeline/core/error.h"
+
+namespace gridscan::sim {
+
+CameraIntrinsics scaledSensor(const CameraIntrinsics& intrinsics, int width, int height) {
+  if (width < 16 || height < 16 || width > 8192 || height > 8192)
+    throw Error("sensor " + std::to_string(width) + "x" + std::to_string(height) +
+                " is outside 16x16 .. 8192x8192");
+  const double sx = double(width) / intrinsics.width;
+  const double sy = double(height) / intrinsics.height;
+  CameraIntrinsics out = intrinsics;
+  out.width = width;
+  out.height = height;
+  out.fx *= sx;
+  out.fy *= sy;
+  // Pixel centres sit at integers, so the image edge is at -0.5 on both grids.
+  out.cx = (intrinsics.cx + 0.5) * sx - 0.5;
+  out.cy = (intrinsics.cy + 0.5) * sy - 0.5;
+  return out;
+}
+
+}  // namespace gridscan::sim

@@ -1,0 +1,279 @@
+// The acquisition library on the in-process simulated devices: a captured view is, frame for frame,
+// what the simulator renders directly, so it decodes to the same patch; the capture fills in the
+// metadata and leaves the devices stopped; and a camera that delivers anything but its pattern's
+// frame is caught, naming the pattern.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstring>
+#include <memory>
+#include <optional>
+#include <variant>
+
+#include "daemon/acquisition/sequence_capture.h"
+#include "daemon/acquisition/view_scanner.h"
+#include "drivers/factory.h"
+#include "drivers/sim/simulated_camera.h"
+#include "pipeline/core/error.h"
+#include "sim/frame_set_render.h"
+#include "sim/scaled_sensor.h"
+#include "sim/scene/named_scenes.h"
+#include "sim/virtual_rig/virtual_rig.h"
+#include "tests/support/error_text.h"
+
+namespace gridscan::acquisition {
+namespace {
+
+using drivers::Camera;
+using drivers::CameraConfig;
+using drivers::Frame;
+using drivers::TriggerMode;
+using gridscan::testing::errorOf;
+using std::chrono::milliseconds;
+
+constexpr const char* kScene = "sphere-on-plane";
+
+sim::RigSpec smallRig() {
+  sim::RigSpec rig;
+  rig.camera.intrinsics = sim::scaledSensor(rig.camera.intrinsics, 320, 256);
+  return rig;
+}
+
+template <typename T>
+bool sameGrid(const Grid<T>& a, const Grid<T>& b) {
+  return a.width() == b.width() && a.height() == b.height() &&
+         std::memcmp(a.data(), b.data(), a.bytes()) == 0;
+}
+
+bool sameImage(const FrameImage& a, const FrameImage& b) {
+  if (a.index() != b.index()) return false;
+  return std::visit(
+      [&](const auto& x) { return sameGrid(x, std::get<std::decay_t<decltype(x)>>(b)); }, a);
+}
+
+// Bit for bit, NaNs included: memcmp compares the stored floats.
+void expectSamePatch(const DepthPatch& a, const DepthPatch& b) {
+  EXPECT_TRUE(sameGrid(a.depth(), b.depth()));
+  ASSERT_TRUE(a.confidence() && b.confidence());
+  EXPECT_TRUE(sameGrid(*a.confidence(), *b.confidence()));
+  ASSERT_TRUE(a.texture() && b.texture());
+  EXPECT_TRUE(sameGrid(*a.texture(), *b.texture()));
+}
+
+class Acquisition : public ::testing::Test {
+ protected:
+  sim::VirtualRig rig_{smallRig(), sim::namedScene(kScene)};
+  const drivers::DeviceContext context_{&rig_};
+  std::unique_ptr<drivers::Projector> projector_ = drivers::makeProjector("sim", context_);
+  std::unique_ptr<drivers::Camera> camera_ = drivers::makeCamera("sim", context_);
+  const PatternSequence sequence_;
+
+  // The direct render path: every pattern rendered by the simulator with the noise seeds the
+  // camera used (its frame ids, which the capture checked are consecutive).
+  FrameSet direct(const std::vector<FrameRecord>& records) const {
+    const sim::ViewRenderer renderer(smallRig(), sim::namedScene(kScene), 0);
+    return sim::renderFrameSet(renderer, sequence_, records.front().frame_id);
+  }
+};
+
+TEST_F(Acquisition, AViewIsWhatTheSimulatorRendersAndDecodesToTheSamePatch) {
+  ViewScanner scanner(*projector_, *camera_, smallRig().model(), sequence_);
+  PatchMetadata metadata;
+  metadata.scan_id = 42;
+  metadata.view = 0;
+  std::vector<FrameRecord> records;
+  const FrameSet captured = scanner.capture(metadata, &records);
+  ASSERT_EQ(records.size(), std::size_t(sequence_.count()));
+  const FrameSet rendered = direct(records);
+  ASSERT_EQ(captured.frames.size(), rendered.frames.size());
+  for (std::size_t k = 0; k < captured.frames.size(); ++k)
+    EXPECT_TRUE(sameImage(captured.frames[k], rendered.frames[k])) << "pattern " << k;
+  EXPECT_EQ(captured.bit_depth, 8);
+  EXPECT_EQ(captured.metadata.scan_id, 42u);
+  EXPECT_EQ(captured.metadata.pattern, sequence_.text());
+  EXPECT_EQ(captured.metadata.exposure_us, camera_->config().exposure_us);
+  EXPECT_GT(captured.metadata.timestamp_ns, 0);
+  EXPECT_LE(captured.metadata.timestamp_ns, records.front().host_timestamp_ns);
+
+  const DepthPatch patch = scanner.decode(captured);
+  expectSamePatch(patch, scanner.decoder().decode(rendered));
+  EXPECT_GT(patch.validCount(), patch.depth().size() / 2) << "the scene fills most of the view";
+  EXPECT_EQ(patch.metadata().scan_id, 42u);
+
+  EXPECT_FALSE(camera_->started());
+  EXPECT_FALSE(projector_->started());
+  EXPECT_FALSE(rig_.showing().pattern) << "the projector is dark after the capture";
+}
+
+TEST_F(Acquisition, AHardwareTriggeredCameraFollowsTheProjectorsTriggerOut) {
+  CameraConfig config = camera_->config();
+  config.trigger_mode = TriggerMode::Hardware;
+  config.pixel_format = PixelFormat::Mono12;
+  camera_->configure(config);
+  std::vector<FrameRecord> records;
+  const FrameSet captured = captureFrameSet(*projector_, *camera_, sequence_, {}, {}, &records);
+  EXPECT_EQ(captured.bit_depth, 12);
+  sim::RigSpec twelve = smallRig();
+  twelve.camera.bit_depth = 12;
+  const sim::ViewRenderer renderer(twelve, sim::namedScene(kScene), 0);
+  const FrameSet rendered = sim::renderFrameSet(renderer, sequence_, records.front().frame_id);
+  for (std::size_t k = 0; k < captured.frames.size(); ++k)
+    EXPECT_TRUE(sameImage(captured.frames[k], rendered.frames[k])) << "pattern " << k;
+}
+
+TEST_F(Acquisition, EachCaptureStartsAfreshAndFramesKeepCounting) {
+  std::vector<FrameRecord> first, second;
+  captureFrameSet(*projector_, *camera_, sequence_, {}, {}, &first);
+  // A trigger left over from before must not become the next capture's first frame.
+  camera_->start();
+  projector_->start();
+  projector_->show(3);
+  camera_->trigger(3);
+  const FrameSet again = captureFrameSet(*projector_, *camera_, sequence_, {}, {}, &second);
+  EXPECT_GT(second.front().frame_id, first.back().frame_id);
+  const FrameSet rendered = direct(second);
+  for (std::size_t k = 0; k < again.frames.size(); ++k)
+    EXPECT_TRUE(sameImage(again.frames[k], rendered.frames[k])) << "pattern " << k;
+}
+
+TEST_F(Acquisition, AFreeRunningCameraOrAnotherSizeThanTheRigsIsRefused) {
+  CameraConfig config = camera_->config();
+  config.trigger_mode = TriggerMode::FreeRun;
+  camera_->configure(config);
+  EXPECT_EQ(errorOf([&] { captureFrameSet(*projector_, *camera_, sequence_); }),
+            "sim: a free-running camera's frames cannot be paired with patterns; configure "
+            "software or hardware trigger");
+
+  config = camera_->config();
+  config.trigger_mode = TriggerMode::Software;
+  config.width = 160;
+  camera_->configure(config);
+  EXPECT_EQ(errorOf([&] { ViewScanner(*projector_, *camera_, smallRig().model(), sequence_); }),
+            "sim: the camera delivers 160x256 frames, but the rig model's camera is 320x256");
+}
+
+// A simulated camera made to lie, as a broken camera or link would: it wraps the real simulated
+// camera and, at one pattern of a host-stepped capture, delivers something else than that
+// pattern's frame. No real camera lies on demand, so a wrapper is the way to show that the
+// acquisition catches each lie.
+class LyingCamera final : public Camera {
+ public:
+  enum class Lie {
+    kImagesAnotherPattern,       // the frame shows the previous pattern (it fired too early)
+    kDropsAFrame,                // no frame comes (lost on the way)
+    kSkipsAFrameId,              // a frame was lost before this one, which arrives in its place
+    kRepeatsTheLastFrame,        // the previous frame again
+    kDeliversAnEarlierExposure,  // a frame exposed before the pattern was shown (a stray trigger)
+  };
+
+  LyingCamera(const sim::VirtualRig& rig, Lie lie, int at_pattern)
+      : Camera("liar"), rig_(rig), inner_("sim", rig), lie_(lie), at_(at_pattern) {
+    init(inner_.sensor(), inner_.config());
+  }
+
+ private:
+  CameraConfig doConfigure(const CameraConfig& c) override {
+    inner_.configure(c);
+    return inner_.config();
+  }
+  void doStart() override {
+    inner_.start();
+    grabs_ = 0;
+  }
+  void doStop() override { inner_.stop(); }
+  void doTrigger(int k) override { inner_.trigger(k); }
+
+  std::optional<Frame> doGrab(milliseconds timeout) override {
+    const int k = grabs_++;  // host-stepped: the k-th grab is pattern k's
+    std::optional<Frame> frame = inner_.grab(timeout);
+    if (frame && k == at_) frame = lie(std::move(*frame), k);
+    if (frame) {
+      frame->id += id_offset_;
+      last_ = *frame;
+    }
+    last_grab_ns_ = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                        std::chrono::system_clock::now().time_since_epoch())
+                        .count();
+    return frame;
+  }
+
+  std::optional<Frame> lie(Frame frame, int k) {
+    switch (lie_) {
+      case Lie::kImagesAnotherPattern: {
+        sim::Shot shot;
+        shot.sequence = rig_.showing().sequence;
+        shot.pattern = k - 1;
+        shot.noise_seed = frame.id;
+        shot.width = frame.width();
+        shot.height = frame.height();
+        frame.image = rig_.imager().render(shot);
+        frame.pattern_index = k - 1;
+        return frame;
+      }
+      case Lie::kDropsAFrame:
+        return std::nullopt;
+      case Lie::kSkipsAFrameId:
+        id_offset_ = 1;
+        return frame;
+      // In these two the camera cannot see the projector, so it labels the frame with the pattern
+      // of the trigger it answers, as the Aravis backend does; the ids and the clock must tell.
+      case Lie::kRepeatsTheLastFrame:
+        last_->pattern_index = k;
+        return last_;
+      case Lie::kDeliversAnEarlierExposure:
+        frame.host_timestamp_ns = last_grab_ns_;
+        return frame;
+    }
+    return frame;
+  }
+
+  const sim::VirtualRig& rig_;
+  drivers::SimulatedCamera inner_;
+  Lie lie_;
+  int at_;
+  int grabs_ = 0;
+  std::uint64_t id_offset_ = 0;
+  std::optional<Frame> last_;
+  std::int64_t last_grab_ns_ = 0;
+};
+
+TEST_F(Acquisition, ACameraThatLiesIsCaughtNamingThePattern) {
+  using Lie = LyingCamera::Lie;
+  // Pattern 5 of the default sequence: the second period's second step.
+  const std::string pattern = "liar: pattern 5 of 12 (phase, u axis, period 22 px, step 1): ";
+  const struct {
+    Lie lie;
+    std::string says;
+  } cases[] = {
+      {Lie::kImagesAnotherPattern, "the camera's frame 6 shows pattern 4"},
+      {Lie::kDropsAFrame, "no frame within 300 ms of its trigger"},
+      {Lie::kSkipsAFrameId,
+       "frame id 7 does not follow 5, the previous pattern's: frames were lost or came out of "
+       "order"},
+      {Lie::kRepeatsTheLastFrame,
+       "the camera delivered frame 5 again (it was the previous "
+       "pattern's)"},
+      {Lie::kDeliversAnEarlierExposure, "frame 6 reached the host "},
+  };
+  CaptureOptions options;
+  options.frame_timeout = milliseconds(300);
+  for (const auto& c : cases) {
+    LyingCamera camera(rig_, c.lie, 5);
+    const std::string error =
+        errorOf([&] { captureFrameSet(*projector_, camera, sequence_, {}, options); });
+    EXPECT_EQ(error.rfind(pattern + c.says, 0), 0u) << error;
+    EXPECT_FALSE(camera.started()) << error;
+    EXPECT_FALSE(projector_->started()) << error;
+    EXPECT_FALSE(rig_.showing().pattern) << "the projector went dark: " << error;
+  }
+  LyingCamera early(rig_, Lie::kDeliversAnEarlierExposure, 5);
+  EXPECT_NE(errorOf([&] {
+              captureFrameSet(*projector_, early, sequence_, {}, options);
+            }).find("before the pattern was shown: it is the frame of an earlier trigger"),
+            std::string::npos);
+  LyingCamera honest(rig_, Lie::kDropsAFrame, sequence_.count());  // lies past the last pattern
+  EXPECT_NO_THROW(captureFrameSet(*projector_, honest, sequence_, {}, options));
+}
+
+}  // namespace
+}  // namespace gridscan::acquisition

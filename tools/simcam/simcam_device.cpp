@@ -1,0 +1,187 @@
+#include "tools/simcam/simcam_device.h"
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/mman.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <optional>
+#include <string>
+#include <variant>
+
+#include "pipeline/core/error.h"
+#include "tools/simcam/genicam_xml.h"
+
+namespace gridscan::simcam {
+namespace {
+
+// GigE Vision bootstrap registers (GigE Vision 2.0, table 28): strings the discovery answer and
+// the GenICam Device* features read.
+constexpr guint32 kManufacturerNameAddress = 0x48;  // 32 bytes
+constexpr guint32 kModelNameAddress = 0x68;         // 32 bytes
+constexpr guint32 kManufacturerInfoAddress = 0xa8;  // 48 bytes
+constexpr const char* kVendor = "gridscan";
+constexpr const char* kModel = "simcam";
+
+void writeString(ArvFakeCamera* camera, guint32 address, std::size_t size,
+                 const std::string& text) {
+  std::string padded = text.substr(0, size - 1);
+  padded.resize(size, '\0');
+  arv_fake_camera_write_memory(camera, address, guint32(size), padded.data());
+}
+
+// The fake camera binds GVCP without telling anyone when that fails, and would then serve
+// nothing; binding first ourselves turns "in use" into a clear error.
+void requireGvcpPortFree(const std::string& address) {
+  sockaddr_in at{};
+  at.sin_family = AF_INET;
+  at.sin_port = htons(SimcamDevice::kGvcpPort);
+  if (inet_pton(AF_INET, address.c_str(), &at.sin_addr) != 1)
+    throw Error("address '" + address + "' is not an IPv4 address");
+  const int fd = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  if (fd < 0) throw Error(std::string("cannot create a UDP socket: ") + std::strerror(errno));
+  const int result = bind(fd, reinterpret_cast<const sockaddr*>(&at), sizeof at);
+  const int error = errno;
+  close(fd);
+  if (result == 0) return;
+  const std::string where = address + ":" + std::to_string(SimcamDevice::kGvcpPort) + " (GVCP)";
+  if (error == EADDRINUSE)
+    throw Error(where +
+                " is in use: another GigE Vision device (a gridscan-simcam or "
+                "arv-fake-gv-camera) serves this address; stop it or choose another "
+                "--interface");
+  if (error == EADDRNOTAVAIL) throw Error(where + ": no local interface has this address");
+  throw Error(where + ": cannot bind: " + std::strerror(error));
+}
+
+void requireValidSerial(const std::string& serial) {
+  bool ok = !serial.empty() && serial.size() <= 15;
+  for (char c : serial)
+    ok = ok && ((c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
+                c == '_' || c == '-');
+  if (!ok) throw Error("serial '" + serial + "' must be 1 to 15 of A-Z a-z 0-9 _ -");
+}
+
+// The fake camera reads its GenICam description from a file; an anonymous memory file keeps the
+// built-in one off the disk.
+class MemoryFile {
+ public:
+  MemoryFile(const char* name, const char* text) : fd_(memfd_create(name, MFD_CLOEXEC)) {
+    const std::size_t size = std::strlen(text);
+    if (fd_ < 0 || write(fd_, text, size) != ssize_t(size))
+      throw Error(std::string("cannot hold the GenICam description in memory: ") +
+                  std::strerror(errno));
+  }
+  ~MemoryFile() {
+    if (fd_ >= 0) close(fd_);
+  }
+  MemoryFile(const MemoryFile&) = delete;
+  MemoryFile& operator=(const MemoryFile&) = delete;
+  std::string path() const { return "/proc/self/fd/" + std::to_string(fd_); }
+
+ private:
+  int fd_;
+};
+
+std::optional<PixelFormat> pixelFormat(ArvPixelFormat format) {
+  switch (format) {
+    case ARV_PIXEL_FORMAT_MONO_8:
+      return PixelFormat::Mono8;
+    case ARV_PIXEL_FORMAT_MONO_12:
+      return PixelFormat::Mono12;
+    case ARV_PIXEL_FORMAT_MONO_16:
+      return PixelFormat::Mono16;
+    default:
+      return std::nullopt;
+  }
+}
+
+}  // namespace
+
+SimcamDevice::SimcamDevice(const DeviceOptions& options, const sim::VirtualRig& rig)
+    : options_(options), rig_(rig) {
+  requireValidSerial(options_.serial);
+  requireGvcpPortFree(options_.address);
+  if (!(options_.trigger_rate_hz >= 1 && options_.trigger_rate_hz <= 100000))
+    throw Error("trigger rate " + std::to_string(options_.trigger_rate_hz) +
+                " Hz is outside 1 .. 100000 Hz");
+
+  const MemoryFile xml("gridscan-simcam.xml", kGenicamXml);
+  device_.reset(arv_gv_fake_camera_new_full(options_.address.c_str(), options_.serial.c_str(),
+                                            xml.path().c_str()));
+  if (!device_ || !arv_gv_fake_camera_is_running(device_.get()))
+    throw Error("the Aravis fake camera did not start on " + options_.address);
+  ArvFakeCamera* camera = arv_gv_fake_camera_get_fake_camera(device_.get());
+  std::size_t xml_size = 0;
+  arv_fake_camera_get_genicam_xml(camera, &xml_size);
+  if (xml_size == 0) throw Error("the Aravis fake camera did not load the GenICam description");
+
+  writeString(camera, kManufacturerNameAddress, 32, kVendor);
+  writeString(camera, kModelNameAddress, 32, kModel);
+  writeString(camera, kManufacturerInfoAddress, 48, "simulated rig camera");
+  const auto width = guint32(rig_.imager().width()), height = guint32(rig_.imager().height());
+  arv_fake_camera_write_register(camera, ARV_FAKE_CAMERA_REGISTER_SENSOR_WIDTH, width);
+  arv_fake_camera_write_register(camera, ARV_FAKE_CAMERA_REGISTER_SENSOR_HEIGHT, height);
+  arv_fake_camera_write_register(camera, ARV_FAKE_CAMERA_REGISTER_WIDTH, width);
+  arv_fake_camera_write_register(camera, ARV_FAKE_CAMERA_REGISTER_HEIGHT, height);
+  arv_fake_camera_set_trigger_frequency(camera, options_.trigger_rate_hz);
+  arv_fake_camera_set_fill_pattern(camera, &SimcamDevice::fillPattern, this);
+}
+
+SimcamDevice::~SimcamDevice() {
+  // Finalizing joins the fake camera's thread, so no callback runs on a dead object.
+  device_.reset();
+}
+
+std::string SimcamDevice::deviceId() const {
+  return std::string(kVendor) + "-" + kModel + "-" + options_.serial;
+}
+
+void SimcamDevice::fillPattern(ArvBuffer* buffer, void* self, guint32 exposure_us, guint32 gain,
+                               ArvPixelFormat pixel_format) {
+  static_cast<SimcamDevice*>(self)->fill(buffer, exposure_us, gain, pixel_format);
+}
+
+void SimcamDevice::fill(ArvBuffer* buffer, guint32 exposure_us, guint32 gain,
+                        ArvPixelFormat pixel_format) {
+  const std::optional<PixelFormat> format = pixelFormat(pixel_format);
+  const sim::VirtualRig::Showing showing = rig_.showing();
+  sim::Shot shot;
+  shot.sequence = showing.sequence;
+  shot.pattern = showing.pattern;
+  shot.view = showing.view;
+  shot.noise_seed = arv_buffer_get_frame_id(buffer);
+  shot.exposure_us = exposure_us;
+  shot.gain_db = gain;
+  shot.pixel_format = format.value_or(PixelFormat::Mono8);
+  shot.offset_x = arv_buffer_get_image_x(buffer);
+  shot.offset_y = arv_buffer_get_image_y(buffer);
+  shot.width = arv_buffer_get_image_width(buffer);
+  shot.height = arv_buffer_get_image_height(buffer);
+
+  // The fake camera sized the buffer for the registers' width, height and pixel format before
+  // calling, and leaves received_size alone, so the data pointer is the only way in.
+  auto* out = static_cast<std::uint8_t*>(const_cast<void*>(arv_buffer_get_data(buffer, nullptr)));
+  const std::size_t bytes = std::size_t(std::max(0, shot.width)) *
+                            std::size_t(std::max(0, shot.height)) *
+                            std::size_t(bytesPerPixel(shot.pixel_format));
+  try {
+    if (!format)
+      throw Error("pixel format " + std::to_string(unsigned(pixel_format)) + " is not served");
+    const FrameImage image = rig_.imager().render(shot);
+    std::visit([&](const auto& grid) { std::memcpy(out, grid.data(), grid.bytes()); }, image);
+    ++frames_served_;
+  } catch (const Error& e) {
+    // A callback of C code cannot throw; the client gets a black frame and the log says why.
+    std::memset(out, 0, bytes);
+    std::fprintf(stderr, "gridscan-simcam: frame %llu: %s\n",
+                 static_cast<unsigned long long>(shot.noise_seed), e.what());
+  }
+}
+
+}  // namespace gridscan::simcam

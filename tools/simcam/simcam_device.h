@@ -1,0 +1,57 @@
+// SimcamDevice: gridscan-simcam's GigE Vision side. An Aravis ArvGvFakeCamera on one IPv4 address
+// speaks GVCP and GVSP and keeps the registers (with gridscan-simcam.xml as its GenICam
+// description); its fill-pattern callback renders what the VirtualRig shows, for the Width,
+// Height, OffsetX/Y, PixelFormat, ExposureTime and Gain in its registers, with the frame id as
+// noise seed.
+#pragma once
+
+#include <arv.h>
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "sim/virtual_rig/virtual_rig.h"
+
+namespace gridscan::simcam {
+
+struct DeviceOptions {
+  std::string address = "127.0.0.1";  // IPv4 address of a local interface
+  std::string serial = "SIM01";       // 1..15 of [A-Za-z0-9_-]
+  // How often the fake camera looks for a software trigger (its default is 25 Hz); frames follow
+  // triggers by up to one period.
+  double trigger_rate_hz = 1000;
+};
+
+class SimcamDevice {
+ public:
+  static constexpr int kGvcpPort = 3956;
+
+  // `rig` is borrowed and must outlive the device. Throws gridscan::Error when the address is no
+  // local interface's, its GVCP port is taken, or the serial is not valid.
+  SimcamDevice(const DeviceOptions& options, const sim::VirtualRig& rig);
+  ~SimcamDevice();
+  SimcamDevice(const SimcamDevice&) = delete;
+  SimcamDevice& operator=(const SimcamDevice&) = delete;
+
+  // How Aravis names the device: "gridscan-simcam-<serial>".
+  std::string deviceId() const;
+  std::uint64_t framesServed() const { return frames_served_; }
+
+ private:
+  static void fillPattern(ArvBuffer* buffer, void* self, guint32 exposure_us, guint32 gain,
+                          ArvPixelFormat pixel_format);
+  void fill(ArvBuffer* buffer, guint32 exposure_us, guint32 gain, ArvPixelFormat pixel_format);
+
+  struct Unref {
+    void operator()(ArvGvFakeCamera* device) const { g_object_unref(device); }
+  };
+
+  DeviceOptions options_;
+  const sim::VirtualRig& rig_;
+  std::unique_ptr<ArvGvFakeCamera, Unref> device_;
+  std::atomic<std::uint64_t> frames_served_{0};
+};
+
+}  // namespace gridscan::simcam
