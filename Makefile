@@ -2,6 +2,7 @@
 SHELL := /bin/bash
 SUITE ?=
 BENCH_SUITES := memory sim grid decode
+RUN_SUITES = $(if $(SUITE),$(SUITE),$(BENCH_SUITES))
 
 .PHONY: deps deps-bench release demo test bench format clean
 
@@ -15,24 +16,31 @@ release: deps
 	cmake --preset release
 	cmake --build --preset release
 
-# Builds release and runs the main job on the embedded default rig.
-demo: release
+# Builds the one program it runs, and runs the main job on the embedded default rig.
+demo: deps
+	cmake --preset release
+	cmake --build --preset release --target gridscan
 	build/release/bin/gridscan demo --out out
 
-# Every test, every label, first under ASan+UBSan, then in release.
+# The layering check first; then every test, every label, under ASan+UBSan, in release, and in
+# release without the optional parts (the simulated devices and the hardware backends).
 test: deps
-	set -e; for preset in asan release; do \
+	scripts/check-layers
+	set -e; for preset in asan release minimal; do \
 	  cmake --preset $$preset; \
 	  cmake --build --preset $$preset; \
 	  ctest --preset $$preset; \
 	done
 
-# make bench [SUITE=name]: writes build/bench/<suite>.json for each suite run.
+# make bench [SUITE=name]: builds only the suites it runs, and writes build/bench/<suite>.json for
+# each.
 bench: deps-bench
+	@for suite in $(RUN_SUITES); do \
+	  case " $(BENCH_SUITES) " in *" $$suite "*) ;; *) echo "make bench: no suite '$$suite' (have: $(BENCH_SUITES))" >&2; exit 2 ;; esac; \
+	done
 	cmake --preset bench
-	cmake --build --preset bench
-	set -e; for suite in $(if $(SUITE),$(SUITE),$(BENCH_SUITES)); do \
-	  test -x build/bench-release/bin/bench_$$suite || { echo "make bench: no suite '$$suite' (have: $(BENCH_SUITES))" >&2; exit 2; }; \
+	cmake --build --preset bench --target $(addprefix bench_,$(RUN_SUITES))
+	set -e; for suite in $(RUN_SUITES); do \
 	  build/bench-release/bin/bench_$$suite build/bench/$$suite.json; \
 	done
 

@@ -58,6 +58,22 @@ endif()
 
 gridscan_test_suite(test_drivers drivers LINK gridscan_drivers)
 
+# A program built without an optional part carries none of its library: a rig's gridscan without
+# the simulator has no ray tracer, without the Aravis backend no Aravis.
+set(left_out)
+if(NOT GRIDSCAN_WITH_SIMULATOR)
+  list(APPEND left_out embree)
+endif()
+if(NOT GRIDSCAN_WITH_ARAVIS)
+  list(APPEND left_out aravis)
+endif()
+if(left_out)
+  add_test(NAME programs.gridscan_carries_no_left_out_library
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check-program-links $<TARGET_FILE:gridscan>
+                   ${left_out})
+  set_tests_properties(programs.gridscan_carries_no_left_out_library PROPERTIES LABELS programs)
+endif()
+
 if(NOT TARGET gridscan_sim)
   message(STATUS "Embree not found: the tests that measure against the simulator are not built")
   return()
