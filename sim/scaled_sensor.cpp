@@ -6,7 +6,8 @@
 
 namespace gridscan::sim {
 
-CameraIntrinsics scaledSensor(const CameraIntrinsics& intrinsics, int width, int height) {
+RigSpec withSensor(RigSpec rig, int width, int height) {
+  const CameraIntrinsics& intrinsics = rig.camera.intrinsics;
   if (width < 16 || height < 16 || width > 8192 || height > 8192)
     throw Error("sensor " + std::to_string(width) + "x" + std::to_string(height) +
                 " is outside 16x16 .. 8192x8192");
@@ -20,7 +21,8 @@ CameraIntrinsics scaledSensor(const CameraIntrinsics& intrinsics, int width, int
   // Pixel centres sit at integers, so the image edge is at -0.5 on both grids.
   out.cx = (intrinsics.cx + 0.5) * sx - 0.5;
   out.cy = (intrinsics.cy + 0.5) * sy - 0.5;
-  return out;
+  rig.camera.intrinsics = out;
+  return rig;
 }
 
 }  // namespace gridscan::sim

@@ -82,13 +82,13 @@ std::optional<Frame> SimulatedCamera::doGrab(std::chrono::milliseconds timeout) 
   return std::nullopt;
 }
 
-Frame SimulatedCamera::image(const sim::VirtualRig::Showing& showing) {
-  const CameraConfig& config = this->config();
+sim::Shot shotOf(const CameraConfig& config, const sim::VirtualRig::Showing& showing,
+                 std::uint64_t frame_id) {
   sim::Shot shot;
   shot.sequence = showing.sequence;
   shot.pattern = showing.pattern;
   shot.view = showing.view;
-  shot.noise_seed = next_frame_id_;
+  shot.noise_seed = frame_id;
   shot.exposure_us = config.exposure_us;
   shot.gain_db = config.gain;
   shot.pixel_format = config.pixel_format;
@@ -96,7 +96,11 @@ Frame SimulatedCamera::image(const sim::VirtualRig::Showing& showing) {
   shot.offset_y = config.offset_y;
   shot.width = config.width;
   shot.height = config.height;
+  return shot;
+}
 
+Frame SimulatedCamera::image(const sim::VirtualRig::Showing& showing) {
+  const sim::Shot shot = shotOf(config(), showing, next_frame_id_);
   Frame frame;
   frame.id = next_frame_id_++;
   frame.device_timestamp_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -106,7 +110,7 @@ Frame SimulatedCamera::image(const sim::VirtualRig::Showing& showing) {
                                 std::chrono::system_clock::now().time_since_epoch())
                                 .count();
   frame.pattern_index = showing.pattern.value_or(Frame::kUnknownPattern);
-  frame.pixel_format = config.pixel_format;
+  frame.pixel_format = config().pixel_format;
   frame.image = rig_.imager().render(shot);
   return frame;
 }

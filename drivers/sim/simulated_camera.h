@@ -43,4 +43,10 @@ class SimulatedCamera final : public Camera {
   const std::chrono::steady_clock::time_point opened_ = std::chrono::steady_clock::now();
 };
 
+// The shot a simulated camera renders for a frame: what `showing` shows, through `config`'s region,
+// pixel format, exposure and gain, with the frame id as the noise seed. Tests re-render frames by
+// it.
+sim::Shot shotOf(const CameraConfig& config, const sim::VirtualRig::Showing& showing,
+                 std::uint64_t frame_id);
+
 }  // namespace gridscan::drivers

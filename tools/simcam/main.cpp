@@ -38,16 +38,14 @@ struct Options {
 };
 
 sim::RigSpec makeRig(const std::string& sensor) {
-  sim::RigSpec rig;
-  if (sensor.empty()) return rig;
+  if (sensor.empty()) return {};
   int width = 0, height = 0;
   const char* begin = sensor.data();
   const char* end = begin + sensor.size();
   auto [x, e1] = std::from_chars(begin, end, width);
   if (e1 != std::errc() || x == end || *x != 'x' || std::from_chars(x + 1, end, height).ptr != end)
     throw Error("--sensor '" + sensor + "' is not WIDTHxHEIGHT");
-  rig.camera.intrinsics = sim::scaledSensor(rig.camera.intrinsics, width, height);
-  return rig;
+  return sim::withSensor(sim::RigSpec{}, width, height);
 }
 
 int run(const Options& o, const sigset_t& signals) {

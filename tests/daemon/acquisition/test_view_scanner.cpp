@@ -33,12 +33,6 @@ using std::chrono::milliseconds;
 
 constexpr const char* kScene = "sphere-on-plane";
 
-sim::RigSpec smallRig() {
-  sim::RigSpec rig;
-  rig.camera.intrinsics = sim::scaledSensor(rig.camera.intrinsics, 320, 256);
-  return rig;
-}
-
 template <typename T>
 bool sameGrid(const Grid<T>& a, const Grid<T>& b) {
   return a.width() == b.width() && a.height() == b.height() &&
@@ -62,7 +56,8 @@ void expectSamePatch(const DepthPatch& a, const DepthPatch& b) {
 
 class Acquisition : public ::testing::Test {
  protected:
-  sim::VirtualRig rig_{smallRig(), sim::namedScene(kScene)};
+  const sim::RigSpec spec_ = sim::withSensor(sim::RigSpec{}, 320, 256);
+  sim::VirtualRig rig_{spec_, sim::namedScene(kScene)};
   const drivers::DeviceContext context_{&rig_};
   std::unique_ptr<drivers::Projector> projector_ = drivers::makeProjector("sim", context_);
   std::unique_ptr<drivers::Camera> camera_ = drivers::makeCamera("sim", context_);
@@ -71,13 +66,13 @@ class Acquisition : public ::testing::Test {
   // The direct render path: every pattern rendered by the simulator with the noise seeds the
   // camera used (its frame ids, which the capture checked are consecutive).
   FrameSet direct(const std::vector<FrameRecord>& records) const {
-    const sim::ViewRenderer renderer(smallRig(), sim::namedScene(kScene), 0);
+    const sim::ViewRenderer renderer(spec_, sim::namedScene(kScene), 0);
     return sim::renderFrameSet(renderer, sequence_, records.front().frame_id);
   }
 };
 
 TEST_F(Acquisition, AViewIsWhatTheSimulatorRendersAndDecodesToTheSamePatch) {
-  ViewScanner scanner(*projector_, *camera_, smallRig().model(), sequence_);
+  ViewScanner scanner(*projector_, *camera_, spec_.model(), sequence_);
   PatchMetadata metadata;
   metadata.scan_id = 42;
   metadata.view = 0;
@@ -113,7 +108,7 @@ TEST_F(Acquisition, AHardwareTriggeredCameraFollowsTheProjectorsTriggerOut) {
   std::vector<FrameRecord> records;
   const FrameSet captured = captureFrameSet(*projector_, *camera_, sequence_, {}, {}, &records);
   EXPECT_EQ(captured.bit_depth, 12);
-  sim::RigSpec twelve = smallRig();
+  sim::RigSpec twelve = spec_;
   twelve.camera.bit_depth = 12;
   const sim::ViewRenderer renderer(twelve, sim::namedScene(kScene), 0);
   const FrameSet rendered = sim::renderFrameSet(renderer, sequence_, records.front().frame_id);
@@ -148,7 +143,7 @@ TEST_F(Acquisition, AFreeRunningCameraOrAnotherSizeThanTheRigsIsRefused) {
   config.trigger_mode = TriggerMode::Software;
   config.width = 160;
   camera_->configure(config);
-  EXPECT_EQ(errorOf([&] { ViewScanner(*projector_, *camera_, smallRig().model(), sequence_); }),
+  EXPECT_EQ(errorOf([&] { ViewScanner(*projector_, *camera_, spec_.model(), sequence_); }),
             "sim: the camera delivers 160x256 frames, but the rig model's camera is 320x256");
 }
 

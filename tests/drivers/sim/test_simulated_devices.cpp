@@ -22,16 +22,11 @@ using std::chrono::milliseconds;
 
 constexpr const char* kScene = "sphere-on-plane:views=3";
 
-sim::RigSpec smallRig() {
-  sim::RigSpec rig;
-  rig.camera.intrinsics = sim::scaledSensor(rig.camera.intrinsics, 160, 128);
-  return rig;
-}
-
 class SimulatedDevices : public ::testing::Test {
  protected:
-  sim::VirtualRig rig_{smallRig(), sim::namedScene(kScene)};
-  sim::Imager truth_{smallRig(), sim::namedScene(kScene)};  // the test's own, not the camera's
+  const sim::RigSpec spec_ = sim::withSensor(sim::RigSpec{}, 160, 128);
+  sim::VirtualRig rig_{spec_, sim::namedScene(kScene)};
+  sim::Imager truth_{spec_, sim::namedScene(kScene)};  // the test's own, not the camera's
   SimulatedProjector projector_{"sim", rig_};
   SimulatedCamera camera_{"sim", rig_};
   const PatternSequence sequence_;
@@ -42,17 +37,7 @@ class SimulatedDevices : public ::testing::Test {
   }
 
   sim::Shot shotFor(const CameraConfig& c, int view) const {
-    sim::Shot shot;
-    shot.sequence = std::make_shared<const PatternSequence>(sequence_);
-    shot.view = view;
-    shot.exposure_us = c.exposure_us;
-    shot.gain_db = c.gain;
-    shot.pixel_format = c.pixel_format;
-    shot.offset_x = c.offset_x;
-    shot.offset_y = c.offset_y;
-    shot.width = c.width;
-    shot.height = c.height;
-    return shot;
+    return shotOf(c, {std::make_shared<const PatternSequence>(sequence_), std::nullopt, view}, 0);
   }
 };
 

@@ -28,8 +28,7 @@ bool sameGrid(const Grid<T>& a, const Grid<T>& b) {
 TEST(AcquisitionOverGige, AViewIsWhatTheSimulatorRendersAndDecodesToTheSamePatch) {
   const SimcamProcess simcam;
   ASSERT_EQ(simcam.setup().sensor, "160x128");
-  sim::RigSpec rig;
-  rig.camera.intrinsics = sim::scaledSensor(rig.camera.intrinsics, 160, 128);
+  const sim::RigSpec rig = sim::withSensor(sim::RigSpec{}, 160, 128);
 
   const auto projector = drivers::makeProjector(std::string("simcam:") + SimcamProcess::kAddress);
   const auto camera = drivers::makeCamera(std::string("aravis:") + SimcamProcess::kAddress);

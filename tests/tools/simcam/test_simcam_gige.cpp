@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "drivers/factory.h"
+#include "drivers/sim/simulated_camera.h"
 #include "drivers/sim/simulated_projector.h"
 #include "pipeline/core/error.h"
 #include "sim/scaled_sensor.h"
@@ -32,24 +33,13 @@ const std::string kProjector = std::string("simcam:") + SimcamProcess::kAddress;
 
 // The test's own imager with the rig and scene the simcam was started with.
 sim::Imager truthFor(const SimcamSetup& setup) {
-  sim::RigSpec rig;
-  rig.camera.intrinsics = sim::scaledSensor(rig.camera.intrinsics, 160, 128);
+  const sim::RigSpec rig = sim::withSensor(sim::RigSpec{}, 160, 128);
   EXPECT_EQ(setup.sensor, "160x128");
   return sim::Imager(rig, sim::namedScene(setup.scene));
 }
 
 sim::Shot shotFor(const PatternSequence& sequence, const CameraConfig& c, int view) {
-  sim::Shot shot;
-  shot.sequence = std::make_shared<const PatternSequence>(sequence);
-  shot.view = view;
-  shot.exposure_us = c.exposure_us;
-  shot.gain_db = c.gain;
-  shot.pixel_format = c.pixel_format;
-  shot.offset_x = c.offset_x;
-  shot.offset_y = c.offset_y;
-  shot.width = c.width;
-  shot.height = c.height;
-  return shot;
+  return shotOf(c, {std::make_shared<const PatternSequence>(sequence), std::nullopt, view}, 0);
 }
 
 // Triggers `count` frames, pattern (i * 5) mod n and view (i / 100) mod 3, and checks each by its
