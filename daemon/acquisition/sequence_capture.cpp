@@ -35,17 +35,18 @@ bool follows(std::uint64_t previous, std::uint64_t id) {
   return id == previous + 1 || (previous == 0xffff && id == 1);
 }
 
-// Stops both devices however the capture ends. A stop that fails while an error is already on its
-// way must not replace it; after a good capture its error is the capture's.
+// Stops both devices however the capture ends. After a good capture a failing stop is the
+// capture's error; while another error is on its way, it must not replace that one.
 class Running {
  public:
   Running(drivers::Projector& projector, drivers::Camera& camera)
       : projector_(projector), camera_(camera) {}
   ~Running() {
-    if (!stopped_) try {
-        stopNow();
-      } catch (const Error&) {
-      }
+    if (stopped_) return;
+    try {
+      stopNow();
+    } catch (...) {
+    }
   }
   Running(const Running&) = delete;
   Running& operator=(const Running&) = delete;
