@@ -24,11 +24,11 @@
 #include "bench/report.h"
 #include "bench/timing.h"
 #include "pipeline/decode/fringe_decoder.h"
-#include "pipeline/decode/fused_heterodyne.h"
-#include "pipeline/decode/phase_shift.h"
-#include "pipeline/decode/projector_triangulation.h"
-#include "pipeline/decode/simd.h"
-#include "pipeline/decode/temporal_unwrap.h"
+#include "pipeline/decode/internal/fused_heterodyne.h"
+#include "pipeline/decode/internal/phase_shift.h"
+#include "pipeline/decode/internal/projector_triangulation.h"
+#include "pipeline/decode/internal/simd.h"
+#include "pipeline/decode/internal/temporal_unwrap.h"
 #include "sim/frame_set_render.h"
 #include "sim/rig.h"
 #include "sim/scene/named_scenes.h"
@@ -84,7 +84,7 @@ long minorFaults() {
   return usage.ru_minflt;
 }
 
-// ---- Which SIMD clone GRIDSCAN_DECODE_LOOP (pipeline/decode/simd.h) selects ----
+// ---- Which SIMD clone GRIDSCAN_DECODE_LOOP (pipeline/decode/internal/simd.h) selects ----
 
 struct SimdPath {
   int level = 1;  // x86-64 micro-architecture level of the clone: 1 default, 3 or 4
@@ -477,8 +477,8 @@ int run(const char* out_path) {
               "1 thread",
               row_passes_ms,
               "the decode without DecodeMaps takes the fused one-pass kernel "
-              "(pipeline/decode/fused_heterodyne.h); asked for the maps, the decoder runs its row "
-              "passes, which the stage split above times"});
+              "(pipeline/decode/internal/fused_heterodyne.h); asked for the maps, the decoder runs "
+              "its row passes, which the stage split above times"});
 
   report.write(out_path);
   return 0;

@@ -6,7 +6,7 @@
 #include <type_traits>
 
 #include "pipeline/core/error.h"
-#include "pipeline/decode/simd.h"
+#include "pipeline/decode/internal/simd.h"
 
 namespace gridscan {
 namespace {

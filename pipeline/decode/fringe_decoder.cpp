@@ -6,11 +6,11 @@
 #include <string>
 
 #include "pipeline/core/error.h"
-#include "pipeline/decode/fused_heterodyne.h"
-#include "pipeline/decode/phase_shift.h"
-#include "pipeline/decode/projector_triangulation.h"
-#include "pipeline/decode/simd.h"
-#include "pipeline/decode/temporal_unwrap.h"
+#include "pipeline/decode/internal/fused_heterodyne.h"
+#include "pipeline/decode/internal/phase_shift.h"
+#include "pipeline/decode/internal/projector_triangulation.h"
+#include "pipeline/decode/internal/simd.h"
+#include "pipeline/decode/internal/temporal_unwrap.h"
 #include "pipeline/geometry/row_bands.h"
 
 namespace gridscan {

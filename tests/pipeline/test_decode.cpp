@@ -7,7 +7,7 @@
 #include <string>
 
 #include "pipeline/core/error.h"
-#include "pipeline/decode/projector_triangulation.h"
+#include "pipeline/decode/internal/projector_triangulation.h"
 #include "tests/pipeline/decode_scenes.h"
 #include "tests/support/error_text.h"
 

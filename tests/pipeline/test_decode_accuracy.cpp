@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "pipeline/decode/projector_triangulation.h"
+#include "pipeline/decode/internal/projector_triangulation.h"
 #include "tests/pipeline/decode_scenes.h"
 
 namespace gridscan {

@@ -6,10 +6,10 @@
 #include <cstdint>
 #include <vector>
 
-#include "pipeline/decode/phase_shift.h"
-#include "pipeline/decode/projector_triangulation.h"
-#include "pipeline/decode/simd.h"
-#include "pipeline/decode/temporal_unwrap.h"
+#include "pipeline/decode/internal/phase_shift.h"
+#include "pipeline/decode/internal/projector_triangulation.h"
+#include "pipeline/decode/internal/simd.h"
+#include "pipeline/decode/internal/temporal_unwrap.h"
 #include "sim/rig.h"
 
 namespace gridscan {

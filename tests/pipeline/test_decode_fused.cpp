@@ -1,6 +1,6 @@
-// The fused one-pass decode (pipeline/decode/fused_heterodyne.h) against the row passes: a decode
-// without DecodeMaps takes the fused path for heterodyne vertical fringes, one with maps the row
-// passes. Texture and confidence must be the same bits and the same pixels must be valid; depth
+// The fused one-pass decode (pipeline/decode/internal/fused_heterodyne.h) against the row passes: a
+// decode without DecodeMaps takes the fused path for heterodyne vertical fringes, one with maps the
+// row passes. Texture and confidence must be the same bits and the same pixels must be valid; depth
 // may differ in its last bits, where GCC contracts a product and a sum into one FMA in one build
 // of the unwrapping or triangulation and not in the other.
 #include <gtest/gtest.h>
@@ -13,7 +13,7 @@
 #include <random>
 #include <string>
 
-#include "pipeline/decode/fused_heterodyne.h"
+#include "pipeline/decode/internal/fused_heterodyne.h"
 #include "tests/pipeline/decode_scenes.h"
 
 namespace gridscan {

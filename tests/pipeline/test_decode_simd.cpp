@@ -1,5 +1,5 @@
-// The decoder's per-pixel helpers (pipeline/decode/simd.h) for one float, the form the row passes
-// use. Their AVX-512 forms are built only into the fused kernel's file; DecodeFused ties the
+// The decoder's per-pixel helpers (pipeline/decode/internal/simd.h) for one float, the form the row
+// passes use. Their AVX-512 forms are built only into the fused kernel's file; DecodeFused ties the
 // kernel's output to the row passes'.
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <limits>
 #include <numbers>
 
-#include "pipeline/decode/simd.h"
+#include "pipeline/decode/internal/simd.h"
 
 namespace gridscan {
 namespace {

@@ -1,4 +1,4 @@
-#include "pipeline/decode/fused_heterodyne.h"
+#include "pipeline/decode/internal/fused_heterodyne.h"
 
 #include "pipeline/core/error.h"
 

@@ -10,9 +10,9 @@
 // for DecodeMaps and for CPUs without AVX-512.
 #pragma once
 
-#include "pipeline/decode/phase_shift.h"
-#include "pipeline/decode/projector_triangulation.h"
-#include "pipeline/decode/temporal_unwrap.h"
+#include "pipeline/decode/internal/phase_shift.h"
+#include "pipeline/decode/internal/projector_triangulation.h"
+#include "pipeline/decode/internal/temporal_unwrap.h"
 
 namespace gridscan::detail {
 

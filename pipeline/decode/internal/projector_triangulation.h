@@ -22,7 +22,7 @@
 #include <Eigen/Core>
 
 #include "pipeline/core/rig_model.h"
-#include "pipeline/decode/simd.h"
+#include "pipeline/decode/internal/simd.h"
 
 namespace gridscan::detail {
 

@@ -8,7 +8,7 @@
 #include <limits>
 #include <vector>
 
-#include "pipeline/decode/simd.h"
+#include "pipeline/decode/internal/simd.h"
 #include "pipeline/patterns/pattern_sequence.h"
 
 namespace gridscan::detail {

@@ -1,4 +1,4 @@
-#include "pipeline/decode/projector_triangulation.h"
+#include "pipeline/decode/internal/projector_triangulation.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "pipeline/core/error.h"
-#include "pipeline/decode/simd.h"
+#include "pipeline/decode/internal/simd.h"
 
 namespace gridscan::detail {
 namespace {

@@ -3,7 +3,7 @@
 // inside target_clones it lowers the always-inline helpers for the baseline first and rebuilds
 // every blend lane by lane. Only always-inline functions and this file's internal ones are used
 // here, so no inline function built for AVX-512 can be linked in place of another file's.
-#include "pipeline/decode/fused_heterodyne.h"
+#include "pipeline/decode/internal/fused_heterodyne.h"
 
 #include <immintrin.h>
 
@@ -12,7 +12,7 @@
 #include <limits>
 #include <type_traits>
 
-#include "pipeline/decode/simd.h"
+#include "pipeline/decode/internal/simd.h"
 
 namespace gridscan::detail {
 namespace {

@@ -1,4 +1,4 @@
-#include "pipeline/decode/temporal_unwrap.h"
+#include "pipeline/decode/internal/temporal_unwrap.h"
 
 #include <algorithm>
 #include <array>
@@ -6,7 +6,7 @@
 #include <limits>
 
 #include "pipeline/core/error.h"
-#include "pipeline/decode/simd.h"
+#include "pipeline/decode/internal/simd.h"
 
 namespace gridscan::detail {
 namespace {

@@ -12,7 +12,7 @@
 #include <utility>
 #include <vector>
 
-#include "pipeline/decode/simd.h"
+#include "pipeline/decode/internal/simd.h"
 
 namespace gridscan::detail {
 

@@ -1,11 +1,11 @@
-#include "pipeline/decode/phase_shift.h"
+#include "pipeline/decode/internal/phase_shift.h"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <utility>
 
-#include "pipeline/decode/simd.h"
+#include "pipeline/decode/internal/simd.h"
 
 namespace gridscan::detail {
 namespace {
