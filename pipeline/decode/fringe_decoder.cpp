@@ -11,7 +11,7 @@
 #include "pipeline/decode/internal/projector_triangulation.h"
 #include "pipeline/decode/internal/simd.h"
 #include "pipeline/decode/internal/temporal_unwrap.h"
-#include "pipeline/geometry/row_bands.h"
+#include "pipeline/internal/row_bands.h"
 
 namespace gridscan {
 namespace {

@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "pipeline/core/error.h"
-#include "pipeline/geometry/branchless.h"
-#include "pipeline/geometry/row_bands.h"
+#include "pipeline/internal/branchless.h"
+#include "pipeline/internal/row_bands.h"
 
 namespace gridscan {
 namespace {

@@ -4,8 +4,8 @@
 #include <string>
 
 #include "pipeline/core/error.h"
-#include "pipeline/geometry/branchless.h"
-#include "pipeline/geometry/row_bands.h"
+#include "pipeline/internal/branchless.h"
+#include "pipeline/internal/row_bands.h"
 
 namespace gridscan {
 namespace {

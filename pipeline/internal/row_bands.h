@@ -1,4 +1,4 @@
-// Splitting a grid's rows over threads (internal to pipeline/geometry).
+// Splitting a grid's rows over threads (internal to pipeline/: geometry and decode use it).
 #pragma once
 
 #include <algorithm>

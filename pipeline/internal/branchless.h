@@ -1,4 +1,4 @@
-// Straight-line helpers for the grid row loops (internal to pipeline/geometry).
+// Straight-line helpers for the grid row loops (internal to pipeline/).
 //
 // GCC vectorises a loop with a condition in it only if it can compute both arms unconditionally.
 // Under the default -ftrapping-math and -fmath-errno it will not when an arm holds float
