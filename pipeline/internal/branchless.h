@@ -25,8 +25,9 @@
 
 namespace gridscan::detail {
 
-// c ? a : b, branch-free.
-inline float select(bool c, float a, float b) {
+// c ? a : b, branch-free. Always inlined: the decoder's AVX-512 kernel file uses it too, and an
+// out-of-line copy built there could be linked in place of the baseline one.
+inline __attribute__((always_inline)) float select(bool c, float a, float b) {
   const std::uint32_t mask = 0u - std::uint32_t(c);
   return std::bit_cast<float>((std::bit_cast<std::uint32_t>(a) & mask) |
                               (std::bit_cast<std::uint32_t>(b) & ~mask));

@@ -15,6 +15,8 @@
 #include <numbers>
 #include <type_traits>
 
+#include "pipeline/internal/branchless.h"
+
 #if defined(__AVX512F__)
 #include <immintrin.h>
 #endif
@@ -64,9 +66,7 @@ GRIDSCAN_DECODE_INLINE Floats absValue(Floats x) {
 template <typename V>
 using MaskOf = decltype(V{} < V{});  // bool, or -1 / 0 per lane
 
-GRIDSCAN_DECODE_INLINE float select(bool m, float a, float b) {
-  return m ? a : b;
-}
+// The scalar select(bool, float, float) is pipeline/internal/branchless.h's.
 GRIDSCAN_DECODE_INLINE Floats select(Mask m, Floats a, Floats b) {
   return m ? a : b;
 }
