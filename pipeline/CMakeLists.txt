@@ -21,7 +21,7 @@ list(FILTER decode_sources EXCLUDE REGEX "/decode/internal/fused_heterodyne_kern
 set_source_files_properties(${decode_sources} PROPERTIES COMPILE_OPTIONS "${decode_flags}")
 
 # The fused decode kernel, built for x86-64-v4 (AVX-512) alone; the decoder uses it when the CPU
-# has AVX-512 and its row passes otherwise (decode/internal/fused_heterodyne.h says why).
+# has AVX-512 and its row passes otherwise (docs/decoding.md says why).
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   add_library(gridscan_fused_kernel OBJECT decode/internal/fused_heterodyne_kernel.cpp)
   set_target_properties(gridscan_fused_kernel PROPERTIES POSITION_INDEPENDENT_CODE ON)

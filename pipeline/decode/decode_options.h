@@ -5,22 +5,21 @@
 
 namespace gridscan {
 
+// FringeDecoder's constructor throws gridscan::Error when a value is outside its range.
 struct DecodeOptions {
-  // Thresholds are fractions of the camera's full scale (2^bit_depth - 1), so one set suits 8- and
-  // 12-bit cameras.
+  // The three thresholds are fractions of the camera's full scale (2^bit_depth - 1), in [0, 1], so
+  // one set suits 8- and 12-bit cameras (docs/decoding.md says why the defaults).
   // Fringe modulation B (half the peak-to-peak amplitude of the sinusoid) below this: too little
-  // signal for a phase. At B = 0.04 full scale (10 DN on an 8-bit camera) and 0.7 DN of noise a
-  // 4-step phase has sigma 0.05 rad, which the heterodyne 20, 22, 24 px unwraps safely; below it
-  // the coarse beat's order fails often enough for consistent-looking errors to get through.
+  // signal for a phase, kLowModulation.
   float min_modulation = 0.04f;
-  // Mean intensity A below this: too dark (projector shadow, black surface).
+  // Mean intensity A below this: too dark (projector shadow, black surface), kDark.
   float min_background = 0.02f;
-  // A sample at or above this is saturated, and its pixel is rejected: its phase would be biased.
+  // A sample at or above this is saturated (its phase would be biased), kSaturated; above 0.
   float saturation = 1.0f;
-  // Temporal unwrapping: each frequency's unwrapped projector coordinate must agree with the
-  // combined one to within this fraction of its own period, else the pixel is inconsistent
-  // (invalid, never a wrong depth). Heterodyne beat levels use half of it; number-theoretic
-  // periods at most 0.3 projector pixels (a wrong integer order there is 1 px off).
+  // Temporal unwrapping, in (0, 0.5): each frequency's unwrapped projector coordinate must agree
+  // with the combined one to within this fraction of its own period, else the pixel is
+  // kInconsistent (invalid, never a wrong depth). Heterodyne beat levels use half of it;
+  // number-theoretic periods at most 0.3 projector pixels.
   float max_period_residual = 0.1f;
   // Threads that decode rows, taking a few at a time as they finish (0 = one per hardware thread).
   int threads = 1;

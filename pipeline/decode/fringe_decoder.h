@@ -1,23 +1,14 @@
-// FringeDecoder: a FrameSet of phase-shift fringe images to a DepthPatch.
+// FringeDecoder: a FrameSet of phase-shift fringe images to a DepthPatch, pixel by pixel (nothing
+// is smoothed across pixels): N-step phase, masks, temporal unwrapping, triangulation through the
+// RigModel under both lenses' distortion. docs/decoding.md has the maths.
 //
-// Per camera pixel, in one pass over the rows (row buffers only, nothing smoothed or interpolated
-// across pixels, so depth edges stay as sharp as the pixels):
-//   1. For each frequency (and axis), N-step least squares: with I_n the N samples and
-//      delta_n = 2 pi n / N, S = sum I_n sin delta_n, C = sum I_n cos delta_n, the wrapped phase is
-//      atan2(S, C), the background A = mean I_n and the modulation B = 2/N sqrt(S^2 + C^2).
-//   2. Masks (DecodeOptions): saturated, dark, low modulation.
-//   3. Temporal unwrapping to the absolute projector coordinate: heterodyne (beat phases, coarse to
-//      fine), number-theoretic (integer fringe orders from the pairwise phase differences) or Gray
-//      code (the complementary bit covers the period edges). Each frequency's unwrapped coordinate
-//      must agree with the combined one (a weighted mean, weights 1/period^2), else the pixel is
-//      kInconsistent.
-//   4. Triangulation through the RigModel, exact under both lenses' distortion: with vertical
-//      fringes, the camera ray meets the projector's column u_p (a curved surface under the
-//      projector's distortion), solved per pixel by Newton along the pixel's epipolar line from
-//      the ray table and rig constants (step count chosen in the constructor); with both
-//      orientations, the point of the epipolar line nearest to (u_p, v_p) in the projector's image.
-// The patch has depth (NaN where not kValid), confidence = B (the RMS over the frequencies) and
-// texture = A (the mean), in DN of the camera's scale, and metadata from the frame set.
+// The patch: depth in mm (NaN where the status is not kValid), confidence = fringe modulation B
+// (RMS over the frequencies) and texture = mean intensity A (mean over the frequencies), both in
+// DN of the camera's scale; pose identity (the camera frame); the frame set's metadata, with
+// `pattern` the sequence's text.
+//
+// A decoder is immutable once made: any number of threads may call decode() at once, each with its
+// own patch and maps. DecodeOptions::threads is how many threads one decode uses.
 #pragma once
 
 #include <memory>
@@ -53,9 +44,9 @@ class FringeDecoder {
   // Throws gridscan::Error when the frame set is invalid, its sequence is not this decoder's or
   // its frames are not the camera's size. `maps`, when given, is filled as well.
   DepthPatch decode(const FrameSet& frames, DecodeMaps* maps = nullptr) const;
-  // The same into `patch`, which must be of the rig's camera; its grids (and those of `maps`)
-  // are reused when they have the right size, so a stream of frame sets decodes without
-  // allocating (fresh memory costs page faults, about a fifth of a decode).
+  // The same into `patch`, which must be of the rig's camera (else gridscan::Error); its grids (and
+  // those of `maps`) are reused when they have the right size, so a stream of frame sets decodes
+  // without allocating.
   void decode(const FrameSet& frames, DepthPatch& patch, DecodeMaps* maps = nullptr) const;
 
   const RigModel& rig() const;

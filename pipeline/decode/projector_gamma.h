@@ -1,12 +1,5 @@
-// Measuring the projector's response so the patterns can pre-compensate it.
-//
-// A projector's light is not linear in its drive value: L(d) = L0 + C d^gamma, with gamma about 2.2
-// for most. A sinusoid driven straight through it arrives distorted, and the N-step phase then has
-// a ripple of N-1 and N+1 cycles per fringe period. The procedure: project flat images at a few
-// drive levels (0 and 1 included), take one camera frame of each, and fit gamma to the normalised
-// response r(d) = (I(d) - I(0)) / (I(1) - I(0)) = d^gamma, averaged over the pixels that are lit,
-// unsaturated and well exposed. Compensation then is PatternSpec::gamma = the fitted value: the
-// pattern generator drives d^(1/gamma), and the light becomes the intended sinusoid.
+// Measuring the projector's gamma (light L0 + C d^gamma for a drive value d) from camera frames of
+// flat drive levels, so that PatternSpec::gamma can pre-compensate it (docs/decoding.md).
 #pragma once
 
 #include <span>
@@ -17,11 +10,12 @@
 namespace gridscan {
 
 struct ProjectorResponse {
-  double gamma = 1;
-  std::vector<double> drive;     // the levels measured, ascending
-  std::vector<double> response;  // r(d), the mean normalised response at each level
-  double rms_residual = 0;       // of r(d) against d^gamma over the levels
-  std::size_t pixels = 0;        // pixels used
+  double gamma = 1;           // the fit of r(d) = d^gamma
+  std::vector<double> drive;  // the levels measured, ascending
+  // r(d) = (I(d) - I(0)) / (I(1) - I(0)), the normalised response averaged over the pixels used
+  std::vector<double> response;
+  double rms_residual = 0;  // of r(d) against d^gamma over the levels
+  std::size_t pixels = 0;   // pixels used
 };
 
 // `drives` (each in [0, 1], 0 and 1 among them, at least one strictly between) and one frame per

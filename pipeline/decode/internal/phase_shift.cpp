@@ -124,6 +124,9 @@ PhaseShiftRow::PhaseShiftRow(int steps, int width) : steps_(steps), width_(width
   buffer_.resize(3 * std::size_t(width));
 }
 
+// For N up to 8 the N frame rows are converted to float in L1 row buffers and one pass makes the
+// phase, so each frame is read from memory once; longer sequences accumulate S, C and the sum one
+// step at a time.
 template <typename T>
 void PhaseShiftRow::runTyped(const T* const* rows, float* phase, float* background,
                              float* modulation, float* peak) {

@@ -1,11 +1,7 @@
-// N-step phase shifting on one image row (internal to pipeline/decode).
-//
-// With I_n the sample of step n and delta_n = 2 pi n / N, least squares gives
-//   S = sum I_n sin delta_n,  C = sum I_n cos delta_n,
-//   phase = atan2(S, C),  A = sum I_n / N,  B = 2 / N * sqrt(S^2 + C^2)
-// for I_n = A + B cos(phase - delta_n). For N up to 8 the N frame rows are converted to float in
-// L1 row buffers and one pass makes the phase, so each frame is read from memory once; longer
-// sequences accumulate S, C and the sum one step at a time in row buffers.
+// N-step phase shifting on one image row (internal to pipeline/decode): with I_n the sample of step
+// n and delta_n = 2 pi n / N, S = sum I_n sin delta_n and C = sum I_n cos delta_n give the wrapped
+// phase atan2(S, C), the mean A = sum I_n / N and the modulation B = 2 / N * sqrt(S^2 + C^2)
+// (docs/decoding.md). Samples and A, B are in DN; phases in radians.
 #pragma once
 
 #include <cstdint>
@@ -18,9 +14,8 @@ namespace gridscan::detail {
 
 constexpr int kMaxFusedSteps = 8;
 
-// sin and cos of 2 pi n / N for N = 3..8 as constants, with the exact zeros and ones of N = 3, 4,
-// 6 and 8, so the fused sums skip the zero terms and add the unit ones (the compiler may not fold
-// x * 0 under IEEE rules). Row N - 3.
+// sin and cos of 2 pi n / N for N = 3..8, row N - 3, with exact zeros and ones where they are:
+// addScaled skips and adds those, which IEEE rules do not let the compiler fold itself (x * 0).
 constexpr float kPhaseSin[6][kMaxFusedSteps] = {
     {0.0f, 0.866025404f, -0.866025404f},
     {0.0f, 1.0f, 0.0f, -1.0f},
@@ -64,8 +59,8 @@ GRIDSCAN_DECODE_INLINE void phaseSums(Sample&& sample, V& s, V& c, V& sum, V& pe
   (std::make_integer_sequence<int, N>{});
 }
 
-// A and B^2 of one frequency added to the pixel's (one square root at the end, over the
-// frequencies' sum, instead of one per frequency).
+// A and B^2 of one frequency added to the pixel's sums (B^2: one square root at the end, over the
+// frequencies, instead of one per frequency).
 template <typename V>
 GRIDSCAN_DECODE_INLINE void addModulation(V s, V c, V sum, float inv_n, V& background,
                                           V& modulation) {
@@ -88,8 +83,9 @@ struct MaskThresholds {
 };
 
 // 1 where a pixel (or each of 16, V = Floats) with mean A `texture`, RMS B `confidence` and largest
-// sample `peak` passes all three masks, else 0. The values are finite (sums of samples), so a >=
-// here is the decoder's last pass's !(<) (fringe_decoder.cpp, which tells the three apart).
+// sample `peak` passes all three masks, else 0: the tests of FringeDecoder's last pass
+// (fringe_decoder.cpp), which must stay the same. The values are finite (sums of samples), so a >=
+// here is that pass's !(<).
 template <typename V>
 GRIDSCAN_DECODE_INLINE V unmaskedFlag(const MaskThresholds& t, V texture, V confidence, V peak) {
   const V zero{};
@@ -120,7 +116,7 @@ class PhaseShiftRow {
 
   int steps_;
   int width_;
-  std::vector<float> sin_, cos_;  // N > 8 only: the fused kernels have them as constants
+  std::vector<float> sin_, cos_;  // N > 8 only (N <= 8 takes kPhaseSin and kPhaseCos)
   // N <= 8: the N rows as float; longer sequences: S, C and the sum.
   std::vector<float> buffer_;
 };

@@ -1,19 +1,8 @@
-// Triangulation of decoded projector coordinates through a RigModel (internal to pipeline/decode).
-//
-// A camera pixel's ray r = (x, y, 1) (the CameraModel's shared ray table, camera distortion
-// already undone) is, in the projector frame, P(z) = z w + t with w = R r, z the camera depth. Its
-// image in the projector's normalised plane is the epipolar line through the vanishing point
-// w / w_z with direction (t_x - t_z v_x, t_y - t_z v_y), so y_n = m x_n + c on it. A decoded column
-// u_p is a distorted coordinate: the depth solves
-//   fx * D_x(s, m s + c) + cx = u_p,   z = (t_x - t_z s) / (w_z s - w_x)
-// for s = x_n, D the projector's Brown-Conrady distortion. s starts from the radial inverse of the
-// pixel and takes a fixed number of Newton steps, chosen in the constructor as the fewest that
-// reach 2e-4 projector pixels everywhere in the projector's image; everything per pixel comes from
-// the ray table and a few rig constants, so no per-pixel table is read besides the rays.
-// With both coordinates, (u_p, v_p) is undistorted by 2D Newton steps and the depth is that of the
-// point of the epipolar line nearest to it in the projector's normalised plane: the ray-ray
-// intersection, measured where the projector's coordinates are (a 3D midpoint of two rays at a
-// few degrees would lose float precision).
+// Triangulation of decoded projector coordinates through a RigModel (internal to pipeline/decode):
+// the camera depth (mm) of each pixel of a camera row from its projector column u_p, or from both
+// coordinates (u_p, v_p), under both lenses' distortion, to within 2e-4 projector pixels of the
+// exact solution (or 4 ulps of the float depth where those are more). docs/decoding.md has the
+// maths.
 #pragma once
 
 #include <cstdint>
@@ -28,15 +17,17 @@ namespace gridscan::detail {
 
 class ProjectorTriangulation {
  public:
-  // Throws gridscan::Error when the rig is invalid, or when its baseline gives vertical fringes no
-  // parallax (the epipolar lines would run along the projector's columns).
+  // Chooses the Newton step counts. Throws gridscan::Error when the rig is invalid, when its
+  // baseline gives vertical fringes no parallax (the epipolar lines would run along the
+  // projector's columns), when no camera pixel sees the projector's image in front of both, or when
+  // the projector's distortion needs more Newton steps than the row functions take.
   explicit ProjectorTriangulation(const RigModel& rig);
 
   // Camera row v: depth from the projector column of each pixel (NaN in -> NaN out; NaN where the
   // point is not in front of both camera and projector, and in the chunks `live` marks dead, see
-  // simd.h; nullptr: none is).
+  // simd.h; nullptr: none is), by columnSteps() Newton steps.
   void columnRow(int v, const float* projector_u, const std::uint8_t* live, float* depth) const;
-  // Camera row v: depth from both projector coordinates.
+  // Camera row v: depth from both projector coordinates, by pixelSteps() Newton steps.
   void pixelRow(int v, const float* projector_u, const float* projector_v, const std::uint8_t* live,
                 float* depth) const;
 
@@ -45,12 +36,14 @@ class ProjectorTriangulation {
   double columnDepth(int u, int v, double projector_u) const;
   double pixelDepth(int u, int v, double projector_u, double projector_v) const;
 
+  // The fewest steps that reach the tolerance at every sampled pixel and column.
   int columnSteps() const { return column_steps_; }
   int pixelSteps() const { return pixel_steps_; }
 
+  // What the per-pixel steps below read besides the ray table: the rig as float.
   struct Constants {
-    float r[9], t[3];
-    float fx, fy, cx, cy, k1, k2, k3, p1, p2;
+    float r[9], t[3];  // camera to projector: rotation (row-major) and translation (mm)
+    float fx, fy, cx, cy, k1, k2, k3, p1, p2;  // the projector's intrinsics and distortion
   };
   const Constants& constants() const { return k_; }
 
@@ -99,12 +92,12 @@ GRIDSCAN_DECODE_INLINE V depthAt(const ProjectorTriangulation::Constants& k,
   return select((z > zero) & (w.wz * z + k.t[2] > zero), z, nan);
 }
 
-// The epipolar line y_n = m x_n + c of a camera ray (w = R r) in the projector's normalised plane:
-// it joins the homogeneous points t (the epipole) and w (the vanishing point), so its coefficients
-// are t x w, and one division normalises them.
+// The epipolar line y_n = m x_n + c of a camera ray (w = R r) in the projector's normalised plane.
 template <typename V>
 GRIDSCAN_DECODE_INLINE void epipolarLine(const ProjectorTriangulation::Constants& k,
                                          const ProjectorRay<V>& w, V& m, V& c) {
+  // The line joins the homogeneous points t (the epipole) and w (the vanishing point): t x w, and
+  // one division normalises it.
   const V l0 = k.t[1] * w.wz - k.t[2] * w.wy;
   const V l1 = k.t[2] * w.wx - k.t[0] * w.wz;
   const V l2 = k.t[0] * w.wy - k.t[1] * w.wx;
@@ -113,14 +106,10 @@ GRIDSCAN_DECODE_INLINE void epipolarLine(const ProjectorTriangulation::Constants
   c = l2 * inv;
 }
 
-// The depth of camera ray (rx, ry) from the distorted projector column up. Each approximation
-// here leaves an error that the next Newton step squares: the start is the radial inverse to first
-// order, s = ud (1 - e) for ud / (1 + e) with r taken at (ud, y0), up to 0.075 projector px off for
-// the default rig; the step's slope leaves out the tangential terms (about 1e-4 of it)
-// and divides by 1 + delta as 1 - delta (delta is the distortion's few percent). The constructor's
-// step count check covers what they leave: one step for the default rig, two for k1 = -0.25. One
-// division is left, the depth's, besides the epipolar line's. `steps` is an
-// std::integral_constant in the row loops (a constant count vectorises) or an int.
+// The depth of camera ray (rx, ry) from the distorted projector column up, by `steps` Newton steps
+// (an std::integral_constant in the row loops, where a constant count vectorises, or an int); NaN
+// where the point is not in front of both devices. The approximations below leave errors that the
+// next step squares; the constructor's step count covers them.
 template <typename V, typename Steps>
 GRIDSCAN_DECODE_INLINE V columnPixel(const ProjectorTriangulation::Constants& k, V rx, V ry, V up,
                                      Steps steps) {
@@ -130,6 +119,7 @@ GRIDSCAN_DECODE_INLINE V columnPixel(const ProjectorTriangulation::Constants& k,
   epipolarLine(k, w, m, c);
   const V ud = (up - k.cx) * inv_fx;
   const V y0 = m * ud + c;
+  // The radial inverse to first order, ud (1 - e) for ud / (1 + e), with r taken at (ud, y0).
   V s = ud - ud * radialExcess(k, ud * ud + y0 * y0);
   for (int i = 0; i < steps; ++i) {
     const V yn = m * s + c;
@@ -138,6 +128,7 @@ GRIDSCAN_DECODE_INLINE V columnPixel(const ProjectorTriangulation::Constants& k,
     const V e = radialExcess(k, r2);
     const V drad = k.k1 + r2 * (2 * k.k2 + 3 * k.k3 * r2);
     const V f = s + s * e + 2 * k.p1 * s * yn + k.p2 * (r2 + 2 * s2) - ud;
+    // The slope 1 + delta without the tangential terms, and f / (1 + delta) as f (1 - delta).
     const V delta = e + 2 * s * drad * (s + m * yn);
     s -= f - f * delta;
   }

@@ -1,11 +1,5 @@
-// Straight-line helpers for the decoder's row loops (internal to pipeline/decode).
-//
-// The decode sources are compiled with -fno-trapping-math -fno-math-errno
-// (pipeline/CMakeLists.txt), so GCC turns the conditionals of these loops into blends and
-// vectorises them. GRIDSCAN_DECODE_LOOP compiles a row function for the x86-64 baseline, x86-64-v3
-// (AVX2 + FMA) and x86-64-v4 (AVX-512), and the loader picks what the CPU runs. Unlike the grid
-// algorithms' clones these may contract to FMA: a decoded depth is a measurement with noise far
-// above the last bit, not a topology that must be the same on every machine.
+// Straight-line per-pixel helpers for the decoder's row loops and its fused kernel (internal to
+// pipeline/decode), and the row loops' SIMD clones. docs/decoding.md says how they vectorise.
 #pragma once
 
 #include <algorithm>
@@ -21,6 +15,9 @@
 #include <immintrin.h>
 #endif
 
+// A row function compiled for the x86-64 baseline, x86-64-v3 (AVX2 + FMA) and x86-64-v4 (AVX-512),
+// the loader picking what the CPU runs. These clones may contract to FMA, so a decode may differ in
+// its last bits from one CPU to another.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #define GRIDSCAN_DECODE_LOOP \
   __attribute__((target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4")))
@@ -28,8 +25,8 @@
 #define GRIDSCAN_DECODE_LOOP
 #endif
 
-// For the templates a GRIDSCAN_DECODE_LOOP function dispatches to: inlined, they are compiled for
-// each clone's target; left out of line they would run as baseline code.
+// For what a GRIDSCAN_DECODE_LOOP function calls: inlined, it is compiled for each clone's target;
+// left out of line it would run as baseline code.
 #define GRIDSCAN_DECODE_INLINE inline __attribute__((always_inline))
 // The same for a lambda called from such a function.
 #define GRIDSCAN_DECODE_LAMBDA __attribute__((always_inline))
@@ -39,12 +36,11 @@ namespace gridscan::detail {
 constexpr float kPi = std::numbers::pi_v<float>;
 constexpr float kTwoPi = 2 * std::numbers::pi_v<float>;
 
-// The per-pixel expressions below are written once for V = float (row loops GCC vectorises) and
-// V = Floats (the fused kernel's explicit vectors, fused_heterodyne.h): sixteen floats as one
-// value, GCC vector extensions, one AVX-512 register in the kernel's build. Floats values pass
-// between always-inlined functions only, so no ABI is crossed (-Wpsabi warns that one would
-// change with AVX-512).
+// The per-pixel expressions here and in the other internal headers take V = float (the row loops)
+// or V = Floats (the fused kernel, fused_heterodyne.h): sixteen floats as one GCC vector value.
 #pragma GCC diagnostic push
+// Floats values pass between always-inlined functions only, so no ABI is crossed (-Wpsabi warns
+// that one would change with AVX-512).
 #pragma GCC diagnostic ignored "-Wpsabi"
 using Floats = float __attribute__((vector_size(64)));
 using Mask = std::int32_t __attribute__((vector_size(64)));  // the lanes' bits
@@ -66,7 +62,7 @@ GRIDSCAN_DECODE_INLINE Floats absValue(Floats x) {
 template <typename V>
 using MaskOf = decltype(V{} < V{});  // bool, or -1 / 0 per lane
 
-// The scalar select(bool, float, float) is pipeline/internal/branchless.h's.
+// m ? a : b per lane; for one float, select(bool, float, float) of pipeline/internal/branchless.h.
 GRIDSCAN_DECODE_INLINE Floats select(Mask m, Floats a, Floats b) {
   return m ? a : b;
 }
@@ -99,11 +95,11 @@ GRIDSCAN_DECODE_INLINE V ifLessEqual(V a, V b, V x, V y) {
   return a <= b ? x : y;
 }
 
-// x rounded to the nearest integer (ties to even), as a float, for |x| < 2^22: adding and
-// subtracting 1.5 * 2^23 leaves no fraction bits. Plain arithmetic, so it vectorises on SSE2 too
-// (std::nearbyint needs SSE4.1), and NaN stays NaN instead of becoming an undefined integer.
+// x rounded to the nearest integer (ties to even), as a float, for |x| < 2^22; NaN stays NaN.
 template <typename V>
 GRIDSCAN_DECODE_INLINE V roundNearest(V x) {
+  // 1.5 * 2^23: the sum keeps no fraction bits. Plain arithmetic vectorises on SSE2 too, where
+  // std::nearbyint needs SSE4.1, and keeps NaN where a conversion to integer would not.
   constexpr float kMagic = 12582912.0f;
   return (x + kMagic) - kMagic;
 }
@@ -115,10 +111,9 @@ GRIDSCAN_DECODE_INLINE V minusNearest(V x) {
 }
 
 #if defined(__AVX512F__) && defined(__AVX512DQ__)
-// In the fused kernel's build (-march=x86-64-v4) the same results by one instruction each, where
-// GCC 12 spells out the generic forms (2-3 instructions, or compares and masked moves); about 6%
-// of a fused decode. Zero-masking forms with every lane kept, because some plain forms trip GCC
-// 12's -Wmaybe-uninitialized on their own _mm512_undefined operand. Only that file uses Floats.
+// In the fused kernel's build (-march=x86-64-v4), the same results by one instruction each. The
+// zero-masking forms with every lane kept: some plain forms trip GCC 12's -Wmaybe-uninitialized on
+// their own _mm512_undefined operand.
 GRIDSCAN_DECODE_INLINE Floats roundNearest(Floats x) {
   return (Floats)_mm512_maskz_roundscale_ps(0xffff, (__m512)x,
                                             _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
@@ -135,15 +130,17 @@ GRIDSCAN_DECODE_INLINE Floats smaller(Floats a, Floats b) {
 }
 #endif
 
-// atan2(y, x) in [-pi, pi] to within 1.2e-5 rad: a degree-9 odd minimax polynomial for atan on
-// [0, 1] and the octant folded back by selects, the sign of y copied last (as std::atan2 has it,
-// atan2(-0, -1) = -pi). atan2(0, 0) is NaN (the pixel has no modulation and is masked anyway).
+// atan2(y, x) in [-pi, pi] to within 1.2e-5 rad, signed as std::atan2 (atan2(-0, -1) = -pi);
+// atan2(0, 0) is NaN.
 template <typename V>
 GRIDSCAN_DECODE_INLINE V atan2Approx(V y, V x) {
   const V zero{};
   const V ax = absValue(x), ay = absValue(y);
   const V big = larger(ay, ax), small = smaller(ay, ax);
+  // 0 / 0 for atan2(0, 0): a pixel without modulation, which the masks remove anyway.
   const V t = small / big, s = t * t;
+  // atan on [0, 1], an odd minimax polynomial of degree 9; the octant folds back by the selects and
+  // the sign of y comes last.
   V r = t * (0.99986632f +
              s * (-0.33030470f + s * (0.18015894f + s * (-0.08515579f + s * 0.02084483f))));
   r = ifLess(ax, ay, kPi / 2 - r, r);
@@ -153,9 +150,8 @@ GRIDSCAN_DECODE_INLINE V atan2Approx(V y, V x) {
 
 #pragma GCC diagnostic pop
 
-// Calls f(std::integral_constant<int, K>{}) with K = n clamped to [Lo, Hi]: the kernels take their
-// step and frequency counts as constants, so their loops over them unroll and only the loop over
-// pixels remains to vectorise. Always inlined, so f is compiled in the caller's clone.
+// Calls f(std::integral_constant<int, K>{}) with K = n clamped to [Lo, Hi], so that f's loops over
+// K unroll and only its loop over pixels is left to vectorise; f is compiled in the caller's clone.
 template <int Lo, int Hi, typename F>
 GRIDSCAN_DECODE_INLINE void withCount(int n, F&& f) {
   if constexpr (Lo == Hi)
@@ -166,14 +162,14 @@ GRIDSCAN_DECODE_INLINE void withCount(int n, F&& f) {
     withCount<Lo + 1, Hi>(n, f);
 }
 
-// Unwrapping and triangulation run over a row in chunks of kChunk pixels and skip a chunk in which
-// no pixel can be valid (every one dark, saturated or without modulation: background and shadow,
-// about half of a typical view). `live` holds a flag per chunk; nullptr means every chunk is live.
+// Unwrapping and triangulation run over a row in chunks of kChunk pixels and skip the chunks in
+// which no pixel can be valid (every one dark, saturated or without modulation). A `live` row
+// holds a flag per chunk, 1 for live; nullptr means every chunk is live.
 constexpr int kChunk = 16;
 
-// Calls body(u0, n) for each live chunk and skip(u0, n) for the others. For a full chunk n is a
-// std::integral_constant, so the body's loop over it has a constant count and vectorises without
-// a remainder.
+// Calls body(u0, n) for each live chunk [u0, u0 + n) of the row and skip(u0, n) for the others. For
+// a full chunk n is a std::integral_constant, so the body's loop over it vectorises without a
+// remainder.
 template <typename Body, typename Skip>
 GRIDSCAN_DECODE_INLINE void forLiveChunks(const std::uint8_t* live, int width, Body&& body,
                                           Skip&& skip) {

@@ -1,6 +1,6 @@
 // Temporal unwrapping on one image row (internal to pipeline/decode): the wrapped phases of one
-// projector axis to the absolute projector coordinate along it. A pixel whose codes disagree gets
-// NaN, so it is invalid rather than wrong.
+// projector axis to the absolute projector coordinate along it, in projector pixels. A pixel whose
+// codes disagree gets NaN, so it is invalid rather than wrong.
 #pragma once
 
 #include <array>
@@ -15,10 +15,10 @@ namespace gridscan::detail {
 
 constexpr int kMaxFrequencies = 8;
 
-// The heterodyne levels: level 0 holds the F periods, level l + 1 the beats of level l's
-// neighbours, the top level one period covering the axis. Weights are 1/P^2 normalised per level
-// (a coordinate's noise scales with its period) times P: they weigh coordinates counted in cycles
-// of their own period. Tolerances are fractions of a cycle.
+// The heterodyne levels: level 0 holds the F periods (projector pixels), level l + 1 the beats of
+// level l's neighbours, the top level one period covering the axis. A weight is 1/P^2 normalised
+// per level, times P, since the coordinates it weighs count cycles of their own period.
+// Tolerances are fractions of a cycle.
 struct HeterodynePlan {
   std::array<std::array<float, kMaxFrequencies>, kMaxFrequencies> period{}, inverse_period{},
       weight{};
@@ -46,13 +46,13 @@ GRIDSCAN_DECODE_INLINE V cycles(V phase) {
 }
 
 // The heterodyne coordinate of one pixel, or of 16 (V = Floats, simd.h), from its F wrapped
-// phases in [-pi, pi]; NaN where a level's orders disagree. The loops over levels and frequencies
-// are unrolled (their counts are constants) so that in a row loop only the loop over pixels
-// remains, and it vectorises.
+// phases in [-pi, pi]; NaN where a level's orders disagree.
 template <int F, typename V>
 GRIDSCAN_DECODE_INLINE V heterodynePixel(const HeterodynePlan& p, const V (&phase)[F]) {
   const float top = p.period[F - 1][0];
   V f[F][F];
+  // The loops over levels and frequencies unroll (F is a constant), so that in a row loop only the
+  // loop over pixels is left, and it vectorises.
 #pragma GCC unroll 8
   for (int i = 0; i < F; ++i) f[0][i] = cycles(phase[i]);
 #pragma GCC unroll 8
