@@ -1,12 +1,10 @@
 // Normal vectors of a grid patch (paper 4.2, Eq. 6), per triangle and per point.
 //
 // Per point: the point P = ray * depth and its four neighbours give two tangents, along the row
-// (P(u+1, v) - P(u-1, v)) and along the column (P(u, v+1) - P(u, v-1)), and the normal is their
-// cross product. The tangents are differences of the real 3D points, not the paper's constant
-// grid interval dx, dy: rays are perspective and distorted. A neighbour that is missing or not
-// connected to P (connectivity.h, the rule triangulation uses) is replaced by P itself, giving a
-// one-sided difference; no difference is ever taken across a disconnected edge. With neither
-// neighbour along a row or a column there is no tangent there, and the normal is NaN.
+// (P(u+1, v) - P(u-1, v)) and along the column (P(u, v+1) - P(u, v-1)), differences of the 3D
+// points, and the normal is their cross product. A neighbour that is missing or not connected to P
+// (connectivity.h) is replaced by P itself, giving a one-sided difference; with neither neighbour
+// along a row or a column there is no tangent there, and the normal is NaN.
 //
 // Every normal is unit length and faces the camera: n . P < 0.
 #pragma once
@@ -24,8 +22,7 @@
 namespace gridscan {
 
 // Unit normals per pixel, as three float grids (x, y, z components, camera frame), NaN in all three
-// where no normal was made. Separate planes rather than xyz triples, so that the loops that write
-// and read them run on whole SIMD registers with no shuffling.
+// where no normal was made.
 struct NormalMap {
   Grid<float> x, y, z;
 

@@ -3,13 +3,10 @@
 //     a b        a = (u, v)      b = (u + 1, v)
 //     c d        c = (u, v + 1)  d = (u + 1, v + 1)
 //
-// is split along the diagonal whose ends differ less in depth (a-d on a tie, as PCL does), giving
-// the triangles (a, d, b) and (a, c, d), or (a, c, b) and (b, c, d). A triangle is made only when
-// all three of its edges are connected (connectivity.h). That one rule gives the paper's cases:
-// four valid corners make two triangles, or one or none where a depth jump cuts their edges; one
-// missing corner leaves one triangle (the chosen diagonal is then the one that avoids it); two or
-// more missing leave none. A depth jump across the chosen diagonal removes both triangles: the
-// other diagonal is not tried, since its ends differ even more.
+// is split along the diagonal whose ends differ less in depth (a-d on a tie), giving the triangles
+// (a, d, b) and (a, c, d), or (a, c, b) and (b, c, d). A triangle is made only when all three of
+// its edges are connected (connectivity.h); the other diagonal is never tried.
+// docs/grid-algorithms.md lists the cases.
 //
 // Triangles are counter-clockwise seen from the camera (their normal, by the right-hand rule,
 // points towards it), and are emitted row by row, cell by cell, first triangle first.

@@ -5,17 +5,13 @@
 // Conventions. A projector pixel (u_p, v_p) = (column, row) has its centre at integer coordinates.
 // A pattern varies along one axis only: kU (vertical fringes, the default) or kV (horizontal).
 // Along that axis, with c = u_p or v_p and P a period in projector pixels:
-//   phase pattern, step n of N:  I = 1/2 + 1/2 cos(phi(c) - delta_n),  phi = 2 pi c / P,
-//                                delta_n = 2 pi n / N, so phi = atan2(sum I_n sin delta_n,
-//                                sum I_n cos delta_n) and c = phi P / (2 pi) once unwrapped
+//   phase pattern, step n of N:  I = 1/2 + 1/2 cos(2 pi c / P - delta_n),  delta_n = 2 pi n / N
 //   Gray bit b (0 = most significant) of G: I = bit (G-1-b) of gray(k), fringe order
 //                                k = floor(c / P) clamped to 0..K-1, K = ceil(extent / P)
-//   complementary Gray bit (b = G):  I = lowest bit of gray(floor(2 c / P)); together with the G
-//                                bits it is the (G+1)-bit Gray code of the half-period order, so
-//                                the decoder can take the order from whichever code has no edge
-//                                near the pixel (Zhang et al., complementary Gray code)
-// The drive value sent to the projector is I^(1/gamma) (gamma pre-compensation; gamma = 1 is none),
-// quantised to 0..2^bits-1.
+//   complementary Gray bit (b = G):  I = lowest bit of gray(floor(2 c / P)); with the G bits, the
+//                                (G+1)-bit Gray code of the half-period order
+// docs/simulator.md says how a decoder reads them. The drive value sent to the projector is
+// I^(1/gamma) (gamma pre-compensation; gamma = 1 is none), quantised to 0..2^bits-1.
 //
 // Order of the patterns: for each axis used (kU, then kV): for the Gray codec its G Gray bits then
 // the complementary bit, then for each period (in the given order) its N steps.
