@@ -8,9 +8,9 @@ namespace gridscan {
 // FringeDecoder's constructor throws gridscan::Error when a value is outside its range.
 struct DecodeOptions {
   // The three thresholds are fractions of the camera's full scale (2^bit_depth - 1), in [0, 1], so
-  // one set suits 8- and 12-bit cameras (docs/decoding.md says why the defaults).
+  // one set suits 8- and 12-bit cameras.
   // Fringe modulation B (half the peak-to-peak amplitude of the sinusoid) below this: too little
-  // signal for a phase, kLowModulation.
+  // signal for a phase, kLowModulation (docs/decoding.md says why 0.04).
   float min_modulation = 0.04f;
   // Mean intensity A below this: too dark (projector shadow, black surface), kDark.
   float min_background = 0.02f;
