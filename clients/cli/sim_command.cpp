@@ -7,7 +7,6 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
-#include <span>
 #include <string>
 #include <vector>
 
@@ -46,14 +45,7 @@ void writePng(const std::filesystem::path& path, const Grid<Pixel>& image) {
   const cv::Mat mat(image.height(), image.width(), type, const_cast<Pixel*>(image.data()));
   std::vector<std::uint8_t> encoded;
   if (!cv::imencode(".png", mat, encoded)) throw Error(path.string() + ": cannot encode the PNG");
-  const std::span<const std::uint8_t> part(encoded);
-  writeFileAtomically(path, {&part, 1});
-}
-
-void writeText(const std::filesystem::path& path, const std::string& text) {
-  const std::span<const std::uint8_t> part(reinterpret_cast<const std::uint8_t*>(text.data()),
-                                           text.size());
-  writeFileAtomically(path, {&part, 1});
+  writeFileAtomically(path, encoded);
 }
 
 Image16 coordinateImage(const Grid<float>& coord) {
@@ -159,7 +151,7 @@ void runRender(const RenderOptions& o) {
       mask[i] = std::uint8_t(truth.state[i]) * 127 + (truth.state[i] == sim::PixelState::kValid);
     writePng(dir / "truth_mask.png", mask);
     saveRig(dir / "rig.json", rig.model());
-    writeText(dir / "render.json", info.dump(2) + "\n");
+    writeFileAtomically(dir / "render.json", info.dump(2) + "\n");
   });
 
   std::printf("gridscan sim render: scene %s, view %d, %d patterns (%s)\n", scene.name.c_str(),

@@ -17,14 +17,10 @@ constexpr int kVersion = 1;
 // `parse`.
 template <typename Parse>
 auto load(const std::filesystem::path& path, std::string_view format, Parse parse) {
-  InputFile file(path);
-  if (file.size() > kCalibrationFileMaxBytes)
-    throw Error(file.name() + ": " + std::to_string(file.size()) + " bytes, more than the " +
-                std::to_string(kCalibrationFileMaxBytes) + " a calibration file may have");
-  std::string text(file.size(), '\0');
-  file.read(text.data(), text.size());
-  const Json document = parseJson(text, file.name());
-  JsonFields root(document, file.name(), "");
+  const std::string what = path.string();
+  const Json document =
+      parseJson(readFile(path, kCalibrationFileMaxBytes, "a calibration file"), what);
+  JsonFields root(document, what, "");
   if (const std::string got = root.string("format"); got != format)
     root.fail("format", "expected \"" + std::string(format) + "\", got \"" + got + "\"");
   if (const std::int64_t got = root.integer("version", 0, INT32_MAX); got != kVersion)
@@ -36,10 +32,7 @@ auto load(const std::filesystem::path& path, std::string_view format, Parse pars
 void save(const std::filesystem::path& path, std::string_view format, Json body) {
   Json document = {{"format", format}, {"version", kVersion}};
   document.update(body);
-  const std::string text = document.dump(2) + "\n";
-  const std::span<const std::uint8_t> part(reinterpret_cast<const std::uint8_t*>(text.data()),
-                                           text.size());
-  writeFileAtomically(path, {&part, 1});
+  writeFileAtomically(path, document.dump(2) + "\n");
 }
 
 }  // namespace

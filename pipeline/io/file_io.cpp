@@ -13,8 +13,32 @@
 namespace gridscan {
 namespace {
 
+namespace fs = std::filesystem;
+
 [[noreturn]] void failErrno(const std::string& name, const char* action, int error) {
   throw Error(name + ": cannot " + action + ": " + std::strerror(error));
+}
+
+fs::path directoryOf(const fs::path& path) {
+  return path.has_parent_path() ? path.parent_path() : fs::path(".");
+}
+
+// Makes a new entry beside `path` under the first free temporary name: `create(name)` returns 0
+// or an errno value, and EEXIST moves on to the next name.
+template <typename Create>
+fs::path createBeside(const fs::path& path, const char* action, Create create) {
+  static std::atomic<unsigned> counter{0};
+  const fs::path dir = directoryOf(path);
+  for (int attempt = 0;; ++attempt) {
+    // Appended piecewise: "." + std::string trips GCC 12's -Wrestrict false positive at -O3.
+    std::string hidden(".");
+    hidden += path.filename().string();
+    hidden += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+    fs::path temp = dir / hidden;
+    const int error = create(temp);
+    if (error == 0) return temp;
+    if (error != EEXIST || attempt == 100) failErrno(path.string(), action, error);
+  }
 }
 
 }  // namespace
@@ -52,28 +76,36 @@ void InputFile::read(void* out, std::size_t size) {
   }
 }
 
-void writeFileAtomically(const std::filesystem::path& path,
-                         std::span<const std::span<const std::uint8_t>> parts) {
-  const std::string name = path.string();
-  // A hidden name beside the target, unique per process and call, so rename() stays within one
-  // file system and concurrent writers never share a temporary file.
-  static std::atomic<unsigned> counter{0};
-  const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : ".";
+std::string readFile(const std::filesystem::path& path) {
+  InputFile file(path);
+  std::string bytes(file.size(), '\0');
+  file.read(bytes.data(), bytes.size());
+  return bytes;
+}
+
+std::string readFile(const std::filesystem::path& path, std::uint64_t max_bytes,
+                     std::string_view kind) {
+  InputFile file(path);
+  if (file.size() > max_bytes)
+    throw Error(file.name() + ": " + std::to_string(file.size()) + " bytes, more than the " +
+                std::to_string(max_bytes) + " " + std::string(kind) + " may have");
+  std::string bytes(file.size(), '\0');
+  file.read(bytes.data(), bytes.size());
+  return bytes;
+}
+
+StagedFile::StagedFile(std::filesystem::path path,
+                       std::span<const std::span<const std::uint8_t>> parts)
+    : path_(std::move(path)) {
+  const std::string name = path_.string();
   int fd = -1;
-  std::filesystem::path temp;
-  for (int attempt = 0; fd < 0; ++attempt) {
-    // Appended piecewise: "." + std::string trips GCC 12's -Wrestrict false positive at -O3.
-    std::string hidden(".");
-    hidden += path.filename().string();
-    hidden += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
-    temp = dir / hidden;
+  temp_ = createBeside(path_, "create a temporary file beside it", [&fd](const fs::path& temp) {
     fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-    if (fd < 0 && (errno != EEXIST || attempt == 100))
-      failErrno(name, "create a file beside", errno);
-  }
+    return fd < 0 ? errno : 0;
+  });
   auto fail = [&](const char* action, int error) {
-    ::close(fd);
-    ::unlink(temp.c_str());
+    if (fd >= 0) ::close(fd);
+    ::unlink(temp_.c_str());
     failErrno(name, action, error);
   };
   for (const std::span<const std::uint8_t> part : parts) {
@@ -88,22 +120,51 @@ void writeFileAtomically(const std::filesystem::path& path,
     }
   }
   if (::fsync(fd) != 0) fail("sync", errno);
-  if (::close(fd) != 0) {
-    const int error = errno;
-    ::unlink(temp.c_str());
-    failErrno(name, "write", error);
-  }
-  if (::rename(temp.c_str(), path.c_str()) != 0) {
-    const int error = errno;
-    ::unlink(temp.c_str());
-    failErrno(name, "replace", error);
-  }
-  // Make the rename itself durable. The new file is already complete and in place, so a directory
-  // that cannot be synced (some file systems refuse) is not an error.
-  const int dir_fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dir_fd >= 0) {
-    ::fsync(dir_fd);
-    ::close(dir_fd);
+  const int closed = ::close(fd);
+  fd = -1;
+  if (closed != 0) fail("write", errno);
+}
+
+StagedFile::StagedFile(std::filesystem::path path, std::span<const std::uint8_t> bytes)
+    : StagedFile(std::move(path), {&bytes, 1}) {}
+
+StagedFile::StagedFile(std::filesystem::path path, std::string_view text)
+    : StagedFile(std::move(path), asBytes(text)) {}
+
+StagedFile::~StagedFile() {
+  if (!committed_) ::unlink(temp_.c_str());
+}
+
+void StagedFile::commit() {
+  if (::rename(temp_.c_str(), path_.c_str()) != 0) failErrno(path_.string(), "replace", errno);
+  committed_ = true;
+  syncDirectory(directoryOf(path_));
+}
+
+void writeFileAtomically(const std::filesystem::path& path,
+                         std::span<const std::span<const std::uint8_t>> parts) {
+  StagedFile(path, parts).commit();
+}
+
+void writeFileAtomically(const std::filesystem::path& path, std::span<const std::uint8_t> bytes) {
+  StagedFile(path, bytes).commit();
+}
+
+void writeFileAtomically(const std::filesystem::path& path, std::string_view text) {
+  StagedFile(path, text).commit();
+}
+
+std::filesystem::path makeStagingDirectory(const std::filesystem::path& path) {
+  return createBeside(path, "create a temporary directory beside it", [](const fs::path& temp) {
+    return ::mkdir(temp.c_str(), 0777) == 0 ? 0 : errno;
+  });
+}
+
+void syncDirectory(const std::filesystem::path& dir) {
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd >= 0) {
+    ::fsync(fd);
+    ::close(fd);
   }
 }
 

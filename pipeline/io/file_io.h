@@ -1,5 +1,6 @@
-// File access for the formats: reading a regular file with its size known up front, and writing a
-// file atomically. Errors are gridscan::Error naming the path.
+// File access for the formats: reading a regular file with its size known up front, and writing
+// files atomically (a temporary name beside the destination, renamed over it). Errors are
+// gridscan::Error naming the path.
 #pragma once
 
 #include <cstddef>
@@ -7,6 +8,7 @@
 #include <filesystem>
 #include <span>
 #include <string>
+#include <string_view>
 
 namespace gridscan {
 
@@ -30,10 +32,54 @@ class InputFile {
   std::string name_;
 };
 
-// Writes the concatenation of `parts` to `path` through a temporary file in the same directory that
-// is fsync'ed and renamed over `path`: a reader sees the old file or the whole new one, never part
-// of one. On failure the temporary file is removed and `path` is untouched.
+// The bytes of `text`, for the byte interfaces below and elsewhere (PNG decoding).
+inline std::span<const std::uint8_t> asBytes(std::string_view text) {
+  return {reinterpret_cast<const std::uint8_t*>(text.data()), text.size()};
+}
+
+// The whole regular file.
+std::string readFile(const std::filesystem::path& path);
+// The same, but a file larger than `max_bytes` is refused before anything is read, with
+// "<path>: N bytes, more than the <max_bytes> <kind> may have" (kind e.g. "a calibration file").
+std::string readFile(const std::filesystem::path& path, std::uint64_t max_bytes,
+                     std::string_view kind);
+
+// A file written in full under a hidden temporary name beside `path` (.<name>.tmp-<pid>-<n>,
+// unique per process and call, in the same directory so that the rename stays on one file
+// system), then renamed over `path` by commit(): a reader sees the old file or the whole new one,
+// never part of one. The constructor writes the concatenation of `parts` and fsyncs it; commit()
+// renames and fsyncs the directory. Destroyed uncommitted (an exception, a failed commit), it
+// removes the temporary file and `path` stays as it was; so files that must change together are
+// all staged before the first commit.
+class StagedFile {
+ public:
+  StagedFile(std::filesystem::path path, std::span<const std::span<const std::uint8_t>> parts);
+  StagedFile(std::filesystem::path path, std::span<const std::uint8_t> bytes);
+  StagedFile(std::filesystem::path path, std::string_view text);
+  ~StagedFile();
+  StagedFile(const StagedFile&) = delete;
+  StagedFile& operator=(const StagedFile&) = delete;
+
+  void commit();
+
+ private:
+  std::filesystem::path path_;
+  std::filesystem::path temp_;
+  bool committed_ = false;
+};
+
+// StagedFile(path, ...).commit(): the one-call atomic write, of parts, bytes or text.
 void writeFileAtomically(const std::filesystem::path& path,
                          std::span<const std::span<const std::uint8_t>> parts);
+void writeFileAtomically(const std::filesystem::path& path, std::span<const std::uint8_t> bytes);
+void writeFileAtomically(const std::filesystem::path& path, std::string_view text);
+
+// A new empty directory under a hidden temporary name beside `path`, named as StagedFile names
+// its files, for staging a tree that is then renamed into place. The caller removes it.
+std::filesystem::path makeStagingDirectory(const std::filesystem::path& path);
+
+// Makes the entries created or renamed in `dir` durable. A directory that cannot be synced (some
+// file systems refuse) is not an error: the entries themselves are complete.
+void syncDirectory(const std::filesystem::path& dir);
 
 }  // namespace gridscan

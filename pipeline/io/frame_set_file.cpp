@@ -1,10 +1,7 @@
 #include "pipeline/io/frame_set_file.h"
 
 #include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
-#include <atomic>
 #include <bit>
 #include <cerrno>
 #include <cstdint>
@@ -75,10 +72,6 @@ std::vector<std::uint8_t> encodePng(const FrameImage& frame, const std::string& 
   return encoded;
 }
 
-void writeBytes(const fs::path& path, std::span<const std::uint8_t> bytes) {
-  writeFileAtomically(path, {&bytes, 1});
-}
-
 // Removes a directory tree on scope exit unless released.
 class TreeGuard {
  public:
@@ -121,29 +114,6 @@ bool checkReplaceable(const fs::path& target) {
               ") nor empty; not replacing it");
 }
 
-fs::path makeTempDir(const fs::path& target) {
-  static std::atomic<unsigned> counter{0};
-  const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  for (int attempt = 0;; ++attempt) {
-    std::string hidden(".");
-    hidden += target.filename().string();
-    hidden += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
-    const fs::path temp = parent / hidden;
-    if (::mkdir(temp.c_str(), 0777) == 0) return temp;
-    if (errno != EEXIST || attempt == 100)
-      throw Error(target.string() +
-                  ": cannot create a directory beside it: " + std::strerror(errno));
-  }
-}
-
-void syncDirectory(const fs::path& dir) {
-  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (fd >= 0) {
-    ::fsync(fd);
-    ::close(fd);
-  }
-}
-
 // Puts the complete directory `temp` in the place of `target`. An existing target is exchanged
 // with it atomically where the file system can (renameat2 RENAME_EXCHANGE), else moved aside
 // first (and moved back if the second rename fails); the old tree is then removed.
@@ -175,16 +145,6 @@ void replaceDirectory(const fs::path& temp, const fs::path& target, bool exists)
 }
 
 // ---- reading ----
-
-std::string readSmallFile(const fs::path& path, std::size_t max_bytes, const std::string& kind) {
-  InputFile file(path);
-  if (file.size() > max_bytes)
-    throw Error(file.name() + ": " + std::to_string(file.size()) + " bytes, more than the " +
-                std::to_string(max_bytes) + " " + kind + " may have");
-  std::string bytes(file.size(), '\0');
-  file.read(bytes.data(), bytes.size());
-  return bytes;
-}
 
 std::uint32_t bigEndian32(const std::string& bytes, std::size_t at) {
   return std::uint32_t(std::uint8_t(bytes[at])) << 24 |
@@ -289,13 +249,13 @@ void writeFrameSet(const std::filesystem::path& dir, const FrameSet& frames,
     if (ec) throw Error(target.string() + ": cannot create the parent directory: " + ec.message());
   }
 
-  const fs::path temp = makeTempDir(target);
+  const fs::path temp = makeStagingDirectory(target);
   TreeGuard guard(temp);
   Json list = Json::array();
   for (int k = 0; k < int(frames.frames.size()); ++k) {
     const FrameImage& frame = frames.frames[std::size_t(k)];
     const std::string name = frameName(k);
-    writeBytes(temp / name, encodePng(frame, (target / name).string()));
+    writeFileAtomically(temp / name, encodePng(frame, (target / name).string()));
     list.push_back({{"file", name}, {"pattern", k}, {"crc32", hex8(frameCrc(frame))}});
   }
   PatchMetadata metadata = frames.metadata;
@@ -309,7 +269,7 @@ void writeFrameSet(const std::filesystem::path& dir, const FrameSet& frames,
                          {"metadata", toJson(metadata)},
                          {"frames", list}};
   const std::string text = document.dump(2) + "\n";
-  writeBytes(temp / kJsonName, {reinterpret_cast<const std::uint8_t*>(text.data()), text.size()});
+  writeFileAtomically(temp / kJsonName, text);
   if (extra) extra(temp);
   syncDirectory(temp);
 
@@ -334,7 +294,7 @@ FrameSet readFrameSet(const std::filesystem::path& dir) {
     throw Error(json_path.string() + ": missing; " + dir.string() + " is not a frame set");
   const std::string what = json_path.string();
   const Json document =
-      parseJson(readSmallFile(json_path, kFrameSetJsonMaxBytes, "a frames.json"), what);
+      parseJson(readFile(json_path, kFrameSetJsonMaxBytes, "a frames.json"), what);
 
   JsonFields root(document, what, "");
   if (const std::string got = root.string("format"); got != kFormat)
@@ -394,7 +354,7 @@ FrameSet readFrameSet(const std::filesystem::path& dir) {
     const std::string png = path.string();
     if (!fs::exists(fs::symlink_status(path, ec)))
       throw Error(png + ": missing (frame " + std::to_string(k) + " of " + what + ")");
-    const std::string bytes = readSmallFile(path, max_png_bytes, "a frame PNG of this size");
+    const std::string bytes = readFile(path, max_png_bytes, "a frame PNG of this size");
     checkPngHeader(bytes, png, width, height, eight ? 8 : 16);
     FrameImage frame = eight ? FrameImage(decodePng<std::uint8_t>(bytes, png, width, height))
                              : FrameImage(decodePng<std::uint16_t>(bytes, png, width, height));

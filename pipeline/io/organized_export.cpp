@@ -31,13 +31,6 @@ std::string number(double value) {
   return std::string(text, result.ptr);
 }
 
-std::string readWholeFile(const fs::path& path) {
-  InputFile file(path);
-  std::string bytes(file.size(), '\0');
-  file.read(bytes.data(), bytes.size());
-  return bytes;
-}
-
 template <typename T>
 T parseNumber(const std::string& text, const std::string& what, const std::string& key) {
   T value{};
@@ -90,7 +83,7 @@ void writeOrganizedPcd(const std::filesystem::path& path, const DepthPatch& patc
 
 OrganizedPcd readOrganizedPcd(const std::filesystem::path& path) {
   const std::string what = "PCD file " + path.string();
-  const std::string bytes = readWholeFile(path);
+  const std::string bytes = readFile(path);
 
   // Header lines up to and including DATA; '#' lines are comments.
   std::map<std::string, std::vector<std::string>> header;

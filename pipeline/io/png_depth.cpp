@@ -1,14 +1,8 @@
 #include "pipeline/io/png_depth.h"
 
-#include <unistd.h>
-
 #include <algorithm>
-#include <atomic>
-#include <cerrno>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
-#include <cstring>
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -20,55 +14,12 @@
 #include <vector>
 
 #include "pipeline/core/error.h"
+#include "pipeline/io/file_io.h"
 
 namespace gridscan {
 namespace {
 
 namespace fs = std::filesystem;
-
-// A file staged under a hidden temporary name beside its destination: the constructor writes and
-// fsyncs all of `bytes`, commit() renames it over the destination, and the destructor removes it
-// unless committed. (file_io's writeFileAtomically renames each file as soon as it is written, but
-// a PNG and its camera file must change together, so both are staged before either is renamed.)
-class StagedFile {
- public:
-  StagedFile(fs::path path, std::span<const char> bytes, const std::string& what)
-      : path_(std::move(path)), what_(what) {
-    static std::atomic<unsigned> counter{0};
-    temp_ = path_.parent_path() / ("." + path_.filename().string() + ".tmp-" +
-                                   std::to_string(::getpid()) + "-" + std::to_string(counter++));
-    std::FILE* file = std::fopen(temp_.c_str(), "wbx");
-    if (!file)
-      throw Error(what_ + ": cannot create " + temp_.string() + ": " + std::strerror(errno));
-    const bool written = std::fwrite(bytes.data(), 1, bytes.size(), file) == bytes.size() &&
-                         std::fflush(file) == 0 && ::fsync(::fileno(file)) == 0;
-    const int error = errno;
-    if (std::fclose(file) != 0 || !written) {
-      std::error_code ignored;
-      fs::remove(temp_, ignored);
-      throw Error(what_ + ": cannot write " + temp_.string() + ": " + std::strerror(error));
-    }
-  }
-  StagedFile(const StagedFile&) = delete;
-  StagedFile& operator=(const StagedFile&) = delete;
-  ~StagedFile() {
-    std::error_code ignored;
-    if (!committed_) fs::remove(temp_, ignored);
-  }
-
-  void commit() {
-    std::error_code ec;
-    fs::rename(temp_, path_, ec);
-    if (ec) throw Error(what_ + ": cannot replace " + path_.string() + ": " + ec.message());
-    committed_ = true;
-  }
-
- private:
-  fs::path path_;
-  fs::path temp_;
-  std::string what_;
-  bool committed_ = false;
-};
 
 constexpr double kUnitsMm[] = {0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0};
 constexpr double kMaxValue = 65535;
@@ -238,9 +189,9 @@ void writePngDepth(const std::filesystem::path& png, const DepthPatch& patch, do
     throw Error(what + ": OpenCV cannot encode PNG: " + e.what());
   }
 
-  const std::string camera_json = cameraJson(patch, unit);
-  StagedFile camera(pngDepthCameraPath(png), camera_json, what);
-  StagedFile image(png, {reinterpret_cast<const char*>(encoded.data()), encoded.size()}, what);
+  // Both files are staged before either is renamed, so a failure leaves the earlier pair.
+  StagedFile camera(pngDepthCameraPath(png), cameraJson(patch, unit));
+  StagedFile image(png, std::span<const std::uint8_t>(encoded));
   camera.commit();
   image.commit();
 }

@@ -14,6 +14,7 @@
 #include "pipeline/core/error.h"
 #include "pipeline/decode/frame_set.h"
 #include "pipeline/io/checksum.h"
+#include "pipeline/io/file_io.h"
 #include "pipeline/io/frame_set_file.h"
 #include "tests/support/error_text.h"
 
@@ -191,6 +192,27 @@ TEST_F(FrameSetFile, FailedOverwriteLeavesTheOriginal) {
   broken.metadata.pattern = "nt";  // not the sequence
   EXPECT_THROW(writeFrameSet(dir, broken), Error);
   expectSameFrames(original, readFrameSet(dir));
+  EXPECT_TRUE(strays().empty());
+}
+
+TEST_F(FrameSetFile, ExtraFilesAppearWithTheFramesOrNotAtAll) {
+  const FrameSet original = makeSet(8);
+  writeFrameSet(dir, original);
+  const FrameSet second = makeSet(8, 9);
+  EXPECT_THROW(writeFrameSet(dir, second,
+                             [](const fs::path& staging) {
+                               writeFileAtomically(staging / "truth.txt", "half");
+                               throw Error("the truth failed");
+                             }),
+               Error);
+  expectSameFrames(original, readFrameSet(dir));
+  EXPECT_FALSE(fs::exists(dir / "truth.txt"));
+  EXPECT_TRUE(strays().empty());
+
+  writeFrameSet(dir, second,
+                [](const fs::path& staging) { writeFileAtomically(staging / "truth.txt", "all"); });
+  expectSameFrames(second, readFrameSet(dir));
+  EXPECT_EQ(readFile(dir / "truth.txt"), "all");
   EXPECT_TRUE(strays().empty());
 }
 
