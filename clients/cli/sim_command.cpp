@@ -6,9 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <string>
-#include <vector>
 
 #include "clients/cli/commands.h"
 #include "pipeline/core/error.h"
@@ -17,6 +15,7 @@
 #include "pipeline/io/file_io.h"
 #include "pipeline/io/frame_set_file.h"
 #include "pipeline/io/gsp_file.h"
+#include "pipeline/io/png_image.h"
 #include "pipeline/patterns/pattern_sequence.h"
 #include "sim/frame_set_render.h"
 #include "sim/scene/named_scenes.h"
@@ -38,15 +37,6 @@ struct RenderOptions {
 
 // Projector coordinates in 16-bit PNG: value = (c + 1) * 32, so 1/32 px steps and 0 = no value.
 constexpr double kCoordScale = 32;
-
-template <typename Pixel>
-void writePng(const std::filesystem::path& path, const Grid<Pixel>& image) {
-  const int type = sizeof(Pixel) == 1 ? CV_8UC1 : CV_16UC1;
-  const cv::Mat mat(image.height(), image.width(), type, const_cast<Pixel*>(image.data()));
-  std::vector<std::uint8_t> encoded;
-  if (!cv::imencode(".png", mat, encoded)) throw Error(path.string() + ": cannot encode the PNG");
-  writeFileAtomically(path, encoded);
-}
 
 Image16 coordinateImage(const Grid<float>& coord) {
   Image16 out(coord.width(), coord.height(), 0);

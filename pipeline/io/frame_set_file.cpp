@@ -7,8 +7,6 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <set>
 #include <span>
 #include <string>
@@ -19,6 +17,7 @@
 #include "pipeline/io/checksum.h"
 #include "pipeline/io/file_io.h"
 #include "pipeline/io/model_json.h"
+#include "pipeline/io/png_image.h"
 
 namespace gridscan {
 namespace {
@@ -53,24 +52,6 @@ std::string frameName(int k) {
 }
 
 // ---- writing ----
-
-std::vector<std::uint8_t> encodePng(const FrameImage& frame, const std::string& what) {
-  std::vector<std::uint8_t> encoded;
-  std::visit(
-      [&](const auto& image) {
-        using Pixel = std::remove_const_t<std::remove_reference_t<decltype(image[0])>>;
-        const int type = sizeof(Pixel) == 1 ? CV_8UC1 : CV_16UC1;
-        try {
-          const cv::Mat mat(image.height(), image.width(), type, const_cast<Pixel*>(image.data()));
-          if (!cv::imencode(".png", mat, encoded, {cv::IMWRITE_PNG_COMPRESSION, 1}))
-            throw Error(what + ": OpenCV cannot encode the PNG");
-        } catch (const cv::Exception& e) {
-          throw Error(what + ": OpenCV cannot encode the PNG: " + e.what());
-        }
-      },
-      frame);
-  return encoded;
-}
 
 // Removes a directory tree on scope exit unless released.
 class TreeGuard {
@@ -146,53 +127,15 @@ void replaceDirectory(const fs::path& temp, const fs::path& target, bool exists)
 
 // ---- reading ----
 
-std::uint32_t bigEndian32(const std::string& bytes, std::size_t at) {
-  return std::uint32_t(std::uint8_t(bytes[at])) << 24 |
-         std::uint32_t(std::uint8_t(bytes[at + 1])) << 16 |
-         std::uint32_t(std::uint8_t(bytes[at + 2])) << 8 |
-         std::uint32_t(std::uint8_t(bytes[at + 3]));
-}
-
-// Checks the PNG signature and IHDR chunk before anything is decoded.
-void checkPngHeader(const std::string& bytes, const std::string& what, int width, int height,
-                    int png_bits) {
-  static const char kSignature[] = "\x89PNG\r\n\x1a\n";
-  if (bytes.size() < 33 || bytes.compare(0, 8, kSignature, 8) != 0)
-    throw Error(what + ": not a PNG file");
-  if (bigEndian32(bytes, 8) != 13 || bytes.compare(12, 4, "IHDR") != 0)
-    throw Error(what + ": broken PNG (no IHDR chunk first)");
-  const std::uint32_t w = bigEndian32(bytes, 16), h = bigEndian32(bytes, 20);
-  const int bits = std::uint8_t(bytes[24]), color = std::uint8_t(bytes[25]);
-  if (w != std::uint32_t(width) || h != std::uint32_t(height))
-    throw Error(what + ": the image is " + std::to_string(w) + "x" + std::to_string(h) + ", " +
-                kJsonName + " says " + sizeText(width, height));
-  if (color != 0)
-    throw Error(what + ": not a grayscale PNG (colour type " + std::to_string(color) +
-                "); frames are single-channel");
-  if (bits != png_bits)
-    throw Error(what + ": a " + std::to_string(bits) + "-bit PNG, but the frame set's bit depth " +
-                "needs " + std::to_string(png_bits) + "-bit PNGs");
-}
-
-template <typename Pixel>
-Grid<Pixel> decodePng(const std::string& bytes, const std::string& what, int width, int height) {
-  constexpr int type = sizeof(Pixel) == 1 ? CV_8UC1 : CV_16UC1;
-  cv::Mat mat;
-  try {
-    const cv::Mat buffer(1, int(bytes.size()), CV_8UC1,
-                         const_cast<char*>(static_cast<const char*>(bytes.data())));
-    mat = cv::imdecode(buffer, cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception& e) {
-    throw Error(what + ": cannot decode the PNG: " + e.what());
-  }
-  if (mat.empty()) throw Error(what + ": cannot decode the PNG (truncated or corrupt)");
-  if (mat.type() != type || mat.cols != width || mat.rows != height)
-    throw Error(what + ": the PNG decodes to an unexpected image (" + sizeText(mat.cols, mat.rows) +
-                ", " + std::to_string(mat.channels()) + " channels)");
-  Grid<Pixel> image(width, height);
-  for (int v = 0; v < height; ++v)
-    std::memcpy(image.row(v), mat.ptr<Pixel>(v), std::size_t(width) * sizeof(Pixel));
-  return image;
+// Checks the PNG's IHDR against frames.json before anything is decoded; decodePng8/16 check the
+// rest (grayscale, the bit depth).
+void checkPngSize(std::span<const std::uint8_t> bytes, const std::string& what, int width,
+                  int height) {
+  const PngHeader header = readPngHeader(bytes, what);
+  if (header.width != std::uint32_t(width) || header.height != std::uint32_t(height))
+    throw Error(what + ": the image is " + std::to_string(header.width) + "x" +
+                std::to_string(header.height) + ", " + kJsonName + " says " +
+                sizeText(width, height));
 }
 
 void checkFileName(JsonFields& entry, const std::string& name) {
@@ -255,7 +198,7 @@ void writeFrameSet(const std::filesystem::path& dir, const FrameSet& frames,
   for (int k = 0; k < int(frames.frames.size()); ++k) {
     const FrameImage& frame = frames.frames[std::size_t(k)];
     const std::string name = frameName(k);
-    writeFileAtomically(temp / name, encodePng(frame, (target / name).string()));
+    std::visit([&](const auto& image) { writePng(temp / name, image); }, frame);
     list.push_back({{"file", name}, {"pattern", k}, {"crc32", hex8(frameCrc(frame))}});
   }
   PatchMetadata metadata = frames.metadata;
@@ -354,10 +297,11 @@ FrameSet readFrameSet(const std::filesystem::path& dir) {
     const std::string png = path.string();
     if (!fs::exists(fs::symlink_status(path, ec)))
       throw Error(png + ": missing (frame " + std::to_string(k) + " of " + what + ")");
-    const std::string bytes = readFile(path, max_png_bytes, "a frame PNG of this size");
-    checkPngHeader(bytes, png, width, height, eight ? 8 : 16);
-    FrameImage frame = eight ? FrameImage(decodePng<std::uint8_t>(bytes, png, width, height))
-                             : FrameImage(decodePng<std::uint16_t>(bytes, png, width, height));
+    const std::string file = readFile(path, max_png_bytes, "a frame PNG of this size");
+    const std::span<const std::uint8_t> bytes = asBytes(file);
+    checkPngSize(bytes, png, width, height);
+    FrameImage frame =
+        eight ? FrameImage(decodePng8(bytes, png)) : FrameImage(decodePng16(bytes, png));
     if (const std::uint32_t crc = frameCrc(frame); crc != entries[k].crc)
       throw Error(png + ": the samples' CRC-32 is " + hex8(crc) + ", " + kJsonName + " says " +
                   hex8(entries[k].crc) + " (the file was changed or damaged)");

@@ -6,8 +6,6 @@
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <span>
 #include <sstream>
 #include <string>
@@ -15,6 +13,7 @@
 
 #include "pipeline/core/error.h"
 #include "pipeline/io/file_io.h"
+#include "pipeline/io/png_image.h"
 
 namespace gridscan {
 namespace {
@@ -181,17 +180,10 @@ void writePngDepth(const std::filesystem::path& png, const DepthPatch& patch, do
                     ", which would read as no point at the unit " + mm(unit));
       values(u, v) = std::uint16_t(value);
     }
-  std::vector<uchar> encoded;
-  try {
-    const cv::Mat image(patch.height(), patch.width(), CV_16UC1, values.data());
-    if (!cv::imencode(".png", image, encoded)) throw Error(what + ": OpenCV cannot encode PNG");
-  } catch (const cv::Exception& e) {
-    throw Error(what + ": OpenCV cannot encode PNG: " + e.what());
-  }
-
   // Both files are staged before either is renamed, so a failure leaves the earlier pair.
+  const std::vector<std::uint8_t> encoded = encodePng(values, what);
   StagedFile camera(pngDepthCameraPath(png), cameraJson(patch, unit));
-  StagedFile image(png, std::span<const std::uint8_t>(encoded));
+  StagedFile image(png, encoded);
   camera.commit();
   image.commit();
 }
@@ -202,28 +194,23 @@ PngDepth readPngDepth(const std::filesystem::path& png) {
   if (!fs::is_regular_file(png, ec)) throw Error(what + ": no such file");
   const CameraFile camera = readCameraJson(pngDepthCameraPath(png));
 
-  cv::Mat image;
-  try {
-    image = cv::imread(png.string(), cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception& e) {
-    throw Error(what + ": cannot decode: " + e.what());
-  }
-  if (image.empty()) throw Error(what + ": not a readable image");
-  if (image.type() != CV_16UC1) throw Error(what + ": not a 16-bit grayscale image");
-  if (image.cols != camera.intrinsics.width || image.rows != camera.intrinsics.height)
-    throw Error(what + ": the image is " + std::to_string(image.cols) + "x" +
-                std::to_string(image.rows) + " but its camera file says " +
-                std::to_string(camera.intrinsics.width) + "x" +
-                std::to_string(camera.intrinsics.height));
+  const std::string bytes = readFile(png);
+  const std::span<const std::uint8_t> data = asBytes(bytes);
+  // The size is checked before anything is decoded.
+  const PngHeader header = readPngHeader(data, what);
+  const auto width = std::uint32_t(camera.intrinsics.width);
+  const auto height = std::uint32_t(camera.intrinsics.height);
+  if (header.width != width || header.height != height)
+    throw Error(what + ": the image is " + std::to_string(header.width) + "x" +
+                std::to_string(header.height) + " but its camera file says " +
+                std::to_string(width) + "x" + std::to_string(height));
+  const Image16 image = decodePng16(data, what);
 
-  PngDepth out{Grid<float>(image.cols, image.rows), camera.unit_mm, camera.intrinsics,
+  PngDepth out{Grid<float>(image.width(), image.height()), camera.unit_mm, camera.intrinsics,
                camera.camera_to_world};
-  for (int v = 0; v < image.rows; ++v) {
-    const std::uint16_t* row = image.ptr<std::uint16_t>(v);
-    for (int u = 0; u < image.cols; ++u)
-      out.depth_mm(u, v) = row[u] == 0 ? std::numeric_limits<float>::quiet_NaN()
-                                       : float(double(row[u]) * camera.unit_mm);
-  }
+  for (std::size_t i = 0; i < image.size(); ++i)
+    out.depth_mm[i] = image[i] == 0 ? std::numeric_limits<float>::quiet_NaN()
+                                    : float(double(image[i]) * camera.unit_mm);
   return out;
 }
 

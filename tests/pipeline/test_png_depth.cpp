@@ -222,7 +222,7 @@ TEST(PngDepth, ReadErrorsNameTheProblem) {
   expectError(dir / "eight.png", "16-bit grayscale");
   std::ofstream(dir / "text.png") << "not a png";
   fs::copy_file(json, pngDepthCameraPath(dir / "text.png"));
-  expectError(dir / "text.png", "not a readable image");
+  expectError(dir / "text.png", "not a PNG file");
 }
 
 }  // namespace
