@@ -1,5 +1,5 @@
 // Binary little-endian PLY exports: a patch's points, a GridMesh over a patch, and a general
-// triangle mesh; plus readPly, enough to read these files back (tests and verification).
+// triangle mesh. ply_read.h reads them back.
 // Coordinates are millimetres, float32. Every write goes to a temporary file beside the destination
 // and is renamed over it, so no reader ever sees a half-written file.
 #pragma once
@@ -9,7 +9,6 @@
 #include <cstdint>
 #include <filesystem>
 #include <span>
-#include <vector>
 
 #include "pipeline/core/depth_patch.h"
 #include "pipeline/geometry/grid_mesh.h"
@@ -46,19 +45,5 @@ void writePlyMesh(const std::filesystem::path& path, const DepthPatch& patch, co
 void writePlyMesh(const std::filesystem::path& path, std::span<const Eigen::Vector3f> vertices,
                   std::span<const std::array<std::uint32_t, 3>> faces,
                   std::span<const Eigen::Vector3f> normals = {});
-
-struct PlyData {
-  std::vector<Eigen::Vector3f> vertices;
-  std::vector<Eigen::Vector3f> normals;             // empty when the file has no nx ny nz
-  std::vector<float> intensity;                     // empty when the file has no intensity
-  std::vector<std::array<std::uint32_t, 3>> faces;  // empty when the file has no face element
-};
-
-// Reads a binary little-endian PLY with a vertex element (x y z of any numeric type, optional
-// nx ny nz and intensity; other scalar properties are skipped) and an optional face element of
-// triangles. Throws gridscan::Error naming the file and the problem for anything else: another
-// format, a count the file is too short for, a polygon that is not a triangle, an index out of
-// range, trailing bytes.
-PlyData readPly(const std::filesystem::path& path);
 
 }  // namespace gridscan

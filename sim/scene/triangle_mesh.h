@@ -1,7 +1,5 @@
-// TriangleMesh and its PLY reader. PLY: ascii or binary_little_endian 1.0; a "vertex" element with
-// float or double x, y, z (other properties skipped) and a "face" element whose first list
-// property (vertex_indices or vertex_index) holds the polygons, fan-triangulated. Other elements
-// are skipped.
+// TriangleMesh, a scene shape, and its loader from PLY through readPly (pipeline/io/ply_read.h
+// says what it reads: ascii or binary_little_endian, polygons fan-triangulated).
 #pragma once
 
 #include <Eigen/Core>
@@ -11,6 +9,8 @@
 #include <string_view>
 #include <vector>
 
+#include "pipeline/io/ply_read.h"
+
 namespace gridscan::sim {
 
 struct TriangleMesh {
@@ -18,10 +18,12 @@ struct TriangleMesh {
   std::vector<std::array<std::uint32_t, 3>> triangles;
 };
 
-// Throws gridscan::Error naming the file and what is wrong: not a PLY file, an unsupported format,
-// a missing vertex coordinate, a truncated or malformed body, a face index out of range, no faces.
+// The mesh of a parsed PLY file, which must have at least one face and only finite vertex
+// coordinates (the ray caster needs both). Throws gridscan::Error "<what>: <problem>" otherwise.
+TriangleMesh meshFromPly(PlyData ply, std::string_view what);
+
+// readPly, then meshFromPly. Throws gridscan::Error naming the file for all of readPly's faults
+// and the mesh's.
 TriangleMesh loadPly(const std::filesystem::path& path);
-// The same from a file's bytes; `what` names them in errors.
-TriangleMesh parsePly(std::string_view bytes, std::string_view what);
 
 }  // namespace gridscan::sim

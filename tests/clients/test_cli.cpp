@@ -19,7 +19,7 @@
 #include "pipeline/geometry/triangulate.h"
 #include "pipeline/io/frame_set_file.h"
 #include "pipeline/io/gsp_file.h"
-#include "pipeline/io/ply_export.h"
+#include "pipeline/io/ply_read.h"
 #include "tests/support/error_text.h"
 
 namespace gridscan {

@@ -1,4 +1,5 @@
-// PLY exports: points and meshes written from patches and general meshes, read back by readPly.
+// PLY exports: points and meshes written from patches and general meshes, read back by readPly
+// (whose own tests are test_ply_read.cpp).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,6 +12,7 @@
 
 #include "pipeline/core/error.h"
 #include "pipeline/io/ply_export.h"
+#include "pipeline/io/ply_read.h"
 #include "sim/default_rig.h"
 #include "sim/sphere_on_plane.h"
 
@@ -256,7 +258,7 @@ void writeBytes(const fs::path& path, const std::string& bytes) {
   std::ofstream(path, std::ios::binary) << bytes;
 }
 
-TEST(PlyRead, TruncatedOrPaddedFilesThrow) {
+TEST(PlyMesh, TruncatedOrPaddedExportsDoNotRead) {
   const DepthPatch patch = smallPatch();
   GridMesh mesh{patch.width(),
                 patch.height(),
@@ -273,50 +275,6 @@ TEST(PlyRead, TruncatedOrPaddedFilesThrow) {
   }
   writeBytes(dir / "long.ply", bytes + "x");
   EXPECT_THROW(readPly(dir / "long.ply"), Error);
-}
-
-TEST(PlyRead, MalformedHeadersThrow) {
-  const fs::path dir = testDir();
-  const std::string body(24, '\0');
-  const std::vector<std::string> headers{
-      "not a ply\n",
-      "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
-      "property float z\nend_header\n",
-      "ply\nformat binary_big_endian 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
-      "property float z\nend_header\n",
-      // A count far beyond the file: must fail before allocating.
-      "ply\nformat binary_little_endian 1.0\nelement vertex 100000000000000\nproperty float x\n"
-      "property float y\nproperty float z\nend_header\n",
-      "ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty float x\n"
-      "property float y\nend_header\n",
-      "ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
-      "property float z\n",
-      "ply\nformat binary_little_endian 1.0\nelement vertex two\nproperty float x\n"
-      "property float y\nproperty float z\nend_header\n",
-      "ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty half x\nproperty float y\n"
-      "property float z\nend_header\n",
-  };
-  for (const std::string& header : headers) {
-    writeBytes(dir / "bad.ply", header + body);
-    EXPECT_THROW(readPly(dir / "bad.ply"), Error) << header;
-  }
-  EXPECT_THROW(readPly(dir / "missing.ply"), Error);
-
-  // A quad face, and a triangle pointing past the vertices.
-  const std::string face_header =
-      "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
-      "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
-  const std::string vertices(36, '\0');
-  std::string quad = face_header + vertices + '\4' + std::string(16, '\0');
-  writeBytes(dir / "quad.ply", quad);
-  EXPECT_THROW(readPly(dir / "quad.ply"), Error);
-  std::string past = face_header + vertices + '\3';
-  for (const std::int32_t index : {0, 1, 2}) past.append(reinterpret_cast<const char*>(&index), 4);
-  writeBytes(dir / "triangle.ply", past);
-  EXPECT_EQ(readPly(dir / "triangle.ply").faces.size(), 1u) << "the hand-made file itself is fine";
-  past[past.size() - 4] = 5;
-  writeBytes(dir / "past.ply", past);
-  EXPECT_THROW(readPly(dir / "past.ply"), Error);
 }
 
 }  // namespace
