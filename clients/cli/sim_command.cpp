@@ -6,10 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <span>
 #include <string>
-#include <vector>
 
 #include "clients/cli/commands.h"
 #include "pipeline/core/error.h"
@@ -18,6 +15,7 @@
 #include "pipeline/io/file_io.h"
 #include "pipeline/io/frame_set_file.h"
 #include "pipeline/io/gsp_file.h"
+#include "pipeline/io/png_image.h"
 #include "pipeline/patterns/pattern_sequence.h"
 #include "sim/frame_set_render.h"
 #include "sim/scene/named_scenes.h"
@@ -39,22 +37,6 @@ struct RenderOptions {
 
 // Projector coordinates in 16-bit PNG: value = (c + 1) * 32, so 1/32 px steps and 0 = no value.
 constexpr double kCoordScale = 32;
-
-template <typename Pixel>
-void writePng(const std::filesystem::path& path, const Grid<Pixel>& image) {
-  const int type = sizeof(Pixel) == 1 ? CV_8UC1 : CV_16UC1;
-  const cv::Mat mat(image.height(), image.width(), type, const_cast<Pixel*>(image.data()));
-  std::vector<std::uint8_t> encoded;
-  if (!cv::imencode(".png", mat, encoded)) throw Error(path.string() + ": cannot encode the PNG");
-  const std::span<const std::uint8_t> part(encoded);
-  writeFileAtomically(path, {&part, 1});
-}
-
-void writeText(const std::filesystem::path& path, const std::string& text) {
-  const std::span<const std::uint8_t> part(reinterpret_cast<const std::uint8_t*>(text.data()),
-                                           text.size());
-  writeFileAtomically(path, {&part, 1});
-}
 
 Image16 coordinateImage(const Grid<float>& coord) {
   Image16 out(coord.width(), coord.height(), 0);
@@ -159,7 +141,7 @@ void runRender(const RenderOptions& o) {
       mask[i] = std::uint8_t(truth.state[i]) * 127 + (truth.state[i] == sim::PixelState::kValid);
     writePng(dir / "truth_mask.png", mask);
     saveRig(dir / "rig.json", rig.model());
-    writeText(dir / "render.json", info.dump(2) + "\n");
+    writeFileAtomically(dir / "render.json", info.dump(2) + "\n");
   });
 
   std::printf("gridscan sim render: scene %s, view %d, %d patterns (%s)\n", scene.name.c_str(),
