@@ -6,7 +6,7 @@
 // step per pattern: the projector's light (the pattern's levels through the projector's gamma,
 // black level and contrast, blurred by its defocus) looked up at the pixel's projector coordinate,
 // times albedo and geometry, plus ambient, with sensor noise, saturation and quantisation
-// (the radiometry is in sim/rig.h). No interreflections.
+// (the radiometry is in docs/simulator.md). No interreflections.
 //
 // render() is const and safe to call from several threads at once. Noise is reproducible: the same
 // (pattern index, seed) gives the same image; different indices or seeds give independent noise.

@@ -37,8 +37,6 @@ function(gridscan_test_suite name folder)
   if(arg_RUNS)
     add_dependencies(${name} ${arg_RUNS})
   endif()
-  # Until every test reads the scratch directory through tmpDir(), some take it as a macro.
-  target_compile_definitions(${name} PRIVATE GRIDSCAN_TEST_TMP="${test_tmp}")
   gtest_discover_tests(${name} PROPERTIES LABELS ${folder} DISCOVERY_TIMEOUT 60)
 endfunction()
 

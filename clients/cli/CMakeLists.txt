@@ -1,8 +1,7 @@
 # `gridscan`, the command-line client. Its demo and sim commands are built on the simulator and
 # come with GRIDSCAN_WITH_SIMULATOR; without it the program carries no ray tracer.
 add_executable(gridscan main.cpp decode_command.cpp decode_summary.cpp)
-target_link_libraries(gridscan PRIVATE gridscan_pipeline CLI11::CLI11 gridscan_opencv
-  nlohmann_json::nlohmann_json)
+target_link_libraries(gridscan PRIVATE gridscan_pipeline CLI11::CLI11 nlohmann_json::nlohmann_json)
 if(GRIDSCAN_WITH_SIMULATOR)
   target_sources(gridscan PRIVATE demo_command.cpp sim_command.cpp)
   target_compile_definitions(gridscan PRIVATE GRIDSCAN_WITH_SIMULATOR)

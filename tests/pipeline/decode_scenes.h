@@ -33,8 +33,9 @@ inline sim::RigSpec rigOfWidth(int width, int bit_depth) {
   return rig;
 }
 
-// The variance of one sample (DN^2) of mean `mean_dn` under sim/rig.h's noise model: shot noise
-// of the electrons, read noise, and the camera's rounding to whole DN (1/12).
+// The variance of one sample (DN^2) of mean `mean_dn` under the simulator's noise model
+// (docs/simulator.md): shot noise of the electrons, read noise, and the camera's rounding to whole
+// DN (1/12).
 inline double sampleVariance(const sim::RigSpec& rig, double mean_dn) {
   const double dn_per_e =
       rig.camera.gain * ((1 << rig.camera.bit_depth) - 1) / rig.camera.full_well_e;

@@ -12,6 +12,7 @@
 #include "pipeline/io/calibration_file.h"
 #include "sim/default_rig.h"
 #include "tests/support/error_text.h"
+#include "tests/support/test_dir.h"
 
 namespace gridscan {
 namespace {
@@ -44,12 +45,7 @@ class CalibrationFile : public ::testing::Test {
   static void SetUpTestSuite() { camera_ = CameraModel::shared(sim::defaultCameraIntrinsics()); }
   static void TearDownTestSuite() { camera_.reset(); }
 
-  void SetUp() override {
-    dir = fs::path(GRIDSCAN_TEST_TMP) / "calibration" /
-          ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
+  void SetUp() override { dir = testing::freshTestDir(); }
 
   fs::path write(const std::string& name, const std::string& text) {
     const fs::path path = dir / name;

@@ -1,5 +1,6 @@
-// The decoder against the simulator's truth. Tolerances come from the noise model (sim/rig.h):
-// the phase floor sigma_phi = sqrt(2/N) sigma / B, carried through unwrapping and triangulation.
+// The decoder against the simulator's truth. Tolerances come from the noise model
+// (docs/simulator.md): the phase floor sigma_phi = sqrt(2/N) sigma / B, carried through unwrapping
+// and triangulation.
 #include <gtest/gtest.h>
 
 #include <cmath>

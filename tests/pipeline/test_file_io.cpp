@@ -15,6 +15,7 @@
 #include "pipeline/core/error.h"
 #include "pipeline/io/file_io.h"
 #include "tests/support/error_text.h"
+#include "tests/support/test_dir.h"
 
 namespace gridscan {
 namespace {
@@ -24,12 +25,7 @@ using testing::errorOf;
 
 class FileIo : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir = fs::path(GRIDSCAN_TEST_TMP) / "file_io" /
-          ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
+  void SetUp() override { dir = testing::freshTestDir(); }
 
   std::vector<std::string> names() const {
     std::vector<std::string> out;

@@ -17,6 +17,7 @@
 #include "pipeline/io/file_io.h"
 #include "pipeline/io/frame_set_file.h"
 #include "tests/support/error_text.h"
+#include "tests/support/test_dir.h"
 
 namespace gridscan {
 namespace {
@@ -80,10 +81,7 @@ void expectSameFrames(const FrameSet& a, const FrameSet& b) {
 class FrameSetFile : public ::testing::Test {
  protected:
   void SetUp() override {
-    root = fs::path(GRIDSCAN_TEST_TMP) / "frame_set_file" /
-           ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    fs::remove_all(root);
-    fs::create_directories(root);
+    root = testing::freshTestDir();
     dir = root / "set";
   }
 

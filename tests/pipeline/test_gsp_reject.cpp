@@ -15,6 +15,7 @@
 #include "pipeline/io/gsp_file.h"
 #include "pipeline/io/gsp_format.h"
 #include "tests/support/error_text.h"
+#include "tests/support/test_dir.h"
 
 namespace gridscan {
 namespace {
@@ -299,8 +300,7 @@ TEST_F(GspReject, WireMessages) {
 }
 
 TEST_F(GspReject, FileErrorsNameThePath) {
-  const fs::path dir = fs::path(GRIDSCAN_TEST_TMP) / "gsp_reject";
-  fs::create_directories(dir);
+  const fs::path dir = testing::freshTestDir();
   const Bytes file = fileOf(raw);
   for (const std::size_t size :
        {std::size_t(0), std::size_t(7), std::size_t(12), std::size_t(100), file.size() - 1}) {

@@ -12,6 +12,7 @@
 #include "pipeline/io/gsp_format.h"
 #include "sim/default_rig.h"
 #include "sim/sphere_on_plane.h"
+#include "tests/support/test_environment.h"
 
 namespace gridscan {
 namespace {
@@ -62,7 +63,7 @@ class GspRoundTrip : public ::testing::Test {
     patch_->metadata() = {
         0xFFFF'FFFF'FFFF'FFF0ull,     42,        7,
         -1'234'567'890'123'456'789ll, 1.0 / 7.0, "phase-shift \"4+4\" f=[1,8,64] \xc3\xbc"};
-    dir_ = fs::path(GRIDSCAN_TEST_TMP) / "gsp_roundtrip";
+    dir_ = testing::tmpDir() / "gsp_roundtrip";
     fs::create_directories(dir_);
   }
   static void TearDownTestSuite() {

@@ -12,20 +12,12 @@
 #include "pipeline/io/organized_export.h"
 #include "sim/default_rig.h"
 #include "sim/sphere_on_plane.h"
+#include "tests/support/test_dir.h"
 
 namespace gridscan {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path testDir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::path(GRIDSCAN_TEST_TMP) / "pcd" /
-                       (std::string(info->test_suite_name()) + "." + info->name());
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
 
 std::string readBytes(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -63,7 +55,7 @@ constexpr std::string_view kSphereHeader =
     "DATA binary\n";
 
 TEST_F(PcdSphere, HeaderIsExactlyWhatPclExpects) {
-  const fs::path path = testDir() / "sphere.pcd";
+  const fs::path path = testing::freshTestDir() / "sphere.pcd";
   writeOrganizedPcd(path, patch);
   const std::string bytes = readBytes(path);
   EXPECT_EQ(bytes.substr(0, kSphereHeader.size()), kSphereHeader);
@@ -71,7 +63,7 @@ TEST_F(PcdSphere, HeaderIsExactlyWhatPclExpects) {
 }
 
 TEST_F(PcdSphere, GridRoundTripsWithNaNHoles) {
-  const fs::path path = testDir() / "sphere.pcd";
+  const fs::path path = testing::freshTestDir() / "sphere.pcd";
   writeOrganizedPcd(path, patch);
   const OrganizedPcd cloud = readOrganizedPcd(path);
   ASSERT_EQ(cloud.points.width(), 1280);
@@ -95,7 +87,7 @@ TEST_F(PcdSphere, GridRoundTripsWithNaNHoles) {
 TEST_F(PcdSphere, ViewpointIsThePose) {
   const Pose pose = Pose::fromAxisAngle({0.3, -2.9, 0.4}, {120.5, -40.25, 1000});
   patch.setPose(pose);
-  const fs::path path = testDir() / "posed.pcd";
+  const fs::path path = testing::freshTestDir() / "posed.pcd";
   writeOrganizedPcd(path, patch);
 
   const std::string bytes = readBytes(path);
@@ -120,7 +112,7 @@ TEST_F(PcdSphere, ViewpointIsThePose) {
 }
 
 TEST(PcdRead, RejectsTruncatedAndForeignFiles) {
-  const fs::path dir = testDir();
+  const fs::path dir = testing::freshTestDir();
   DepthPatch patch(CameraModel::shared(CameraIntrinsics{16, 12, 20, 20, 7.5, 5.5, {}}));
   patch.depth().fill(300);
   writeOrganizedPcd(dir / "small.pcd", patch);

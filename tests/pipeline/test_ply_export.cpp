@@ -15,6 +15,7 @@
 #include "pipeline/io/ply_read.h"
 #include "sim/default_rig.h"
 #include "sim/sphere_on_plane.h"
+#include "tests/support/test_dir.h"
 
 namespace gridscan {
 namespace {
@@ -22,16 +23,6 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
-
-// A fresh directory per test, so a leftover temporary file is easy to spot.
-fs::path testDir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::path(GRIDSCAN_TEST_TMP) / "ply" /
-                       (std::string(info->test_suite_name()) + "." + info->name());
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
 
 std::vector<std::string> filesIn(const fs::path& dir) {
   std::vector<std::string> names;
@@ -61,7 +52,7 @@ std::uint32_t pixel(const DepthPatch& patch, int u, int v) {
 
 TEST(PlyPoints, RoundTripEqualsPatchPoints) {
   const DepthPatch& patch = spherePatch();
-  const fs::path path = testDir() / "points.ply";
+  const fs::path path = testing::freshTestDir() / "points.ply";
   writePlyPoints(path, patch);
 
   const PlyData ply = readPly(path);
@@ -99,7 +90,7 @@ TEST(PlyPoints, WorldFrameCarriesNormalsAndTexture) {
       normals.z(u, v) = n.z();
     }
   patch.setTexture(texture);
-  const fs::path path = testDir() / "world.ply";
+  const fs::path path = testing::freshTestDir() / "world.ply";
   writePlyPoints(path, patch, {.world_frame = true, .normals = &normals});
 
   const PlyData ply = readPly(path);
@@ -130,7 +121,7 @@ TEST(PlyPoints, WorldFrameCarriesNormalsAndTexture) {
 TEST(PlyPoints, NormalsOfAnotherSizeThrow) {
   const DepthPatch patch = smallPatch();
   const NormalMap normals{Grid<float>(8, 6), Grid<float>(8, 6), Grid<float>(8, 6)};
-  const fs::path dir = testDir();
+  const fs::path dir = testing::freshTestDir();
   EXPECT_THROW(writePlyPoints(dir / "n.ply", patch, {.normals = &normals}), Error);
   EXPECT_TRUE(filesIn(dir).empty());
 }
@@ -142,7 +133,7 @@ TEST(PlyMesh, GridMeshBecomesTheUsedPixelsOnly) {
   mesh.triangles.push_back({pixel(patch, 7, 5), pixel(patch, 8, 5), pixel(patch, 7, 6)});
   mesh.triangles.push_back({pixel(patch, 2, 1), pixel(patch, 3, 1), pixel(patch, 2, 2)});
   mesh.triangles.push_back({pixel(patch, 3, 1), pixel(patch, 4, 2), pixel(patch, 2, 2)});
-  const fs::path path = testDir() / "mesh.ply";
+  const fs::path path = testing::freshTestDir() / "mesh.ply";
   writePlyMesh(path, patch, mesh);
 
   const PlyData ply = readPly(path);
@@ -179,7 +170,7 @@ TEST(PlyMesh, SphereMeshRoundTrips) {
         mesh.triangles.push_back(
             {pixel(patch, u + 1, v), pixel(patch, u, v + 1), pixel(patch, u + 1, v + 1)});
       }
-  const fs::path path = testDir() / "sphere.ply";
+  const fs::path path = testing::freshTestDir() / "sphere.ply";
   writePlyMesh(path, patch, mesh);
   const PlyData ply = readPly(path);
   ASSERT_EQ(ply.faces.size(), mesh.triangles.size());
@@ -193,7 +184,7 @@ TEST(PlyMesh, SphereMeshRoundTrips) {
 
 TEST(PlyMesh, BadTrianglesThrowAndLeaveTheOldFile) {
   const DepthPatch patch = smallPatch();
-  const fs::path dir = testDir();
+  const fs::path dir = testing::freshTestDir();
   const fs::path path = dir / "mesh.ply";
   GridMesh mesh{patch.width(),
                 patch.height(),
@@ -229,7 +220,7 @@ TEST(PlyMesh, GeneralMeshRoundTrips) {
   const std::vector<std::array<std::uint32_t, 3>> faces{{0, 2, 1}, {1, 2, 3}};
   const std::vector<Eigen::Vector3f> normals{
       {0, 0, -1}, {0, 0.6f, -0.8f}, {0, 0, -1}, {0.6f, 0, -0.8f}};
-  const fs::path dir = testDir();
+  const fs::path dir = testing::freshTestDir();
   writePlyMesh(dir / "general.ply", vertices, faces, normals);
   const PlyData ply = readPly(dir / "general.ply");
   EXPECT_EQ(ply.vertices, vertices);
@@ -264,7 +255,7 @@ TEST(PlyMesh, TruncatedOrPaddedExportsDoNotRead) {
                 patch.height(),
                 {{pixel(patch, 1, 1), pixel(patch, 2, 1), pixel(patch, 1, 2)},
                  {pixel(patch, 2, 1), pixel(patch, 2, 2), pixel(patch, 1, 2)}}};
-  const fs::path dir = testDir();
+  const fs::path dir = testing::freshTestDir();
   writePlyMesh(dir / "mesh.ply", patch, mesh);
   const std::string bytes = readBytes(dir / "mesh.ply");
   ASSERT_NO_THROW(readPly(dir / "mesh.ply"));

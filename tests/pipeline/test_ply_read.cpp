@@ -14,6 +14,7 @@
 #include "pipeline/core/error.h"
 #include "pipeline/io/ply_read.h"
 #include "tests/support/error_text.h"
+#include "tests/support/test_dir.h"
 
 namespace gridscan {
 namespace {
@@ -332,8 +333,7 @@ TEST(PlyRead, EveryTruncationOrMutationThrowsOrReads) {
 }
 
 TEST(PlyRead, ReadsAFileAndNamesIt) {
-  const auto dir = std::filesystem::path(GRIDSCAN_TEST_TMP) / "ply_read";
-  std::filesystem::create_directories(dir);
+  const std::filesystem::path dir = testing::freshTestDir();
   { std::ofstream(dir / "quad.ply", std::ios::binary) << binaryQuad(); }
   EXPECT_EQ(readPly(dir / "quad.ply").faces.size(), 2u);
   { std::ofstream(dir / "cut.ply", std::ios::binary) << binaryQuad().substr(0, 250); }

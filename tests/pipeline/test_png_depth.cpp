@@ -17,6 +17,7 @@
 #include "pipeline/io/png_depth.h"
 #include "sim/default_rig.h"
 #include "sim/sphere_on_plane.h"
+#include "tests/support/test_dir.h"
 
 namespace gridscan {
 namespace {
@@ -24,15 +25,6 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
-
-fs::path testDir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::path(GRIDSCAN_TEST_TMP) / "png" /
-                       (std::string(info->test_suite_name()) + "." + info->name());
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
 
 std::vector<std::string> filesIn(const fs::path& dir) {
   std::vector<std::string> names;
@@ -68,7 +60,7 @@ class PngDepthSphere : public ::testing::Test {
 };
 
 TEST_F(PngDepthSphere, RoundTripIsWithinHalfAUnit) {
-  const fs::path dir = testDir();
+  const fs::path dir = testing::freshTestDir();
   writePngDepth(dir / "sphere.png", patch);
   EXPECT_EQ(filesIn(dir), (std::vector<std::string>{"sphere.camera.json", "sphere.png"}));
 
@@ -90,7 +82,7 @@ TEST_F(PngDepthSphere, RoundTripIsWithinHalfAUnit) {
 }
 
 TEST_F(PngDepthSphere, ZeroMeansNoPoint) {
-  const fs::path path = testDir() / "sphere.png";
+  const fs::path path = testing::freshTestDir() / "sphere.png";
   writePngDepth(path, patch);
   const cv::Mat raw = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
   ASSERT_EQ(raw.type(), CV_16UC1);
@@ -107,7 +99,7 @@ TEST_F(PngDepthSphere, ZeroMeansNoPoint) {
 TEST_F(PngDepthSphere, CameraJsonDescribesTheDepth) {
   const Pose pose = Pose::fromAxisAngle({0.1, 0.2, -0.3}, {5, -6, 7});
   patch.setPose(pose);
-  const fs::path path = testDir() / "sphere.png";
+  const fs::path path = testing::freshTestDir() / "sphere.png";
   writePngDepth(path, patch, 0.02);
   EXPECT_EQ(pngDepthCameraPath(path), path.parent_path() / "sphere.camera.json");
 
@@ -135,7 +127,7 @@ TEST_F(PngDepthSphere, CameraJsonDescribesTheDepth) {
 }
 
 TEST(PngDepth, AutomaticUnitIsTheSmallestThatFits) {
-  const fs::path dir = testDir();
+  const fs::path dir = testing::freshTestDir();
   EXPECT_EQ(writtenUnit(smallPatch(30, 60), dir), 0.001);
   EXPECT_EQ(writtenUnit(smallPatch(30, 65.535f), dir), 0.001);  // exactly 65535 units
   EXPECT_EQ(writtenUnit(smallPatch(30, 65.6f), dir), 0.002);
@@ -150,7 +142,7 @@ TEST(PngDepth, AutomaticUnitIsTheSmallestThatFits) {
 }
 
 TEST(PngDepth, ExplicitUnitMustFitTheData) {
-  const fs::path dir = testDir();
+  const fs::path dir = testing::freshTestDir();
   const DepthPatch patch = smallPatch(300, 450);
   try {
     writePngDepth(dir / "fine.png", patch, 0.005);
@@ -171,7 +163,7 @@ TEST(PngDepth, ExplicitUnitMustFitTheData) {
 }
 
 TEST(PngDepth, NonPositiveDepthThrows) {
-  const fs::path dir = testDir();
+  const fs::path dir = testing::freshTestDir();
   EXPECT_THROW(writePngDepth(dir / "zero.png", smallPatch(300, 0)), Error);
   EXPECT_THROW(writePngDepth(dir / "negative.png", smallPatch(300, -5)), Error);
   EXPECT_THROW(
@@ -181,7 +173,7 @@ TEST(PngDepth, NonPositiveDepthThrows) {
 }
 
 TEST(PngDepth, ReadErrorsNameTheProblem) {
-  const fs::path dir = testDir();
+  const fs::path dir = testing::freshTestDir();
   const auto expectError = [&](const fs::path& png, const std::string& part) {
     try {
       readPngDepth(png);

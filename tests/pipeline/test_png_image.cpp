@@ -14,6 +14,7 @@
 #include "pipeline/io/file_io.h"
 #include "pipeline/io/png_image.h"
 #include "tests/support/error_text.h"
+#include "tests/support/test_dir.h"
 
 namespace gridscan {
 namespace {
@@ -51,14 +52,6 @@ std::vector<std::uint8_t> encodedByOpenCv(const cv::Mat& mat) {
   return bytes;
 }
 
-fs::path testDir() {
-  const fs::path dir = fs::path(GRIDSCAN_TEST_TMP) / "png_image" /
-                       ::testing::UnitTest::GetInstance()->current_test_info()->name();
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
 TEST(PngImage, EightBitRoundTripIsExact) {
   const Image8 image = makeImage<std::uint8_t>();
   const std::vector<std::uint8_t> bytes = encodePng(image, "eight");
@@ -83,7 +76,7 @@ TEST(PngImage, SixteenBitRoundTripIsExact) {
 }
 
 TEST(PngImage, WritePngIsAtomicAndReadable) {
-  const fs::path dir = testDir();
+  const fs::path dir = testing::freshTestDir();
   const Image16 image = makeImage<std::uint16_t>();
   writePng(dir / "a.png", image);
   writePng(dir / "a.png", image);  // over an existing file

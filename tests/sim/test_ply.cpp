@@ -10,6 +10,7 @@
 #include "pipeline/core/error.h"
 #include "pipeline/io/ply_read.h"
 #include "sim/scene/triangle_mesh.h"
+#include "tests/support/test_dir.h"
 
 namespace gridscan::sim {
 namespace {
@@ -21,14 +22,6 @@ const std::string kAsciiQuad =
     "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
     "0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n";
 
-fs::path testDir() {
-  const fs::path dir = fs::path(GRIDSCAN_TEST_TMP) / "ply" /
-                       ::testing::UnitTest::GetInstance()->current_test_info()->name();
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
 std::string meshError(const std::string& bytes) {
   try {
     meshFromPly(parsePly(bytes, "mesh.ply"), "mesh.ply");
@@ -39,7 +32,7 @@ std::string meshError(const std::string& bytes) {
 }
 
 TEST(Ply, LoadsAMeshFromAFile) {
-  const fs::path dir = testDir();
+  const fs::path dir = testing::freshTestDir();
   { std::ofstream(dir / "quad.ply", std::ios::binary) << kAsciiQuad; }
   const TriangleMesh mesh = loadPly(dir / "quad.ply");
   ASSERT_EQ(mesh.vertices.size(), 4u);
@@ -49,7 +42,7 @@ TEST(Ply, LoadsAMeshFromAFile) {
 }
 
 TEST(Ply, ErrorsNameTheFile) {
-  const fs::path dir = testDir();
+  const fs::path dir = testing::freshTestDir();
   const auto loadError = [](const fs::path& path) {
     try {
       loadPly(path);

@@ -37,7 +37,7 @@ Grid<Pixel> as(FrameImage frame) {
   return std::get<Grid<Pixel>>(std::move(frame));
 }
 
-// The radiometry of sim/rig.h, written out again: the mean DN before rounding.
+// The radiometry of docs/simulator.md, written out again: the mean DN before rounding.
 double expectedDn(const RigSpec& rig, double light, double albedo, double cos_theta,
                   double distance) {
   const double ref = rig.projector.reference_distance_mm;
