@@ -186,9 +186,6 @@ class LyingCamera final : public Camera {
       frame->id += id_offset_;
       last_ = *frame;
     }
-    last_grab_ns_ = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                        std::chrono::system_clock::now().time_since_epoch())
-                        .count();
     return frame;
   }
 
@@ -216,7 +213,8 @@ class LyingCamera final : public Camera {
         last_->pattern_index = k;
         return last_;
       case Lie::kDeliversAnEarlierExposure:
-        frame.host_timestamp_ns = last_grab_ns_;
+        // Triggered stray right after the previous frame, it arrived along with it.
+        frame.host_timestamp_ns = last_->host_timestamp_ns;
         return frame;
     }
     return frame;
@@ -229,7 +227,6 @@ class LyingCamera final : public Camera {
   int grabs_ = 0;
   std::uint64_t id_offset_ = 0;
   std::optional<Frame> last_;
-  std::int64_t last_grab_ns_ = 0;
 };
 
 TEST_F(Acquisition, ACameraThatLiesIsCaughtNamingThePattern) {
