@@ -8,7 +8,7 @@
 
 #include "pipeline/core/error.h"
 #include "pipeline/io/depth_u16.h"
-#include "sim/default_rig.h"
+#include "sim/scaled_sensor.h"
 #include "sim/sphere_on_plane.h"
 
 namespace gridscan {
@@ -19,14 +19,7 @@ const float kNaN = std::numeric_limits<float>::quiet_NaN();
 // The default camera at a quarter of its resolution: the same lens and field of view with 16 times
 // fewer pixels, so the scene renders quickly in Debug+ASan builds.
 CameraIntrinsics quarterDefaultCamera() {
-  CameraIntrinsics c = sim::defaultCameraIntrinsics();
-  c.width /= 4;
-  c.height /= 4;
-  c.fx /= 4;
-  c.fy /= 4;
-  c.cx = (c.cx + 0.5) / 4 - 0.5;
-  c.cy = (c.cy + 0.5) / 4 - 0.5;
-  return c;
+  return sim::withSensor(sim::RigSpec{}, 320, 256).camera.intrinsics;
 }
 
 // The bound documented in depth_u16.h.

@@ -4,7 +4,6 @@
 #include <sys/resource.h>
 
 #include <unistd.h>
-#include <algorithm>
 #include <csignal>
 #include <cstdint>
 #include <filesystem>
@@ -27,12 +26,7 @@ class FileIo : public ::testing::Test {
  protected:
   void SetUp() override { dir = testing::freshTestDir(); }
 
-  std::vector<std::string> names() const {
-    std::vector<std::string> out;
-    for (const auto& entry : fs::directory_iterator(dir)) out.push_back(entry.path().filename());
-    std::sort(out.begin(), out.end());
-    return out;
-  }
+  std::vector<std::string> names() const { return testing::filesIn(dir); }
 
   fs::path dir;
 };

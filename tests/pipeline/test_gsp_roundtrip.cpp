@@ -10,7 +10,7 @@
 #include "pipeline/io/depth_u16.h"
 #include "pipeline/io/gsp_file.h"
 #include "pipeline/io/gsp_format.h"
-#include "sim/default_rig.h"
+#include "sim/scaled_sensor.h"
 #include "sim/sphere_on_plane.h"
 #include "tests/support/test_environment.h"
 
@@ -31,14 +31,7 @@ std::vector<std::span<const std::uint8_t>> spans(const EncodedPatch& encoded) {
 // The default camera at a quarter of its resolution: the same lens and field of view with 16 times
 // fewer pixels, so the scene renders quickly in Debug+ASan builds.
 CameraIntrinsics quarterDefaultCamera() {
-  CameraIntrinsics c = sim::defaultCameraIntrinsics();
-  c.width /= 4;
-  c.height /= 4;
-  c.fx /= 4;
-  c.fy /= 4;
-  c.cx = (c.cx + 0.5) / 4 - 0.5;
-  c.cy = (c.cy + 0.5) / 4 - 0.5;
-  return c;
+  return sim::withSensor(sim::RigSpec{}, 320, 256).camera.intrinsics;
 }
 
 // The sphere-on-plane patch of that camera with a pose, metadata, a confidence

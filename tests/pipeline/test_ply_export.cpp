@@ -24,12 +24,6 @@ namespace fs = std::filesystem;
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
-std::vector<std::string> filesIn(const fs::path& dir) {
-  std::vector<std::string> names;
-  for (const auto& entry : fs::directory_iterator(dir)) names.push_back(entry.path().filename());
-  return names;
-}
-
 // 16x12, depth 300 + u + 10 v, no point where (u + v) % 5 == 0.
 DepthPatch smallPatch() {
   DepthPatch patch(CameraModel::shared(CameraIntrinsics{16, 12, 20, 20, 7.5, 5.5, {}}));
@@ -68,7 +62,7 @@ TEST(PlyPoints, RoundTripEqualsPatchPoints) {
         worst = std::max(worst, (ply.vertices[i++] - patch.point(u, v)).norm());
   // The floats are copied, so the round trip is exact; float eps is the brief's bound.
   EXPECT_LE(worst, 450 * std::numeric_limits<float>::epsilon());
-  EXPECT_EQ(filesIn(path.parent_path()), std::vector<std::string>{"points.ply"});
+  EXPECT_EQ(testing::filesIn(path.parent_path()), std::vector<std::string>{"points.ply"});
 }
 
 TEST(PlyPoints, WorldFrameCarriesNormalsAndTexture) {
@@ -123,7 +117,7 @@ TEST(PlyPoints, NormalsOfAnotherSizeThrow) {
   const NormalMap normals{Grid<float>(8, 6), Grid<float>(8, 6), Grid<float>(8, 6)};
   const fs::path dir = testing::freshTestDir();
   EXPECT_THROW(writePlyPoints(dir / "n.ply", patch, {.normals = &normals}), Error);
-  EXPECT_TRUE(filesIn(dir).empty());
+  EXPECT_TRUE(testing::filesIn(dir).empty());
 }
 
 TEST(PlyMesh, GridMeshBecomesTheUsedPixelsOnly) {
@@ -210,7 +204,7 @@ TEST(PlyMesh, BadTrianglesThrowAndLeaveTheOldFile) {
   EXPECT_THROW(writePlyMesh(path, patch, other_size), Error);
 
   EXPECT_EQ(fs::file_size(path), size);
-  EXPECT_EQ(filesIn(dir), std::vector<std::string>{"mesh.ply"});
+  EXPECT_EQ(testing::filesIn(dir), std::vector<std::string>{"mesh.ply"});
   EXPECT_THROW(writePlyMesh(dir / "missing" / "mesh.ply", patch, mesh), Error);
 }
 

@@ -26,13 +26,6 @@ namespace fs = std::filesystem;
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
-std::vector<std::string> filesIn(const fs::path& dir) {
-  std::vector<std::string> names;
-  for (const auto& entry : fs::directory_iterator(dir)) names.push_back(entry.path().filename());
-  std::sort(names.begin(), names.end());
-  return names;
-}
-
 // 16x12, all depths `depth` except a hole at (0, 0) and the largest, `largest`, at (5, 5).
 DepthPatch smallPatch(float depth, float largest) {
   DepthPatch patch(CameraModel::shared(CameraIntrinsics{16, 12, 20, 20, 7.5, 5.5, {}}));
@@ -62,7 +55,7 @@ class PngDepthSphere : public ::testing::Test {
 TEST_F(PngDepthSphere, RoundTripIsWithinHalfAUnit) {
   const fs::path dir = testing::freshTestDir();
   writePngDepth(dir / "sphere.png", patch);
-  EXPECT_EQ(filesIn(dir), (std::vector<std::string>{"sphere.camera.json", "sphere.png"}));
+  EXPECT_EQ(testing::filesIn(dir), (std::vector<std::string>{"sphere.camera.json", "sphere.png"}));
 
   const PngDepth png = readPngDepth(dir / "sphere.png");
   // 450 mm / 0.005 mm = 90000 does not fit in 65535; / 0.01 mm = 45000 does.
@@ -152,7 +145,7 @@ TEST(PngDepth, ExplicitUnitMustFitTheData) {
   }
   EXPECT_THROW(writePngDepth(dir / "fine.png", patch, -0.1), Error);
   EXPECT_THROW(writePngDepth(dir / "fine.png", patch, kNaN), Error);
-  EXPECT_TRUE(filesIn(dir).empty());
+  EXPECT_TRUE(testing::filesIn(dir).empty());
 
   writePngDepth(dir / "quarter.png", patch, 0.25);
   const PngDepth png = readPngDepth(dir / "quarter.png");
@@ -169,7 +162,7 @@ TEST(PngDepth, NonPositiveDepthThrows) {
   EXPECT_THROW(
       writePngDepth(dir / "infinite.png", smallPatch(300, std::numeric_limits<float>::infinity())),
       Error);
-  EXPECT_TRUE(filesIn(dir).empty());
+  EXPECT_TRUE(testing::filesIn(dir).empty());
 }
 
 TEST(PngDepth, ReadErrorsNameTheProblem) {
