@@ -11,11 +11,14 @@ option(GRIDSCAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 option(GRIDSCAN_BUILD_TESTS "Build the tests" ON)
 option(GRIDSCAN_BENCH_PEERS "Build the benchmark peers (needs PCL, Open3D, OpenCV contrib)" OFF)
 
-# A compiler cache where there is one: the presets build the same sources several times.
+# A compiler cache where there is one: the presets build the same sources several times. Paths
+# under the source tree are hashed relative to it, so another clone of the tree (CI's) is served too.
 find_program(GRIDSCAN_CCACHE ccache)
-if(GRIDSCAN_CCACHE)
-  set(CMAKE_C_COMPILER_LAUNCHER ${GRIDSCAN_CCACHE})
-  set(CMAKE_CXX_COMPILER_LAUNCHER ${GRIDSCAN_CCACHE})
+find_program(GRIDSCAN_ENV env)
+if(GRIDSCAN_CCACHE AND GRIDSCAN_ENV)
+  set(launcher ${GRIDSCAN_ENV} CCACHE_BASEDIR=${PROJECT_SOURCE_DIR} ${GRIDSCAN_CCACHE})
+  set(CMAKE_C_COMPILER_LAUNCHER ${launcher})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${launcher})
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
