@@ -12,11 +12,14 @@ option(GRIDSCAN_BUILD_TESTS "Build the tests" ON)
 option(GRIDSCAN_BENCH_PEERS "Build the benchmark peers (needs PCL, Open3D, OpenCV contrib)" OFF)
 
 # A compiler cache where there is one: the presets build the same sources several times. Paths
-# under the source tree are hashed relative to it, so another clone of the tree (CI's) is served too.
+# under the source tree are hashed relative to it, and so is the build directory of a build with
+# debug information (CCACHE_NOHASHDIR), so that another clone of the tree (CI's) is served too; the
+# debug information of a served object then names the build directory that compiled it first.
 find_program(GRIDSCAN_CCACHE ccache)
 find_program(GRIDSCAN_ENV env)
 if(GRIDSCAN_CCACHE AND GRIDSCAN_ENV)
-  set(launcher ${GRIDSCAN_ENV} CCACHE_BASEDIR=${PROJECT_SOURCE_DIR} ${GRIDSCAN_CCACHE})
+  set(launcher ${GRIDSCAN_ENV} CCACHE_BASEDIR=${PROJECT_SOURCE_DIR} CCACHE_NOHASHDIR=1
+               ${GRIDSCAN_CCACHE})
   set(CMAKE_C_COMPILER_LAUNCHER ${launcher})
   set(CMAKE_CXX_COMPILER_LAUNCHER ${launcher})
 endif()
