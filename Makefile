@@ -34,10 +34,11 @@ test: deps
 
 # make bench [SUITE=name]: builds only the suites it runs, and writes build/bench/<suite>.json for
 # each.
-bench: deps-bench
+bench:
 	@for suite in $(RUN_SUITES); do \
 	  case " $(BENCH_SUITES) " in *" $$suite "*) ;; *) echo "make bench: no suite '$$suite' (have: $(BENCH_SUITES))" >&2; exit 2 ;; esac; \
 	done
+	@scripts/install-deps --bench
 	cmake --preset bench
 	cmake --build --preset bench --target $(addprefix bench_,$(RUN_SUITES))
 	set -e; for suite in $(RUN_SUITES); do \
