@@ -8,14 +8,6 @@
 #include "pipeline/core/format_number.h"
 
 namespace gridscan::drivers {
-namespace {
-
-std::string regionText(const CameraConfig& c) {
-  return std::to_string(c.width) + "x" + std::to_string(c.height) + " at (" +
-         std::to_string(c.offset_x) + ", " + std::to_string(c.offset_y) + ")";
-}
-
-}  // namespace
 
 void Camera::init(SensorSize sensor, const CameraConfig& initial) {
   sensor_ = sensor;

@@ -1,5 +1,7 @@
 #include "drivers/camera_config.h"
 
+#include <string>
+
 namespace gridscan::drivers {
 
 std::string_view triggerModeName(TriggerMode mode) {
@@ -12,6 +14,11 @@ std::string_view triggerModeName(TriggerMode mode) {
       return "free-run";
   }
   return "?";
+}
+
+std::string regionText(const CameraConfig& c) {
+  return std::to_string(c.width) + "x" + std::to_string(c.height) + " at (" +
+         std::to_string(c.offset_x) + ", " + std::to_string(c.offset_y) + ")";
 }
 
 }  // namespace gridscan::drivers

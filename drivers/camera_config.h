@@ -35,4 +35,7 @@ struct CameraConfig {
   bool operator==(const CameraConfig&) const = default;
 };
 
+// The region for messages: "640x480 at (16, 8)".
+std::string regionText(const CameraConfig& config);
+
 }  // namespace gridscan::drivers

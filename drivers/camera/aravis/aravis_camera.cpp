@@ -69,11 +69,6 @@ std::string hex32(unsigned value) {
   return text;
 }
 
-std::string regionText(const CameraConfig& c) {
-  return std::to_string(c.width) + "x" + std::to_string(c.height) + " at (" +
-         std::to_string(c.offset_x) + ", " + std::to_string(c.offset_y) + ")";
-}
-
 bool isLoopback(GSocketAddress* address) {
   return G_IS_INET_SOCKET_ADDRESS(address) &&
          g_inet_address_get_is_loopback(
