@@ -19,12 +19,7 @@ SimulatedCamera::SimulatedCamera(std::string id, const sim::VirtualRig& rig)
 }
 
 CameraConfig SimulatedCamera::doConfigure(const CameraConfig& c) {
-  if (!(c.exposure_us >= sim::Imager::kMinExposureUs &&
-        c.exposure_us <= sim::Imager::kMaxExposureUs))
-    throw Error(id() + ": exposure " + std::to_string(c.exposure_us) +
-                " us is outside 10 .. 10000000 us");
-  if (!(c.gain >= 0 && c.gain <= sim::Imager::kMaxGainDb))
-    throw Error(id() + ": gain " + std::to_string(c.gain) + " dB is outside 0 .. 10 dB");
+  sim::Imager::checkSettings(id(), c.exposure_us, c.gain);
   if (c.trigger_mode == TriggerMode::Hardware && c.trigger_line != kTriggerLine)
     throw Error(id() + ": trigger line '" + c.trigger_line + "' does not exist (the simulated " +
                 "projector's trigger output is wired to " + kTriggerLine + ")");

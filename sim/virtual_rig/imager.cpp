@@ -31,6 +31,15 @@ Imager::Imager(const RigSpec& rig, Scene scene) : rig_(rig), scene_(std::move(sc
   if (scene_.views.empty()) throw Error("scene '" + scene_.name + "' has no views");
 }
 
+void Imager::checkSettings(std::string_view who, double exposure_us, double gain_db) {
+  if (!(exposure_us >= kMinExposureUs && exposure_us <= kMaxExposureUs))
+    throw Error(std::string(who) + ": exposure " + std::to_string(exposure_us) +
+                " us is outside 10 .. 10000000 us");
+  if (!(gain_db >= 0 && gain_db <= kMaxGainDb))
+    throw Error(std::string(who) + ": gain " + std::to_string(gain_db) +
+                " dB is outside 0 .. 10 dB");
+}
+
 void Imager::checkView(int view) const {
   if (view < 0 || view >= viewCount())
     throw Error("simulated camera: view " + std::to_string(view) + " is outside 0.." +
@@ -69,12 +78,7 @@ FrameImage Imager::render(const Shot& shot) const {
                 std::to_string(shot.offset_y) + ") does not fit the " + std::to_string(width()) +
                 "x" + std::to_string(height()) + " sensor");
   checkView(shot.view);
-  if (!(shot.exposure_us >= kMinExposureUs && shot.exposure_us <= kMaxExposureUs))
-    throw Error("simulated camera: exposure " + std::to_string(shot.exposure_us) +
-                " us is outside 10 .. 10000000 us");
-  if (!(shot.gain_db >= 0 && shot.gain_db <= kMaxGainDb))
-    throw Error("simulated camera: gain " + std::to_string(shot.gain_db) +
-                " dB is outside 0 .. 10 dB");
+  checkSettings("simulated camera", shot.exposure_us, shot.gain_db);
 
   std::lock_guard lock(mutex_);
   ViewRenderer& renderer = rendererOf(shot.view);

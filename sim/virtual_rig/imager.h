@@ -7,6 +7,7 @@
 
 #include <map>
 #include <mutex>
+#include <string_view>
 
 #include "pipeline/core/grid.h"
 #include "sim/rig_spec.h"
@@ -23,6 +24,9 @@ class Imager {
   static constexpr double kMinExposureUs = 10;
   static constexpr double kMaxExposureUs = 1e7;
   static constexpr double kMaxGainDb = 10;
+  // Throws gridscan::Error "<who>: exposure ... is outside 10 .. 10000000 us", or the same for
+  // the gain, when a setting is beyond those limits.
+  static void checkSettings(std::string_view who, double exposure_us, double gain_db);
 
   // Validates the rig (gridscan::Error) and keeps copies of both.
   Imager(const RigSpec& rig, Scene scene);
