@@ -69,24 +69,26 @@ class Running {
   bool stopped_ = false;
 };
 
-// The checks that pair one frame with pattern k; `previous_id` is the frame id of pattern k - 1.
-void checkFrame(const drivers::Frame& frame, std::optional<std::uint64_t> previous_id, int k,
-                std::int64_t shown_ns, const std::string& where) {
+// What is wrong with pattern k's frame, or nothing; `previous_id` is the frame id of pattern k - 1.
+std::optional<std::string> pairingProblem(const drivers::Frame& frame,
+                                          std::optional<std::uint64_t> previous_id, int k,
+                                          std::int64_t shown_ns) {
   if (frame.pattern_index != drivers::Frame::kUnknownPattern && frame.pattern_index != k)
-    throw Error(where + ": the camera's frame " + std::to_string(frame.id) + " shows pattern " +
-                std::to_string(frame.pattern_index));
+    return "the camera's frame " + std::to_string(frame.id) + " shows pattern " +
+           std::to_string(frame.pattern_index);
   if (previous_id && frame.id == *previous_id)
-    throw Error(where + ": the camera delivered frame " + std::to_string(frame.id) +
-                " again (it was the previous pattern's)");
+    return "the camera delivered frame " + std::to_string(frame.id) +
+           " again (it was the previous pattern's)";
   if (previous_id && !follows(*previous_id, frame.id))
-    throw Error(where + ": frame id " + std::to_string(frame.id) + " does not follow " +
-                std::to_string(*previous_id) +
-                ", the previous pattern's: frames were lost or came out of order");
+    return "frame id " + std::to_string(frame.id) + " does not follow " +
+           std::to_string(*previous_id) +
+           ", the previous pattern's: frames were lost or came out of order";
   // One microsecond of slack: Aravis stamps arrivals in microseconds.
   if (frame.host_timestamp_ns + 1000 < shown_ns)
-    throw Error(where + ": frame " + std::to_string(frame.id) + " reached the host " +
-                std::to_string((shown_ns - frame.host_timestamp_ns) / 1000) +
-                " us before the pattern was shown: it is the frame of an earlier trigger");
+    return "frame " + std::to_string(frame.id) + " reached the host " +
+           std::to_string((shown_ns - frame.host_timestamp_ns) / 1000) +
+           " us before the pattern was shown: it is the frame of an earlier trigger";
+  return std::nullopt;
 }
 
 }  // namespace
@@ -135,11 +137,11 @@ FrameSet captureFrameSet(drivers::Projector& projector, drivers::Camera& camera,
     const std::int64_t shown_ns = realtimeNs();
     if (config.trigger_mode == drivers::TriggerMode::Software) camera.trigger(k);
     std::optional<drivers::Frame> frame = camera.grab(options.frame_timeout);
-    const std::string where = camera.id() + ": " + patternName(sequence, k);
-    if (!frame)
-      throw Error(where + ": no frame within " + std::to_string(options.frame_timeout.count()) +
-                  " ms of its trigger");
-    checkFrame(*frame, previous_id, k, shown_ns, where);
+    const std::optional<std::string> problem =
+        frame ? pairingProblem(*frame, previous_id, k, shown_ns)
+              : "no frame within " + std::to_string(options.frame_timeout.count()) +
+                    " ms of its trigger";
+    if (problem) throw Error(camera.id() + ": " + patternName(sequence, k) + ": " + *problem);
     previous_id = frame->id;
     paired.push_back({frame->id, frame->device_timestamp_ns, frame->host_timestamp_ns});
     set.frames.push_back(std::move(frame->image));
