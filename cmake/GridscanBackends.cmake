@@ -10,19 +10,13 @@ function(gridscan_backend target)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
   add_library(${target} STATIC ${sources})
   target_link_libraries(${target} PUBLIC gridscan_drivers PRIVATE ${arg_LIBRARIES})
-  set_property(GLOBAL APPEND PROPERTY GRIDSCAN_BACKENDS ${target})
 endfunction()
 
-# gridscan_link_backends(<target> ALL | <backend>...): links the named backends, or every one this
-# configuration builds, whole into <target>. Naming a backend this configuration does not build is
-# an error, so that a program never lacks one silently.
+# gridscan_link_backends(<target> <backend>...): links the named backends whole into <target>.
+# Naming a backend this configuration does not build is an error, so that a program never lacks
+# one silently.
 function(gridscan_link_backends target)
-  if(ARGN STREQUAL "ALL")
-    get_property(backends GLOBAL PROPERTY GRIDSCAN_BACKENDS)
-  else()
-    set(backends ${ARGN})
-  endif()
-  foreach(backend IN LISTS backends)
+  foreach(backend IN LISTS ARGN)
     if(NOT TARGET ${backend})
       message(FATAL_ERROR "${target} asks for backend ${backend}, which this configuration does "
                           "not build")

@@ -2,12 +2,13 @@
 // "<backend>:<argument>". The backends are those built into the program (docs/drivers.md lists
 // them and their arguments):
 //
-//   cameras     sim                         the in-process simulated camera (context.virtual_rig)
+//   cameras     sim                         the in-process simulated camera (on the context's
+//                                           virtual_rig)
 //               aravis:<device-id>          a GigE Vision or USB3 Vision camera through Aravis,
 //                                           gridscan-simcam included; <device-id> as Aravis takes
 //                                           it (IP address or vendor-model-serial), empty: first
-//   projectors  sim                         the in-process simulated projector
-//   (context.virtual_rig)
+//   projectors  sim                         the in-process simulated projector (on the context's
+//                                           virtual_rig)
 //               simcam:<address>[:<port>]   the simulated projector of a gridscan-simcam process
 #pragma once
 
