@@ -1,6 +1,5 @@
 #include "sim/virtual_rig/control_server.h"
 
-#include <arpa/inet.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -11,19 +10,15 @@
 
 #include "pipeline/core/error.h"
 #include "sim/virtual_rig/control_protocol.h"
+#include "sim/virtual_rig/udp_socket.h"
 
 namespace gridscan::sim {
 
 ControlServer::ControlServer(const std::string& address, int port, VirtualRig& rig, bool verbose)
     : rig_(rig), verbose_(verbose) {
   const std::string where = address + ":" + std::to_string(port) + " (control)";
-  sockaddr_in at{};
-  at.sin_family = AF_INET;
-  at.sin_port = htons(std::uint16_t(port));
-  if (port < 1 || port > 65535 || inet_pton(AF_INET, address.c_str(), &at.sin_addr) != 1)
-    throw Error(where + ": not an IPv4 address and port");
-  fd_ = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-  if (fd_ < 0) throw Error(where + ": cannot create a UDP socket: " + std::strerror(errno));
+  const sockaddr_in at = ipv4SocketAddress(address, port, where);
+  fd_ = udpSocket(where);
   if (bind(fd_, reinterpret_cast<const sockaddr*>(&at), sizeof at) != 0) {
     const int error = errno;
     close(fd_);

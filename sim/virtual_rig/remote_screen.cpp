@@ -1,6 +1,5 @@
 #include "sim/virtual_rig/remote_screen.h"
 
-#include <arpa/inet.h>
 #include <netinet/in.h>
 #include <poll.h>
 #include <sys/socket.h>
@@ -11,18 +10,14 @@
 #include <string>
 
 #include "pipeline/core/error.h"
+#include "sim/virtual_rig/udp_socket.h"
 
 namespace gridscan::sim {
 
 RemoteScreen::RemoteScreen(const std::string& address, int port)
     : where_("simcam " + address + ":" + std::to_string(port)) {
-  sockaddr_in to{};
-  to.sin_family = AF_INET;
-  to.sin_port = htons(std::uint16_t(port));
-  if (port < 1 || port > 65535 || inet_pton(AF_INET, address.c_str(), &to.sin_addr) != 1)
-    throw Error(where_ + ": not an IPv4 address and port");
-  fd_ = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-  if (fd_ < 0) throw Error(where_ + ": cannot create a UDP socket: " + std::strerror(errno));
+  const sockaddr_in to = ipv4SocketAddress(address, port, where_);
+  fd_ = udpSocket(where_);
   // Connected, so the kernel reports "port unreachable" when no simcam listens there.
   if (connect(fd_, reinterpret_cast<const sockaddr*>(&to), sizeof to) != 0) {
     const int e = errno;

@@ -1,6 +1,5 @@
 #include "tools/simcam/simcam_device.h"
 
-#include <arpa/inet.h>
 #include <netinet/in.h>
 #include <sys/mman.h>
 #include <sys/socket.h>
@@ -15,6 +14,7 @@
 #include <variant>
 
 #include "pipeline/core/error.h"
+#include "sim/virtual_rig/udp_socket.h"
 #include "tools/simcam/genicam_xml.h"
 
 namespace gridscan::simcam {
@@ -38,18 +38,13 @@ void writeString(ArvFakeCamera* camera, guint32 address, std::size_t size,
 // The fake camera binds GVCP without telling anyone when that fails, and would then serve
 // nothing; binding first ourselves turns "in use" into a clear error.
 void requireGvcpPortFree(const std::string& address) {
-  sockaddr_in at{};
-  at.sin_family = AF_INET;
-  at.sin_port = htons(SimcamDevice::kGvcpPort);
-  if (inet_pton(AF_INET, address.c_str(), &at.sin_addr) != 1)
-    throw Error("address '" + address + "' is not an IPv4 address");
-  const int fd = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-  if (fd < 0) throw Error(std::string("cannot create a UDP socket: ") + std::strerror(errno));
+  const std::string where = address + ":" + std::to_string(SimcamDevice::kGvcpPort) + " (GVCP)";
+  const sockaddr_in at = sim::ipv4SocketAddress(address, SimcamDevice::kGvcpPort, where);
+  const int fd = sim::udpSocket(where);
   const int result = bind(fd, reinterpret_cast<const sockaddr*>(&at), sizeof at);
   const int error = errno;
   close(fd);
   if (result == 0) return;
-  const std::string where = address + ":" + std::to_string(SimcamDevice::kGvcpPort) + " (GVCP)";
   if (error == EADDRINUSE)
     throw Error(where +
                 " is in use: another GigE Vision device (a gridscan-simcam or "
