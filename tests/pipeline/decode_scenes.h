@@ -15,6 +15,7 @@
 #include "sim/rig_spec.h"
 #include "sim/scene/named_scenes.h"
 #include "sim/view_renderer.h"
+#include "tests/support/same_bits.h"
 
 namespace gridscan::testing {
 
@@ -83,19 +84,6 @@ inline PhaseError phaseError(const sim::RigSpec& rig, const sim::ViewRenderer& v
   e.rms = std::sqrt(error2 / double(e.pixels));
   e.floor = std::sqrt(floor2 / double(e.pixels));
   return e;
-}
-
-// Bitwise equality of two float grids, NaN included (not merely close).
-inline void expectSameBits(const Grid<float>& a, const Grid<float>& b, const char* what) {
-  ASSERT_EQ(a.size(), b.size()) << what;
-  std::size_t differ = 0, first = a.size();
-  for (std::size_t i = 0; i < a.size(); ++i)
-    if (std::memcmp(&a[i], &b[i], sizeof(float)) != 0) {
-      ++differ;
-      first = std::min(first, i);
-    }
-  EXPECT_EQ(differ, 0u) << what << ": first at pixel " << first << " (" << a[first] << " vs "
-                        << b[first] << ")";
 }
 
 }  // namespace gridscan::testing

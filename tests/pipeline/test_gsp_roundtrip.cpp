@@ -12,17 +12,14 @@
 #include "pipeline/io/gsp_format.h"
 #include "sim/scaled_sensor.h"
 #include "sim/sphere_on_plane.h"
+#include "tests/support/same_bits.h"
 #include "tests/support/test_environment.h"
 
 namespace gridscan {
 namespace {
 
 namespace fs = std::filesystem;
-
-bool sameBits(const Grid<float>& a, const Grid<float>& b) {
-  return a.width() == b.width() && a.height() == b.height() &&
-         std::memcmp(a.data(), b.data(), a.bytes()) == 0;
-}
+using testing::sameBits;
 
 std::vector<std::span<const std::uint8_t>> spans(const EncodedPatch& encoded) {
   return {encoded.channels.begin(), encoded.channels.end()};

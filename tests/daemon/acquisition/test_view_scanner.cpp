@@ -5,10 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
-#include <cstring>
 #include <memory>
 #include <optional>
-#include <variant>
 
 #include "daemon/acquisition/sequence_capture.h"
 #include "daemon/acquisition/view_scanner.h"
@@ -20,6 +18,7 @@
 #include "sim/scene/named_scenes.h"
 #include "sim/virtual_rig/virtual_rig.h"
 #include "tests/support/error_text.h"
+#include "tests/support/same_bits.h"
 
 namespace gridscan::acquisition {
 namespace {
@@ -29,29 +28,18 @@ using drivers::CameraConfig;
 using drivers::Frame;
 using drivers::TriggerMode;
 using gridscan::testing::errorOf;
+using gridscan::testing::sameBits;
 using std::chrono::milliseconds;
 
 constexpr const char* kScene = "sphere-on-plane";
 
-template <typename T>
-bool sameGrid(const Grid<T>& a, const Grid<T>& b) {
-  return a.width() == b.width() && a.height() == b.height() &&
-         std::memcmp(a.data(), b.data(), a.bytes()) == 0;
-}
-
-bool sameImage(const FrameImage& a, const FrameImage& b) {
-  if (a.index() != b.index()) return false;
-  return std::visit(
-      [&](const auto& x) { return sameGrid(x, std::get<std::decay_t<decltype(x)>>(b)); }, a);
-}
-
-// Bit for bit, NaNs included: memcmp compares the stored floats.
+// Bit for bit, NaNs included.
 void expectSamePatch(const DepthPatch& a, const DepthPatch& b) {
-  EXPECT_TRUE(sameGrid(a.depth(), b.depth()));
+  EXPECT_TRUE(sameBits(a.depth(), b.depth()));
   ASSERT_TRUE(a.confidence() && b.confidence());
-  EXPECT_TRUE(sameGrid(*a.confidence(), *b.confidence()));
+  EXPECT_TRUE(sameBits(*a.confidence(), *b.confidence()));
   ASSERT_TRUE(a.texture() && b.texture());
-  EXPECT_TRUE(sameGrid(*a.texture(), *b.texture()));
+  EXPECT_TRUE(sameBits(*a.texture(), *b.texture()));
 }
 
 class Acquisition : public ::testing::Test {
@@ -82,7 +70,7 @@ TEST_F(Acquisition, AViewIsWhatTheSimulatorRendersAndDecodesToTheSamePatch) {
   const FrameSet rendered = direct(records);
   ASSERT_EQ(captured.frames.size(), rendered.frames.size());
   for (std::size_t k = 0; k < captured.frames.size(); ++k)
-    EXPECT_TRUE(sameImage(captured.frames[k], rendered.frames[k])) << "pattern " << k;
+    EXPECT_TRUE(sameBits(captured.frames[k], rendered.frames[k])) << "pattern " << k;
   EXPECT_EQ(captured.bit_depth, 8);
   EXPECT_EQ(captured.metadata.scan_id, 42u);
   EXPECT_EQ(captured.metadata.pattern, sequence_.text());
@@ -113,7 +101,7 @@ TEST_F(Acquisition, AHardwareTriggeredCameraFollowsTheProjectorsTriggerOut) {
   const sim::ViewRenderer renderer(twelve, sim::namedScene(kScene), 0);
   const FrameSet rendered = sim::renderFrameSet(renderer, sequence_, records.front().frame_id);
   for (std::size_t k = 0; k < captured.frames.size(); ++k)
-    EXPECT_TRUE(sameImage(captured.frames[k], rendered.frames[k])) << "pattern " << k;
+    EXPECT_TRUE(sameBits(captured.frames[k], rendered.frames[k])) << "pattern " << k;
 }
 
 TEST_F(Acquisition, EachCaptureStartsAfreshAndFramesKeepCounting) {
@@ -128,7 +116,7 @@ TEST_F(Acquisition, EachCaptureStartsAfreshAndFramesKeepCounting) {
   EXPECT_GT(second.front().frame_id, first.back().frame_id);
   const FrameSet rendered = direct(second);
   for (std::size_t k = 0; k < again.frames.size(); ++k)
-    EXPECT_TRUE(sameImage(again.frames[k], rendered.frames[k])) << "pattern " << k;
+    EXPECT_TRUE(sameBits(again.frames[k], rendered.frames[k])) << "pattern " << k;
 }
 
 TEST_F(Acquisition, AFreeRunningCameraOrAnotherSizeThanTheRigsIsRefused) {

@@ -3,7 +3,6 @@
 // what the simulator renders directly, so it decodes to the same patch.
 #include <gtest/gtest.h>
 
-#include <cstring>
 #include <variant>
 
 #include "daemon/acquisition/view_scanner.h"
@@ -12,18 +11,14 @@
 #include "sim/scaled_sensor.h"
 #include "sim/scene/named_scenes.h"
 #include "sim/view_renderer.h"
+#include "tests/support/same_bits.h"
 #include "tests/support/simcam_process.h"
 
 namespace gridscan::acquisition {
 namespace {
 
+using gridscan::testing::sameBits;
 using gridscan::testing::SimcamProcess;
-
-template <typename T>
-bool sameGrid(const Grid<T>& a, const Grid<T>& b) {
-  return a.width() == b.width() && a.height() == b.height() &&
-         std::memcmp(a.data(), b.data(), a.bytes()) == 0;
-}
 
 TEST(AcquisitionOverGige, AViewIsWhatTheSimulatorRendersAndDecodesToTheSamePatch) {
   const SimcamProcess simcam;
@@ -49,13 +44,13 @@ TEST(AcquisitionOverGige, AViewIsWhatTheSimulatorRendersAndDecodesToTheSamePatch
   ASSERT_EQ(captured.frames.size(), rendered.frames.size());
   for (std::size_t k = 0; k < captured.frames.size(); ++k)
     EXPECT_TRUE(
-        sameGrid(std::get<Image8>(captured.frames[k]), std::get<Image8>(rendered.frames[k])))
+        sameBits(std::get<Image8>(captured.frames[k]), std::get<Image8>(rendered.frames[k])))
         << "pattern " << k << ", frame " << records[k].frame_id;
 
   const DepthPatch patch = scanner.decode(captured);
   const DepthPatch direct = scanner.decoder().decode(rendered);
-  EXPECT_TRUE(sameGrid(patch.depth(), direct.depth()));
-  EXPECT_TRUE(sameGrid(*patch.confidence(), *direct.confidence()));
+  EXPECT_TRUE(sameBits(patch.depth(), direct.depth()));
+  EXPECT_TRUE(sameBits(*patch.confidence(), *direct.confidence()));
   EXPECT_GT(patch.validCount(), patch.depth().size() / 2);
   EXPECT_FALSE(camera->started());
   EXPECT_FALSE(projector->started());
