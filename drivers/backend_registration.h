@@ -1,6 +1,6 @@
 // How a backend joins the factory: one static object in its folder, for example
 //
-//   const drivers::CameraRegistration kRegistration{"aravis", makeAravisCamera};
+//   const drivers::CameraRegistration kRegistration{"aravis", makeAravisCamera, listAravisCameras};
 //
 // Nothing refers to that object, so a program links the backend's target whole
 // (gridscan_link_backends in cmake/GridscanBackends.cmake) to keep it. A program has exactly the
@@ -9,9 +9,11 @@
 
 #include <memory>
 #include <string_view>
+#include <vector>
 
 #include "drivers/camera.h"
 #include "drivers/device_context.h"
+#include "drivers/factory.h"
 #include "drivers/projector.h"
 
 namespace gridscan::drivers {
@@ -23,10 +25,14 @@ using CameraMaker = std::unique_ptr<Camera> (*)(std::string_view argument,
 using ProjectorMaker = std::unique_ptr<Projector> (*)(std::string_view argument,
                                                       const DeviceContext& context);
 
+// The cameras the backend finds attached now; throws gridscan::Error when it cannot look.
+using CameraLister = std::vector<CameraInfo> (*)(const DeviceContext& context);
+
 // `name` must be a string literal (it is kept) and unique among the program's backends of its
 // kind; a second backend of one name aborts the program at start.
 struct CameraRegistration {
-  CameraRegistration(std::string_view name, CameraMaker make);
+  // `list` may be null for a backend that cannot enumerate its devices.
+  CameraRegistration(std::string_view name, CameraMaker make, CameraLister list = nullptr);
 };
 struct ProjectorRegistration {
   ProjectorRegistration(std::string_view name, ProjectorMaker make);

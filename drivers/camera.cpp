@@ -63,7 +63,14 @@ std::optional<Frame> Camera::grab(std::chrono::milliseconds timeout) {
     throw Error(id_ + ": frame " + std::to_string(frame->id) + " holds " +
                 (std::holds_alternative<Image8>(frame->image) ? "8" : "16") + "-bit samples for " +
                 std::string(pixelFormatName(frame->pixel_format)));
+  ++stats_.frames;
   return frame;
+}
+
+CameraStats Camera::stats() const {
+  CameraStats out = stats_;
+  addTransportCounts(out);
+  return out;
 }
 
 }  // namespace gridscan::drivers

@@ -10,18 +10,40 @@
 #pragma once
 
 #include <chrono>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <utility>
 
 #include "drivers/camera_config.h"
 #include "drivers/frame.h"
+#include "pipeline/core/error.h"
 
 namespace gridscan::drivers {
 
 struct SensorSize {
   int width = 0;
   int height = 0;
+};
+
+// What a camera has counted since it was opened. Nothing a device lost is hidden: a frame that
+// arrived broken is counted and withheld (grab() throws FrameIncomplete), and frames the device
+// numbered but never delivered are counted as lost.
+struct CameraStats {
+  std::uint64_t frames = 0;      // delivered by grab()
+  std::uint64_t incomplete = 0;  // arrived broken (missing packets, timed out while arriving)
+  std::uint64_t lost = 0;        // gaps in the device's frame numbering
+  // The transport's own counters where it has them (Aravis's GigE Vision stream), else 0.
+  std::uint64_t packets_missing = 0;
+  std::uint64_t packets_resent = 0;
+
+  bool operator==(const CameraStats&) const = default;
+};
+
+// grab()'s error for a frame that arrived broken: it is counted and never passed on as good.
+class FrameIncomplete : public Error {
+ public:
+  using Error::Error;
 };
 
 class Camera {
@@ -61,11 +83,16 @@ class Camera {
   // configuration's; the camera stays started and the next grab may succeed.
   std::optional<Frame> grab(std::chrono::milliseconds timeout);
 
+  // The counts since the camera was opened, the transport's read now.
+  CameraStats stats() const;
+
  protected:
   // A backend opens its device, then calls init() with what it found there.
   explicit Camera(std::string id) : id_(std::move(id)) {}
   // The sensor and the configuration the device starts with (through configure()'s checks).
   void init(SensorSize sensor, const CameraConfig& initial);
+  // A backend counts what it withholds or misses here; grab() counts delivered frames itself.
+  CameraStats& counts() { return stats_; }
 
  private:
   // The backend's part of configure(): checks `config` against the device (throwing as
@@ -75,10 +102,13 @@ class Camera {
   virtual void doStop() = 0;
   virtual void doTrigger(int pattern_index) = 0;
   virtual std::optional<Frame> doGrab(std::chrono::milliseconds timeout) = 0;
+  // Adds the transport's own counters to `stats`; called from the caller's thread.
+  virtual void addTransportCounts(CameraStats& stats) const { (void)stats; }
 
   std::string id_;
   SensorSize sensor_;
   CameraConfig config_;
+  CameraStats stats_;
   bool started_ = false;
 };
 

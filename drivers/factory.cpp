@@ -15,6 +15,7 @@ template <typename Maker>
 struct Backend {
   std::string_view name;
   Maker make;
+  CameraLister list = nullptr;  // cameras only
 };
 
 // Function-local statics: registrations run during static initialisation, in no set order, so
@@ -26,7 +27,7 @@ std::vector<Backend<Maker>>& backends() {
 }
 
 template <typename Maker>
-void add(std::string_view kind, std::string_view name, Maker make) {
+void add(std::string_view kind, std::string_view name, Maker make, CameraLister list = nullptr) {
   auto& table = backends<Maker>();
   for (const auto& b : table)
     if (b.name == name) {
@@ -35,7 +36,7 @@ void add(std::string_view kind, std::string_view name, Maker make) {
                    kind.data(), int(name.size()), name.data());
       std::abort();
     }
-  table.push_back({name, make});
+  table.push_back({name, make, list});
   std::sort(table.begin(), table.end(),
             [](const auto& a, const auto& b) { return a.name < b.name; });
 }
@@ -63,8 +64,8 @@ auto make(std::string_view kind, std::string_view uri, const DeviceContext& cont
 
 }  // namespace
 
-CameraRegistration::CameraRegistration(std::string_view name, CameraMaker make) {
-  add("camera", name, make);
+CameraRegistration::CameraRegistration(std::string_view name, CameraMaker make, CameraLister list) {
+  add("camera", name, make, list);
 }
 
 ProjectorRegistration::ProjectorRegistration(std::string_view name, ProjectorMaker make) {
@@ -77,6 +78,19 @@ std::unique_ptr<Camera> makeCamera(std::string_view uri, const DeviceContext& co
 
 std::unique_ptr<Projector> makeProjector(std::string_view uri, const DeviceContext& context) {
   return make<ProjectorMaker>("projector", uri, context);
+}
+
+CameraListing listCameras(const DeviceContext& context) {
+  CameraListing out;
+  for (const auto& backend : backends<CameraMaker>()) {
+    if (!backend.list) continue;
+    try {
+      for (CameraInfo& info : backend.list(context)) out.cameras.push_back(std::move(info));
+    } catch (const Error& e) {
+      out.problems.push_back("backend '" + std::string(backend.name) + "': " + e.what());
+    }
+  }
+  return out;
 }
 
 std::vector<std::string> cameraBackends() {

@@ -28,6 +28,24 @@ namespace gridscan::drivers {
 std::unique_ptr<Camera> makeCamera(std::string_view uri, const DeviceContext& context = {});
 std::unique_ptr<Projector> makeProjector(std::string_view uri, const DeviceContext& context = {});
 
+// A camera that a backend found attached, as `gridscan devices` lists it.
+struct CameraInfo {
+  std::string uri;  // what makeCamera() takes to open this camera
+  std::string model;
+  std::string serial;
+  std::vector<std::string> pixel_formats;  // those the backend can deliver, by PixelFormat name
+  SensorSize sensor;
+};
+
+// Every backend's attached cameras, backend by backend in name order. A backend that fails to
+// look (a driver error, a device that stops answering mid-listing) does not hide the others:
+// its error is one line of `problems`, naming the backend.
+struct CameraListing {
+  std::vector<CameraInfo> cameras;
+  std::vector<std::string> problems;
+};
+CameraListing listCameras(const DeviceContext& context = {});
+
 // The backends built into this program, by name, sorted.
 std::vector<std::string> cameraBackends();
 std::vector<std::string> projectorBackends();

@@ -16,6 +16,9 @@ struct Frame {
   // The device's frame counter. GigE Vision block ids are 16 bits and wrap (skipping 0), so ids
   // order frames only over short runs.
   std::uint64_t id = 0;
+  // Frames the device numbered between the previous frame delivered and this one, which never
+  // arrived (also counted in CameraStats::lost). 0 for the first frame after start().
+  std::uint64_t lost_before = 0;
   // The device's clock, ns; its epoch is the device's own.
   std::int64_t device_timestamp_ns = 0;
   // Host CLOCK_REALTIME when the frame reached the host, ns since the Unix epoch (as in

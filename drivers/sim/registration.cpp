@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "drivers/backend_registration.h"
 #include "drivers/sim/simulated_camera.h"
@@ -25,6 +26,20 @@ std::unique_ptr<Camera> makeSimulatedCamera(std::string_view argument,
   if (!context.virtual_rig)
     throw Error("camera 'sim': no virtual rig to image (DeviceContext::virtual_rig is not set)");
   return std::make_unique<SimulatedCamera>("sim", *context.virtual_rig);
+}
+
+// The in-process camera is attached exactly when there is a virtual rig to image.
+std::vector<CameraInfo> listSimulatedCameras(const DeviceContext& context) {
+  if (!context.virtual_rig) return {};
+  const sim::Imager& imager = context.virtual_rig->imager();
+  CameraInfo info;
+  info.uri = "sim";
+  info.model = "gridscan simulated camera";
+  info.serial = "sim";
+  for (const PixelFormat f : {PixelFormat::Mono8, PixelFormat::Mono12, PixelFormat::Mono16})
+    info.pixel_formats.emplace_back(pixelFormatName(f));
+  info.sensor = {imager.width(), imager.height()};
+  return {info};
 }
 
 std::unique_ptr<Projector> makeSimulatedProjector(std::string_view argument,
@@ -58,7 +73,7 @@ std::unique_ptr<Projector> makeSimcamProjector(std::string_view argument, const 
   }
 }
 
-const CameraRegistration kCamera{"sim", makeSimulatedCamera};
+const CameraRegistration kCamera{"sim", makeSimulatedCamera, listSimulatedCameras};
 const ProjectorRegistration kProjector{"sim", makeSimulatedProjector};
 const ProjectorRegistration kSimcamProjector{"simcam", makeSimcamProjector};
 

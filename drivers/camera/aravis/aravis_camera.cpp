@@ -90,6 +90,9 @@ class AravisCamera final : public Camera {
   explicit AravisCamera(const std::string& device_id);
   ~AravisCamera() override;
 
+  // The device's pixel formats that this backend delivers (Mono8, Mono12, Mono16).
+  std::vector<std::string> deliverableFormats();
+
  private:
   CameraConfig doConfigure(const CameraConfig& config) override;
   void doStart() override;
@@ -98,6 +101,7 @@ class AravisCamera final : public Camera {
   std::optional<Frame> doGrab(std::chrono::milliseconds timeout) override;
 
   void checkRegion(const CameraConfig& c);
+  std::vector<std::string> offeredFormats();
   void checkPixelFormat(const CameraConfig& c);
   void checkExposureAndGain(const CameraConfig& c);
   void checkTrigger(const CameraConfig& c);
@@ -172,13 +176,26 @@ void AravisCamera::checkRegion(const CameraConfig& c) {
   }
 }
 
-void AravisCamera::checkPixelFormat(const CameraConfig& c) {
+std::vector<std::string> AravisCamera::offeredFormats() {
   GErrorSink err;
   guint n = 0;
   const char** list =
       arv_camera_dup_available_pixel_formats_as_strings(camera_.get(), &n, err.out());
-  const std::vector<std::string> offered = takeStrings(list, n);
+  std::vector<std::string> offered = takeStrings(list, n);
   err.check(id(), "listing pixel formats");
+  return offered;
+}
+
+std::vector<std::string> AravisCamera::deliverableFormats() {
+  std::vector<std::string> out;
+  for (const std::string& f : offeredFormats())
+    for (const PixelFormat p : {PixelFormat::Mono8, PixelFormat::Mono12, PixelFormat::Mono16})
+      if (f == pixelFormatName(p)) out.push_back(f);
+  return out;
+}
+
+void AravisCamera::checkPixelFormat(const CameraConfig& c) {
+  const std::vector<std::string> offered = offeredFormats();
   const std::string wanted(pixelFormatName(c.pixel_format));
   if (std::find(offered.begin(), offered.end(), wanted) == offered.end())
     throw Error(id() + ": pixel format " + wanted + " is not offered by the device (it offers " +
@@ -381,7 +398,30 @@ std::unique_ptr<Camera> makeAravisCamera(std::string_view device_id, const Devic
   return std::make_unique<AravisCamera>(std::string(device_id));
 }
 
-const CameraRegistration kRegistration{"aravis", makeAravisCamera};
+// A GigE Vision camera is listed by its address, which stays valid as the URI's argument; others
+// (USB3 Vision) by Aravis's device id.
+std::vector<CameraInfo> listAravisCameras(const DeviceContext&) {
+  arv_update_device_list();
+  std::vector<CameraInfo> out;
+  for (guint i = 0; i < arv_get_n_devices(); ++i) {
+    const char* protocol = arv_get_device_protocol(i);
+    const char* address = arv_get_device_address(i);
+    const char* device_id = arv_get_device_id(i);
+    const bool gige = protocol && std::string_view(protocol) == "GigEVision" && address;
+    const std::string argument = gige ? address : (device_id ? device_id : "");
+    AravisCamera camera(argument);
+    CameraInfo info;
+    info.uri = camera.id();
+    info.model = arv_get_device_model(i) ? arv_get_device_model(i) : "";
+    info.serial = arv_get_device_serial_nbr(i) ? arv_get_device_serial_nbr(i) : "";
+    info.sensor = camera.sensor();
+    info.pixel_formats = camera.deliverableFormats();
+    out.push_back(std::move(info));
+  }
+  return out;
+}
+
+const CameraRegistration kRegistration{"aravis", makeAravisCamera, listAravisCameras};
 
 }  // namespace
 
