@@ -40,10 +40,17 @@ struct CameraStats {
   bool operator==(const CameraStats&) const = default;
 };
 
-// grab()'s error for a frame that arrived broken: it is counted and never passed on as good.
+// grab()'s error for a frame that arrived broken: it is counted and never passed on as good. It
+// carries the frame's id, so that a caller that takes the frame again can still check that the
+// frames that follow are numbered on from it.
 class FrameIncomplete : public Error {
  public:
-  using Error::Error;
+  FrameIncomplete(const std::string& message, std::uint64_t frame_id)
+      : Error(message), frame_id_(frame_id) {}
+  std::uint64_t frameId() const { return frame_id_; }
+
+ private:
+  std::uint64_t frame_id_;
 };
 
 class Camera {

@@ -113,6 +113,9 @@ FrameSet captureFrameSet(drivers::Projector& projector, drivers::Camera& camera,
     throw Error(camera.id() +
                 ": a free-running camera's frames cannot be paired with patterns; configure "
                 "software or hardware trigger");
+  if (options.retakes_per_pattern < 0)
+    throw Error("capture options: retakes_per_pattern " +
+                std::to_string(options.retakes_per_pattern) + " is negative");
   camera.stop();
   projector.stop();
   projector.load(sequence);
@@ -133,17 +136,32 @@ FrameSet captureFrameSet(drivers::Projector& projector, drivers::Camera& camera,
   projector.start();
   std::optional<std::uint64_t> previous_id;
   for (int k = 0; k < sequence.count(); ++k) {
-    projector.show(k);
-    const std::int64_t shown_ns = realtimeNs();
-    if (config.trigger_mode == drivers::TriggerMode::Software) camera.trigger(k);
-    std::optional<drivers::Frame> frame = camera.grab(options.frame_timeout);
+    std::optional<drivers::Frame> frame;
+    std::int64_t shown_ns = 0;
+    int retakes = 0;
+    while (true) {
+      projector.show(k);
+      shown_ns = realtimeNs();
+      if (config.trigger_mode == drivers::TriggerMode::Software) camera.trigger(k);
+      try {
+        frame = camera.grab(options.frame_timeout);
+        break;
+      } catch (const drivers::FrameIncomplete& broken) {
+        if (retakes == options.retakes_per_pattern)
+          throw Error(camera.id() + ": " + patternName(sequence, k) +
+                      ": its frame arrived broken " + std::to_string(retakes + 1) + " times (" +
+                      broken.what() + ")");
+        ++retakes;
+        previous_id = broken.frameId();
+      }
+    }
     const std::optional<std::string> problem =
         frame ? pairingProblem(*frame, previous_id, k, shown_ns)
               : "no frame within " + std::to_string(options.frame_timeout.count()) +
                     " ms of its trigger";
     if (problem) throw Error(camera.id() + ": " + patternName(sequence, k) + ": " + *problem);
     previous_id = frame->id;
-    paired.push_back({frame->id, frame->device_timestamp_ns, frame->host_timestamp_ns});
+    paired.push_back({frame->id, frame->device_timestamp_ns, frame->host_timestamp_ns, retakes});
     set.frames.push_back(std::move(frame->image));
   }
   running.stopNow();

@@ -147,10 +147,11 @@ class LyingCamera final : public Camera {
     kSkipsAFrameId,              // a frame was lost before this one, which arrives in its place
     kRepeatsTheLastFrame,        // the previous frame again
     kDeliversAnEarlierExposure,  // a frame exposed before the pattern was shown (a stray trigger)
+    kArrivesBroken,              // `times` frames of the pattern arrive broken (lost packets)
   };
 
-  LyingCamera(const sim::VirtualRig& rig, Lie lie, int at_pattern)
-      : Camera("liar"), rig_(rig), inner_("sim", rig), lie_(lie), at_(at_pattern) {
+  LyingCamera(const sim::VirtualRig& rig, Lie lie, int at_pattern, int times = 1)
+      : Camera("liar"), rig_(rig), inner_("sim", rig), lie_(lie), at_(at_pattern), times_(times) {
     init(inner_.sensor(), inner_.config());
   }
 
@@ -169,6 +170,16 @@ class LyingCamera final : public Camera {
   std::optional<Frame> doGrab(milliseconds timeout) override {
     const int k = grabs_++;  // host-stepped: the k-th grab is pattern k's
     std::optional<Frame> frame = inner_.grab(timeout);
+    if (lie_ == Lie::kArrivesBroken) {
+      // The simulated camera sees the projector, so the pattern's frame is known by its index.
+      if (frame && frame->pattern_index == at_ && broken_ < times_) {
+        ++broken_;
+        ++counts().incomplete;
+        throw drivers::FrameIncomplete(
+            "liar: frame " + std::to_string(frame->id) + " is broken: missing packets", frame->id);
+      }
+      return frame;
+    }
     if (frame && k == at_) frame = lie(std::move(*frame), k);
     if (frame) {
       frame->id += id_offset_;
@@ -204,6 +215,8 @@ class LyingCamera final : public Camera {
         // Triggered stray right after the previous frame, it arrived along with it.
         frame.host_timestamp_ns = last_->host_timestamp_ns;
         return frame;
+      case Lie::kArrivesBroken:
+        break;
     }
     return frame;
   }
@@ -212,6 +225,8 @@ class LyingCamera final : public Camera {
   drivers::SimulatedCamera inner_;
   Lie lie_;
   int at_;
+  int times_;
+  int broken_ = 0;
   int grabs_ = 0;
   std::uint64_t id_offset_ = 0;
   std::optional<Frame> last_;
@@ -253,6 +268,44 @@ TEST_F(Acquisition, ACameraThatLiesIsCaughtNamingThePattern) {
             std::string::npos);
   LyingCamera honest(rig_, Lie::kDropsAFrame, sequence_.count());  // lies past the last pattern
   EXPECT_NO_THROW(captureFrameSet(*projector_, honest, sequence_, {}, options));
+}
+
+// A broken frame is withheld and its pattern taken again; the retaken frame follows the broken
+// one's id, so nothing else in the capture moves. Once the retakes are spent the capture fails.
+TEST_F(Acquisition, ABrokenFrameIsTakenAgainAndNeverUsed) {
+  CaptureOptions options;
+  options.frame_timeout = milliseconds(300);
+  LyingCamera twice(rig_, LyingCamera::Lie::kArrivesBroken, 5, 2);
+  std::vector<FrameRecord> records;
+  const FrameSet captured = captureFrameSet(*projector_, twice, sequence_, {}, options, &records);
+  ASSERT_EQ(records.size(), std::size_t(sequence_.count()));
+  for (int k = 0; k < sequence_.count(); ++k) {
+    EXPECT_EQ(records[k].retakes, k == 5 ? 2 : 0) << "pattern " << k;
+    if (k > 0) {
+      EXPECT_EQ(records[k].frame_id, records[k - 1].frame_id + (k == 5 ? 3 : 1)) << "pattern " << k;
+    }
+  }
+  EXPECT_EQ(twice.stats().incomplete, 2u);
+  EXPECT_EQ(twice.stats().frames, std::uint64_t(sequence_.count()));
+
+  // Each kept frame is its pattern's, rendered with its own frame id as the noise seed.
+  for (int k = 0; k < sequence_.count(); ++k) {
+    sim::Shot shot = drivers::shotOf(twice.config(), rig_.showing(), records[k].frame_id);
+    shot.sequence = std::make_shared<const PatternSequence>(sequence_);
+    shot.pattern = k;
+    EXPECT_TRUE(sameBits(captured.frames[k], rig_.imager().render(shot))) << "pattern " << k;
+  }
+
+  LyingCamera thrice(rig_, LyingCamera::Lie::kArrivesBroken, 5, 3);
+  EXPECT_EQ(errorOf([&] { captureFrameSet(*projector_, thrice, sequence_, {}, options); }),
+            "liar: pattern 5 of 12 (phase, u axis, period 22 px, step 1): its frame arrived broken "
+            "3 times (liar: frame 8 is broken: missing packets)");
+  EXPECT_FALSE(thrice.started());
+  EXPECT_FALSE(projector_->started());
+
+  options.retakes_per_pattern = -1;
+  EXPECT_EQ(errorOf([&] { captureFrameSet(*projector_, thrice, sequence_, {}, options); }),
+            "capture options: retakes_per_pattern -1 is negative");
 }
 
 }  // namespace
