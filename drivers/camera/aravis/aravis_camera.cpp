@@ -90,9 +90,6 @@ class AravisCamera final : public Camera {
   explicit AravisCamera(const std::string& device_id);
   ~AravisCamera() override;
 
-  // The device's pixel formats that this backend delivers (Mono8, Mono12, Mono16).
-  std::vector<std::string> deliverableFormats();
-
  private:
   CameraConfig doConfigure(const CameraConfig& config) override;
   void doStart() override;
@@ -184,14 +181,6 @@ std::vector<std::string> AravisCamera::offeredFormats() {
   std::vector<std::string> offered = takeStrings(list, n);
   err.check(id(), "listing pixel formats");
   return offered;
-}
-
-std::vector<std::string> AravisCamera::deliverableFormats() {
-  std::vector<std::string> out;
-  for (const std::string& f : offeredFormats())
-    for (const PixelFormat p : {PixelFormat::Mono8, PixelFormat::Mono12, PixelFormat::Mono16})
-      if (f == pixelFormatName(p)) out.push_back(f);
-  return out;
 }
 
 void AravisCamera::checkPixelFormat(const CameraConfig& c) {
@@ -398,8 +387,9 @@ std::unique_ptr<Camera> makeAravisCamera(std::string_view device_id, const Devic
   return std::make_unique<AravisCamera>(std::string(device_id));
 }
 
-// A GigE Vision camera is listed by its address, which stays valid as the URI's argument; others
-// (USB3 Vision) by Aravis's device id.
+// Reads only: opening an AravisCamera would configure the device (full sensor, Mono8, software
+// trigger) and so change what another program streams from it. A GigE Vision camera is listed by
+// its address, which stays valid as the URI's argument; others (USB3 Vision) by Aravis's device id.
 std::vector<CameraInfo> listAravisCameras(const DeviceContext&) {
   arv_update_device_list();
   std::vector<CameraInfo> out;
@@ -409,13 +399,26 @@ std::vector<CameraInfo> listAravisCameras(const DeviceContext&) {
     const char* device_id = arv_get_device_id(i);
     const bool gige = protocol && std::string_view(protocol) == "GigEVision" && address;
     const std::string argument = gige ? address : (device_id ? device_id : "");
-    AravisCamera camera(argument);
     CameraInfo info;
-    info.uri = camera.id();
+    info.uri = "aravis:" + argument;
     info.model = arv_get_device_model(i) ? arv_get_device_model(i) : "";
     info.serial = arv_get_device_serial_nbr(i) ? arv_get_device_serial_nbr(i) : "";
-    info.sensor = camera.sensor();
-    info.pixel_formats = camera.deliverableFormats();
+
+    GErrorSink err;
+    GObjectPtr<ArvCamera> camera(arv_camera_new(argument.c_str(), err.out()));
+    err.check(info.uri, "cannot open the device");
+    if (!camera) throw Error(info.uri + ": cannot open the device: no device answered");
+    arv_camera_get_sensor_size(camera.get(), &info.sensor.width, &info.sensor.height, err.out());
+    err.check(info.uri, "reading the sensor size");
+    guint n = 0;
+    const char** list =
+        arv_camera_dup_available_pixel_formats_as_strings(camera.get(), &n, err.out());
+    const std::vector<std::string> offered = takeStrings(list, n);
+    err.check(info.uri, "listing pixel formats");
+    // Those this backend delivers.
+    for (const PixelFormat p : {PixelFormat::Mono8, PixelFormat::Mono12, PixelFormat::Mono16})
+      if (std::find(offered.begin(), offered.end(), pixelFormatName(p)) != offered.end())
+        info.pixel_formats.emplace_back(pixelFormatName(p));
     out.push_back(std::move(info));
   }
   return out;
