@@ -84,7 +84,8 @@ gridscan_test_suite(test_sim sim LINK gridscan_sim)
 if(GRIDSCAN_WITH_SIMULATOR)
   gridscan_test_suite(test_sim_devices drivers/sim SUPPORT frame_check.cpp
                       BACKENDS gridscan_sim_devices)
-  gridscan_test_suite(test_clients clients LINK nlohmann_json::nlohmann_json RUNS gridscan)
+  gridscan_test_suite(test_clients clients LINK nlohmann_json::nlohmann_json SUPPORT cli_run.cpp
+                      RUNS gridscan)
   gridscan_test_suite(test_acquisition daemon/acquisition LINK gridscan_acquisition
                       BACKENDS gridscan_sim_devices)
 endif()
@@ -98,4 +99,10 @@ if(TARGET gridscan-simcam)
   gridscan_test_suite(test_simcam tools/simcam LINK gridscan_acquisition
                       SUPPORT frame_check.cpp child_process.cpp simcam_process.cpp
                       BACKENDS gridscan_camera_aravis gridscan_sim_devices RUNS gridscan-simcam)
+  # `gridscan devices` against a gridscan-simcam: a GigE suite like test_simcam (the same lock on
+  # 127.0.0.1), kept apart from test_clients, which needs no device and no Aravis.
+  gridscan_test_suite(test_clients_gige clients/gige LINK gridscan_sim PkgConfig::ARAVIS
+                      nlohmann_json::nlohmann_json
+                      SUPPORT cli_run.cpp child_process.cpp simcam_process.cpp
+                      RUNS gridscan gridscan-simcam)
 endif()

@@ -1,10 +1,17 @@
 # `gridscan`, the command-line client. Its demo and sim commands are built on the simulator and
-# come with GRIDSCAN_WITH_SIMULATOR; without it the program carries no ray tracer.
-add_executable(gridscan main.cpp decode_command.cpp decode_summary.cpp)
-target_link_libraries(gridscan PRIVATE gridscan_pipeline CLI11::CLI11 nlohmann_json::nlohmann_json)
+# come with GRIDSCAN_WITH_SIMULATOR; without it the program carries no ray tracer. It links every
+# camera backend this configuration builds, so that `gridscan devices` lists what they find.
+add_executable(gridscan main.cpp decode_command.cpp decode_summary.cpp devices_command.cpp)
+target_link_libraries(gridscan PRIVATE gridscan_pipeline gridscan_drivers CLI11::CLI11
+                      nlohmann_json::nlohmann_json)
 if(GRIDSCAN_WITH_SIMULATOR)
   target_sources(gridscan PRIVATE demo_command.cpp sim_command.cpp)
   target_compile_definitions(gridscan PRIVATE GRIDSCAN_WITH_SIMULATOR)
   target_link_libraries(gridscan PRIVATE gridscan_acquisition gridscan_sim)
   gridscan_link_backends(gridscan gridscan_sim_devices)
+endif()
+
+# The hardware backends, one line each.
+if(GRIDSCAN_WITH_ARAVIS)
+  gridscan_link_backends(gridscan gridscan_camera_aravis)
 endif()

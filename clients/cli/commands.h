@@ -6,6 +6,7 @@
 namespace gridscan::cli {
 
 void addDecodeCommand(CLI::App& app);
+void addDevicesCommand(CLI::App& app);
 // Built with GRIDSCAN_WITH_SIMULATOR only.
 void addDemoCommand(CLI::App& app);
 void addSimCommand(CLI::App& app);

@@ -1,25 +1,20 @@
 // The `gridscan` command line, run as a program: `sim render` writes a frame set that `decode`
 // reads back into a patch, and broken input exits non-zero with a message naming the file.
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "pipeline/geometry/triangulate.h"
 #include "pipeline/io/frame_set_file.h"
 #include "pipeline/io/gsp_file.h"
 #include "pipeline/io/ply_read.h"
+#include "tests/support/cli_run.h"
 #include "tests/support/error_text.h"
 #include "tests/support/test_environment.h"
 
@@ -28,56 +23,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct RunResult {
-  int status = -1;  // exit code, or 128 + signal
-  std::string out;
-  std::string err;
-};
-
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-// Runs the gridscan binary with `args`; stdout and stderr are captured separately. A run that
-// outlives a generous limit is killed (a hang fails the test rather than blocking it).
-RunResult gridscan(const std::vector<std::string>& args, const fs::path& log_dir) {
-  fs::create_directories(log_dir);
-  const fs::path out = log_dir / "stdout", err = log_dir / "stderr";
-  std::vector<std::string> argv_text{testing::cliExecutable()};
-  argv_text.insert(argv_text.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : argv_text) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (o < 0 || e < 0) ::_exit(126);
-    ::dup2(o, 1);
-    ::dup2(e, 2);
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
-  RunResult run;
-  if (pid < 0) return run;
-  int status = 0;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(5);
-  while (::waitpid(pid, &status, WNOHANG) == 0) {
-    if (std::chrono::steady_clock::now() > deadline) {
-      ::kill(pid, SIGKILL);
-      ::waitpid(pid, &status, 0);
-      break;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  run.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  run.out = slurp(out);
-  run.err = slurp(err);
-  return run;
-}
+using testing::runGridscan;
+using testing::RunResult;
+using testing::slurp;
 
 // A failed command: exit 1, one "gridscan: ..." line on stderr naming `file` and `part`, no crash.
 void expectFailure(const RunResult& run, const std::string& file, const std::string& part) {
@@ -100,9 +48,9 @@ class Cli : public ::testing::Test {
   // One render per process: the plane, the default rig, gamma pre-compensated.
   static void SetUpTestSuite() {
     fs::remove_all(base());
-    render_ = gridscan({"sim", "render", "--scene", "plane", "--patterns", "het:gamma=2.2", "--out",
-                        frames().string()},
-                       base() / "render-log");
+    render_ = runGridscan({"sim", "render", "--scene", "plane", "--patterns", "het:gamma=2.2",
+                           "--out", frames().string()},
+                          base() / "render-log");
   }
   // Kept when a test failed, to look at.
   static void TearDownTestSuite() {
@@ -147,7 +95,7 @@ TEST_F(Cli, SimRenderWritesADecodableFrameSet) {
 
 TEST_F(Cli, DemoScansThePartThroughTheSimulatedDevices) {
   const fs::path out = dir / "demo";
-  const RunResult run = gridscan({"demo", "--out", out.string()}, dir / "demo-log");
+  const RunResult run = runGridscan({"demo", "--out", out.string()}, dir / "demo-log");
   ASSERT_EQ(run.status, 0) << run.out << run.err;
   EXPECT_EQ(run.err, "");
   EXPECT_CONTAINS(run.out, "devices      projector sim, camera sim, on a virtual rig");
@@ -165,9 +113,9 @@ TEST_F(Cli, DemoScansThePartThroughTheSimulatedDevices) {
 TEST_F(Cli, DecodeWritesThePatch) {
   const fs::path gsp = dir / "plane.gsp";
   const RunResult run =
-      gridscan({"decode", frames().string(), "--calib", (frames() / "rig.json").string(), "-o",
-                gsp.string(), "--threads", "2"},
-               dir / "log");
+      runGridscan({"decode", frames().string(), "--calib", (frames() / "rig.json").string(), "-o",
+                   gsp.string(), "--threads", "2"},
+                  dir / "log");
   ASSERT_EQ(run.status, 0) << run.out << run.err;
   EXPECT_EQ(run.err, "");
   EXPECT_CONTAINS(run.out, "acquisition ratio");
@@ -197,9 +145,9 @@ TEST_F(Cli, DecodeWritesThePatch) {
 TEST_F(Cli, DecodeWritesTheGridMeshWhenAsked) {
   const fs::path gsp = dir / "meshed.gsp", ply = dir / "meshed.ply";
   const RunResult run =
-      gridscan({"decode", frames().string(), "--calib", (frames() / "rig.json").string(), "-o",
-                gsp.string(), "--ply", ply.string()},
-               dir / "log_ply");
+      runGridscan({"decode", frames().string(), "--calib", (frames() / "rig.json").string(), "-o",
+                   gsp.string(), "--ply", ply.string()},
+                  dir / "log_ply");
   ASSERT_EQ(run.status, 0) << run.out << run.err;
   // The PLY is the grid triangulation of the patch the .gsp holds (float depth, stored exactly).
   const DepthPatch patch = readPatchFile(gsp);
@@ -224,7 +172,7 @@ TEST_F(Cli, BrokenFrameSetsFailClearly) {
   const std::string calib = (frames() / "rig.json").string();
   const fs::path gsp = dir / "out.gsp";
   auto decode = [&](const fs::path& from, const std::string& log) {
-    return gridscan({"decode", from.string(), "--calib", calib, "-o", gsp.string()}, dir / log);
+    return runGridscan({"decode", from.string(), "--calib", calib, "-o", gsp.string()}, dir / log);
   };
 
   expectFailure(decode(dir / "nowhere", "missing"), (dir / "nowhere").string(), "no such");
@@ -255,11 +203,11 @@ TEST_F(Cli, BadCalibrationOrOptionsFailClearly) {
   const fs::path calib = dir / "rig.json";
   std::ofstream(calib) << "{\"format\": \"gridscan-rig\", \"version\": 1}";
   expectFailure(
-      gridscan({"decode", frames().string(), "--calib", calib.string(), "-o", gsp.string()},
-               dir / "calib"),
+      runGridscan({"decode", frames().string(), "--calib", calib.string(), "-o", gsp.string()},
+                  dir / "calib"),
       calib.string(), "missing");
   // A calibration file that does not exist.
-  const RunResult run = gridscan(
+  const RunResult run = runGridscan(
       {"decode", frames().string(), "--calib", (dir / "none.json").string(), "-o", gsp.string()},
       dir / "nocalib");
   expectFailure(run, (dir / "none.json").string(), "cannot open");
@@ -269,16 +217,16 @@ TEST_F(Cli, BadCalibrationOrOptionsFailClearly) {
     j["camera"]["width"] = 640;
     std::ofstream(dir / "small.json") << j.dump(2);
   }
-  const RunResult small = gridscan(
+  const RunResult small = runGridscan(
       {"decode", frames().string(), "--calib", (dir / "small.json").string(), "-o", gsp.string()},
       dir / "small");
   expectFailure(small, (dir / "small.json").string(), "1280x1024");
   EXPECT_CONTAINS(small.err, frames().string());
   // `sim render` names the bad option; a missing required option is a usage error.
-  expectFailure(gridscan({"sim", "render", "--scene", "teapot", "--out", (dir / "x").string()},
-                         dir / "scene"),
+  expectFailure(runGridscan({"sim", "render", "--scene", "teapot", "--out", (dir / "x").string()},
+                            dir / "scene"),
                 "--scene", "unknown scene \"teapot\"");
-  const RunResult usage = gridscan({"decode", frames().string()}, dir / "usage");
+  const RunResult usage = runGridscan({"decode", frames().string()}, dir / "usage");
   EXPECT_NE(usage.status, 0);
   EXPECT_CONTAINS(usage.err, "--calib");
   EXPECT_FALSE(fs::exists(gsp));
