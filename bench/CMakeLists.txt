@@ -43,3 +43,22 @@ if(GRIDSCAN_BENCH_PEERS)
   target_link_libraries(bench_decode PRIVATE gridscan_opencv ${OPENCV_structured_light_LIBRARY}
                         ${OPENCV_phase_unwrapping_LIBRARY})
 endif()
+
+# Suite `camera`: the Aravis backend streaming from gridscan-simcam against Aravis's own
+# arv-camera-test-0.8 on the same device. It starts its processes with the tests' ChildProcess.
+if(TARGET gridscan-simcam)
+  add_executable(bench_camera camera/bench_camera.cpp
+                              ${PROJECT_SOURCE_DIR}/tests/support/child_process.cpp)
+  target_link_libraries(bench_camera PRIVATE gridscan_drivers gridscan_bench_report
+                        PkgConfig::ARAVIS)
+  gridscan_link_backends(bench_camera gridscan_camera_aravis)
+  if(NOT ARV_CAMERA_TEST_EXECUTABLE)
+    set(ARV_CAMERA_TEST_EXECUTABLE "")
+  endif()
+  target_compile_definitions(bench_camera PRIVATE
+                             GRIDSCAN_BENCH_SIMCAM="$<TARGET_FILE:gridscan-simcam>"
+                             GRIDSCAN_BENCH_ARV_CAMERA_TEST="${ARV_CAMERA_TEST_EXECUTABLE}")
+  add_dependencies(bench_camera gridscan-simcam)
+else()
+  message(STATUS "gridscan-simcam is not built: no bench suite camera")
+endif()
