@@ -1,11 +1,13 @@
 // `gridscan devices`, run as a program, against a gridscan-simcam on loopback: the Aravis backend
 // lists it with its model, serial, pixel formats and sensor, in JSON and in the table; listing
-// leaves the device as it was; and with no simcam there is no Aravis camera. Every test holds
+// leaves the device as it was; with no simcam there is no Aravis camera; and a device that cannot
+// be opened is reported as the Aravis backend's problem. Every test holds
 // 127.0.0.1's GigE lock (tests/support/simcam_process.h), so no other test's device answers.
 #include <arv.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -133,6 +135,33 @@ TEST(DevicesGige, WithoutASimcamNoAravisCameraIsListed) {
   EXPECT_EQ(table.status, 0) << table.err;
   EXPECT_EQ(table.out.rfind("no cameras found; camera backends built: aravis, sim\n", 0), 0u)
       << table.out;
+}
+
+// A device that answers discovery but cannot be opened: Aravis's own fake camera, serving a broken
+// GenICam description (as a camera with a corrupt one would). The Aravis backend then cannot look;
+// that is one problem, on stderr, in the JSON and in the exit status, and the other backends'
+// cameras are still listed.
+TEST(DevicesGige, ABackendThatCannotLookIsAProblemAndHidesNoOther) {
+  const testing::AddressLock lock(SimcamProcess::kAddress);
+  const std::filesystem::path dir = testing::freshTestDir();
+  std::ofstream(dir / "broken.xml") << "<?xml version=\"1.0\"?>\n<NoGenICam/>\n";
+  const GObjectPtr<ArvGvFakeCamera> device(arv_gv_fake_camera_new_full(
+      SimcamProcess::kAddress, "BROKEN1", (dir / "broken.xml").c_str()));
+  ASSERT_TRUE(device && arv_gv_fake_camera_is_running(device.get()));
+
+  const RunResult run = runGridscan({"devices", "--json", "--sim"}, dir / "log");
+  EXPECT_EQ(run.status, 1) << run.out << run.err;
+  const nlohmann::json listing = nlohmann::json::parse(run.out);
+  ASSERT_EQ(listing.at("problems").size(), 1u) << run.out;
+  const std::string problem = listing.at("problems").at(0);
+  EXPECT_EQ(problem.rfind("backend 'aravis': " + kUri + ": ", 0), 0u) << problem;
+  // Aravis itself logs its parser's complaints on stderr too.
+  EXPECT_EQ(testing::lineStartingWith(run.err, "gridscan devices: "),
+            "gridscan devices: " + problem)
+      << run.err;
+  EXPECT_EQ(aravisCameras(listing), std::vector<nlohmann::json>{}) << run.out;
+  ASSERT_EQ(listing.at("cameras").size(), 1u) << run.out;
+  EXPECT_EQ(listing.at("cameras").at(0).at("uri"), "sim");
 }
 
 }  // namespace
