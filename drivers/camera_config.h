@@ -16,6 +16,15 @@ enum class TriggerMode {
 
 std::string_view triggerModeName(TriggerMode mode);
 
+// Which edge of the trigger line's signal starts an exposure (GenICam TriggerActivation).
+enum class TriggerEdge {
+  Rising,   // RisingEdge: a projector's trigger out goes high as the pattern appears
+  Falling,  // FallingEdge
+};
+
+// "rising" or "falling".
+std::string_view triggerEdgeName(TriggerEdge edge);
+
 struct CameraConfig {
   // The region of interest on the sensor; offset plus size must fit it. A region smaller than the
   // sensor moves the principal point by the offset.
@@ -31,6 +40,8 @@ struct CameraConfig {
   // Hardware mode: the device input the projector's trigger is wired to (Line0 on many GigE
   // cameras, Line1 on others).
   std::string trigger_line = "Line0";
+  // Hardware mode: the edge of the line's signal that triggers.
+  TriggerEdge trigger_edge = TriggerEdge::Rising;
 
   bool operator==(const CameraConfig&) const = default;
 };

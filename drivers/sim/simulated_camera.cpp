@@ -23,6 +23,12 @@ CameraConfig SimulatedCamera::doConfigure(const CameraConfig& c) {
   if (c.trigger_mode == TriggerMode::Hardware && c.trigger_line != kTriggerLine)
     throw Error(id() + ": trigger line '" + c.trigger_line + "' does not exist (the simulated " +
                 "projector's trigger output is wired to " + kTriggerLine + ")");
+  // Showing a pattern pulses the line: one rising edge per pattern, no falling edge to tell.
+  if (c.trigger_mode == TriggerMode::Hardware && c.trigger_edge != TriggerEdge::Rising)
+    throw Error(id() + ": trigger line '" + c.trigger_line + "' on the " +
+                std::string(triggerEdgeName(c.trigger_edge)) +
+                " edge is not offered (the simulated projector's pulses trigger on the rising "
+                "edge only)");
   return c;
 }
 

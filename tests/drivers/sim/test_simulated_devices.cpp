@@ -146,6 +146,11 @@ TEST_F(SimulatedDevices, BadParametersAreRefusedNamingTheDeviceAndTheField) {
   config.trigger_mode = TriggerMode::Hardware;
   config.trigger_line = "Line3";
   EXPECT_THROW(camera_.configure(config), Error);
+  config.trigger_line = SimulatedCamera::kTriggerLine;
+  config.trigger_edge = TriggerEdge::Falling;
+  EXPECT_EQ(gridscan::testing::errorOf([&] { camera_.configure(config); }),
+            "sim: trigger line 'Line0' on the falling edge is not offered (the simulated "
+            "projector's pulses trigger on the rising edge only)");
   EXPECT_EQ(camera_.config().width, 160) << "a refused configuration left the old one";
 
   EXPECT_THROW(camera_.trigger(0), Error) << "trigger while stopped";
