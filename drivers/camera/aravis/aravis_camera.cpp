@@ -1,9 +1,17 @@
 // The Aravis backend: GigE Vision and USB3 Vision cameras through Aravis 0.8, gridscan-simcam
-// included. URI "aravis:<device-id>", the device as Aravis names it: an IP address ("127.0.0.1") or
-// "<vendor>-<model>-<serial>" as arv-tool lists them; empty for the first device found.
+// included. URI "aravis:<device-id>[?<options>]", the device as Aravis names it: an IP address
+// ("127.0.0.1") or "<vendor>-<model>-<serial>" as arv-tool lists them; empty for the first device
+// found. The options are aravis_options.h's.
+//
+// Threads: Aravis objects are not thread-safe. Aravis runs two threads of its own for us: the
+// stream thread, which only pops the buffers we pushed, fills them and pushes them back (we give it
+// no stream callback, so none of our code runs there), and the GigE Vision heartbeat thread, whose
+// "control-lost" signal only sets an atomic flag. Every other Aravis call is on the caller's
+// thread.
 #include <arv.h>
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <cstdio>
 #include <cstring>
@@ -12,6 +20,8 @@
 #include <vector>
 
 #include "drivers/backend_registration.h"
+#include "drivers/camera/aravis/aravis_options.h"
+#include "drivers/camera/aravis/frame_numbering.h"
 #include "drivers/camera/aravis/glib_handles.h"
 #include "pipeline/core/error.h"
 
@@ -25,6 +35,8 @@ static_assert(std::endian::native == std::endian::little,
 // Frames in flight between the device and grab(): enough to absorb a slow grab, few enough that
 // a stopped consumer shows up as an underrun rather than a long silent queue.
 constexpr int kStreamBuffers = 8;
+// How often a waiting grab looks at the control-lost flag.
+constexpr std::chrono::milliseconds kControlLostPoll(50);
 
 std::string statusName(ArvBufferStatus status) {
   switch (status) {
@@ -85,9 +97,13 @@ bool loopbackDeviceFoundElsewhere(ArvCamera* camera) {
          !isLoopback(arv_gv_device_get_interface_address(device));
 }
 
+std::string_view activationName(TriggerEdge edge) {
+  return edge == TriggerEdge::Rising ? "RisingEdge" : "FallingEdge";
+}
+
 class AravisCamera final : public Camera {
  public:
-  explicit AravisCamera(const std::string& device_id);
+  AravisCamera(std::string_view argument, const aravis::AravisOptions& options);
   ~AravisCamera() override;
 
   // The device's pixel formats that this backend delivers (Mono8, Mono12, Mono16).
@@ -99,29 +115,50 @@ class AravisCamera final : public Camera {
   void doStop() override;
   void doTrigger(int pattern_index) override;
   std::optional<Frame> doGrab(std::chrono::milliseconds timeout) override;
+  void addTransportCounts(CameraStats& stats) const override;
 
+  void applyPacketSize(const aravis::AravisOptions& options);
+  void configureStream(ArvStream* stream) const;
+  void throwIfControlLost() const;
   void checkRegion(const CameraConfig& c);
   std::vector<std::string> offeredFormats();
+  std::vector<std::string> offeredEntries(const char* feature, const std::string& doing);
   void checkPixelFormat(const CameraConfig& c);
   void checkExposureAndGain(const CameraConfig& c);
   void checkTrigger(const CameraConfig& c);
   CameraConfig apply(const CameraConfig& c);
-  Frame copyFrame(ArvBuffer* buffer, int pattern_index) const;
+  std::uint64_t countGap(std::uint64_t frame_id);
+  Frame copyFrame(ArvBuffer* buffer, int pattern_index);
 
+  static void onControlLost(ArvDevice* device, gpointer self);
+
+  aravis::AravisOptions options_;
+  // Set from Aravis's heartbeat thread; declared before camera_ so it outlives the device.
+  std::atomic<bool> control_lost_{false};
   GObjectPtr<ArvCamera> camera_;
+  gulong control_lost_handler_ = 0;
   GObjectPtr<ArvStream> stream_;  // exists exactly while started
   bool has_gain_ = false;
   // Patterns of the software triggers whose frames grab() has not returned yet, oldest first.
   std::deque<int> pending_patterns_;
+  // The transport's counts of streams already stopped (each stream counts from 0).
+  std::uint64_t packets_missing_before_ = 0;
+  std::uint64_t packets_resent_before_ = 0;
+  // Since start(): the last delivered frame's id, and the broken frames since.
+  std::optional<std::uint64_t> last_frame_id_;
+  std::uint64_t incomplete_since_delivered_ = 0;
 };
 
-AravisCamera::AravisCamera(const std::string& device_id) : Camera("aravis:" + device_id) {
+AravisCamera::AravisCamera(std::string_view argument, const aravis::AravisOptions& options)
+    : Camera("aravis:" + std::string(argument)), options_(options) {
   GErrorSink err;
+  const std::string& device_id = options_.device_id;
   camera_.reset(arv_camera_new(device_id.empty() ? nullptr : device_id.c_str(), err.out()));
   err.check(id(), "cannot open the device");
   if (!camera_) throw Error(id() + ": cannot open the device: no device answered");
   if (loopbackDeviceFoundElsewhere(camera_.get()))
     arv_camera_gv_set_stream_options(camera_.get(), ARV_GV_STREAM_OPTION_PACKET_SOCKET_DISABLED);
+  applyPacketSize(options_);
 
   SensorSize sensor;
   arv_camera_get_sensor_size(camera_.get(), &sensor.width, &sensor.height, err.out());
@@ -142,11 +179,48 @@ AravisCamera::AravisCamera(const std::string& device_id) : Camera("aravis:" + de
     err.check(id(), "reading the gain");
   }
   init(sensor, initial);
+  control_lost_handler_ = g_signal_connect(arv_camera_get_device(camera_.get()), "control-lost",
+                                           G_CALLBACK(&AravisCamera::onControlLost), this);
 }
 
 AravisCamera::~AravisCamera() {
+  g_signal_handler_disconnect(arv_camera_get_device(camera_.get()), control_lost_handler_);
   // A destructor cannot report; the device may be gone, and Aravis frees everything regardless.
-  if (stream_) arv_camera_stop_acquisition(camera_.get(), nullptr);
+  // A camera that stopped answering is not asked (each unanswered command takes seconds).
+  if (stream_ && !control_lost_) arv_camera_stop_acquisition(camera_.get(), nullptr);
+}
+
+// On Aravis's heartbeat thread: nothing but the flag (see the threads note at the top).
+void AravisCamera::onControlLost(ArvDevice*, gpointer self) {
+  static_cast<AravisCamera*>(self)->control_lost_ = true;
+}
+
+void AravisCamera::throwIfControlLost() const {
+  if (control_lost_) throw Error(id() + ": control lost: the camera stopped answering");
+}
+
+void AravisCamera::applyPacketSize(const aravis::AravisOptions& o) {
+  const bool gige = arv_camera_is_gv_device(camera_.get());
+  if (!gige && (o.packet_size || o.socket_buffer_bytes || !o.packet_resend))
+    throw Error(id() +
+                ": packet-size, socket-buffer and packet-resend apply to GigE Vision "
+                "devices only");
+  if (!o.packet_size) return;
+  GErrorSink err;
+  if (*o.packet_size == aravis::AravisOptions::kAutoPacketSize) {
+    arv_camera_gv_auto_packet_size(camera_.get(), err.out());
+    err.check(id(), "finding the packet size (packet-size=auto)");
+    return;
+  }
+  // A size the caller chose is kept: no adjustment when the stream is created.
+  arv_camera_gv_set_packet_size_adjustment(camera_.get(), ARV_GV_PACKET_SIZE_ADJUSTMENT_NEVER);
+  arv_camera_gv_set_packet_size(camera_.get(), *o.packet_size, err.out());
+  err.check(id(), "setting packet-size=" + std::to_string(*o.packet_size));
+  const guint applied = arv_camera_gv_get_packet_size(camera_.get(), err.out());
+  err.check(id(), "reading back the packet size");
+  if (int(applied) != *o.packet_size)
+    throw Error(id() + ": option packet-size: the device took " + std::to_string(applied) +
+                " bytes, not " + std::to_string(*o.packet_size));
 }
 
 // The region fits the sensor (Camera::configure checked); the device may still restrict it.
@@ -222,6 +296,17 @@ void AravisCamera::checkExposureAndGain(const CameraConfig& c) {
                 std::to_string(lo) + " .. " + std::to_string(hi));
 }
 
+std::vector<std::string> AravisCamera::offeredEntries(const char* feature,
+                                                      const std::string& doing) {
+  GErrorSink err;
+  guint n = 0;
+  const char** list =
+      arv_camera_dup_available_enumerations_as_strings(camera_.get(), feature, &n, err.out());
+  std::vector<std::string> offered = takeStrings(list, n);
+  err.check(id(), doing);
+  return offered;
+}
+
 void AravisCamera::checkTrigger(const CameraConfig& c) {
   GErrorSink err;
   if (c.trigger_mode == TriggerMode::Software) {
@@ -229,13 +314,26 @@ void AravisCamera::checkTrigger(const CameraConfig& c) {
     err.check(id(), "looking for the software trigger");
     if (!supported) throw Error(id() + ": the device has no software trigger");
   } else if (c.trigger_mode == TriggerMode::Hardware) {
-    guint n = 0;
-    const char** list = arv_camera_dup_available_trigger_sources(camera_.get(), &n, err.out());
-    const std::vector<std::string> sources = takeStrings(list, n);
-    err.check(id(), "listing trigger sources");
+    const std::string trigger = "trigger line '" + c.trigger_line + "' on the " +
+                                std::string(triggerEdgeName(c.trigger_edge)) + " edge";
+    const std::vector<std::string> sources =
+        offeredEntries("TriggerSource", "listing trigger sources");
     if (std::find(sources.begin(), sources.end(), c.trigger_line) == sources.end())
-      throw Error(id() + ": trigger line '" + c.trigger_line +
-                  "' is not offered by the device (it offers " + joined(sources) + ")");
+      throw Error(id() + ": " + trigger + ": the device has no line '" + c.trigger_line +
+                  "' (its trigger sources are " + joined(sources) + ")");
+    const bool has_activation =
+        arv_camera_is_feature_available(camera_.get(), "TriggerActivation", err.out());
+    err.check(id(), "looking for the TriggerActivation feature");
+    // Without the feature the device fires on an edge of its own choosing: not one we can promise.
+    if (!has_activation)
+      throw Error(id() + ": " + trigger +
+                  ": the device has no TriggerActivation feature to choose the edge");
+    const std::vector<std::string> edges =
+        offeredEntries("TriggerActivation", "listing trigger activations");
+    const std::string wanted(activationName(c.trigger_edge));
+    if (std::find(edges.begin(), edges.end(), wanted) == edges.end())
+      throw Error(id() + ": " + trigger + ": the device does not offer " + wanted +
+                  " (its trigger activations are " + joined(edges) + ")");
   }
 }
 
@@ -266,7 +364,12 @@ CameraConfig AravisCamera::apply(const CameraConfig& c) {
       arv_camera_set_trigger(cam, "Software", err.out());
       break;
     case TriggerMode::Hardware:
+      // arv_camera_set_trigger selects FrameStart and sets RisingEdge where offered; the edge
+      // asked for is set after it, on the same trigger.
       arv_camera_set_trigger(cam, c.trigger_line.c_str(), err.out());
+      if (!err.failed())
+        arv_camera_set_string(cam, "TriggerActivation",
+                              std::string(activationName(c.trigger_edge)).c_str(), err.out());
       break;
     case TriggerMode::FreeRun:
       arv_camera_clear_triggers(cam, err.out());
@@ -290,12 +393,28 @@ CameraConfig AravisCamera::apply(const CameraConfig& c) {
   return applied;
 }
 
+// Before acquisition starts, so the stream thread, idle until the first packet, reads the
+// settings only after they are made.
+void AravisCamera::configureStream(ArvStream* stream) const {
+  if (!ARV_IS_GV_STREAM(stream)) return;
+  if (options_.socket_buffer_bytes)
+    g_object_set(stream, "socket-buffer", ARV_GV_STREAM_SOCKET_BUFFER_FIXED, "socket-buffer-size",
+                 *options_.socket_buffer_bytes, nullptr);
+  g_object_set(stream, "packet-resend",
+               options_.packet_resend ? ARV_GV_STREAM_PACKET_RESEND_ALWAYS
+                                      : ARV_GV_STREAM_PACKET_RESEND_NEVER,
+               nullptr);
+}
+
 void AravisCamera::doStart() {
+  throwIfControlLost();
   GErrorSink err;
+  // No stream callback (the threads note at the top): the stream thread only fills buffers.
   GObjectPtr<ArvStream> stream(
       arv_camera_create_stream(camera_.get(), nullptr, nullptr, err.out()));
   err.check(id(), "creating the stream");
   if (!stream) throw Error(id() + ": creating the stream failed");
+  configureStream(stream.get());
   const guint payload = arv_camera_get_payload(camera_.get(), err.out());
   err.check(id(), "reading the payload size");
   for (int i = 0; i < kStreamBuffers; ++i)
@@ -303,18 +422,35 @@ void AravisCamera::doStart() {
   arv_camera_start_acquisition(camera_.get(), err.out());
   err.check(id(), "starting acquisition");
   pending_patterns_.clear();
+  last_frame_id_.reset();
+  incomplete_since_delivered_ = 0;
   stream_ = std::move(stream);
 }
 
 void AravisCamera::doStop() {
   GErrorSink err;
-  arv_camera_stop_acquisition(camera_.get(), err.out());
+  if (!control_lost_) arv_camera_stop_acquisition(camera_.get(), err.out());
+  CameraStats transport;
+  addTransportCounts(transport);
+  packets_missing_before_ = transport.packets_missing;
+  packets_resent_before_ = transport.packets_resent;
   stream_.reset();  // joins the stream thread and frees its buffers
   pending_patterns_.clear();
   err.check(id(), "stopping acquisition");
 }
 
+void AravisCamera::addTransportCounts(CameraStats& stats) const {
+  stats.packets_missing += packets_missing_before_;
+  stats.packets_resent += packets_resent_before_;
+  if (!stream_ || !ARV_IS_GV_STREAM(stream_.get())) return;
+  guint64 resent = 0, missing = 0;
+  arv_gv_stream_get_statistics(ARV_GV_STREAM(stream_.get()), &resent, &missing);
+  stats.packets_missing += missing;
+  stats.packets_resent += resent;
+}
+
 void AravisCamera::doTrigger(int pattern_index) {
+  throwIfControlLost();
   GErrorSink err;
   arv_camera_software_trigger(camera_.get(), err.out());
   err.check(id(), "software trigger");
@@ -322,9 +458,18 @@ void AravisCamera::doTrigger(int pattern_index) {
 }
 
 std::optional<Frame> AravisCamera::doGrab(std::chrono::milliseconds timeout) {
-  const auto timeout_us = guint64(std::max<std::int64_t>(0, timeout.count())) * 1000;
-  ArvBuffer* buffer = arv_stream_timeout_pop_buffer(stream_.get(), timeout_us);
-  if (!buffer) return std::nullopt;
+  // In slices, so that a camera that stops answering is reported within the timeout.
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  ArvBuffer* buffer = nullptr;
+  for (;;) {
+    throwIfControlLost();
+    const auto left = std::chrono::duration_cast<std::chrono::microseconds>(
+        deadline - std::chrono::steady_clock::now());
+    const auto slice = std::clamp<std::chrono::microseconds>(left, {}, kControlLostPoll);
+    buffer = arv_stream_timeout_pop_buffer(stream_.get(), guint64(slice.count()));
+    if (buffer) break;
+    if (left <= kControlLostPoll) return std::nullopt;
+  }
   // Back to the stream whatever happens below, so the device never runs out of buffers.
   struct Requeue {
     ArvStream* stream;
@@ -341,16 +486,41 @@ std::optional<Frame> AravisCamera::doGrab(std::chrono::milliseconds timeout) {
   return copyFrame(buffer, pattern_index);
 }
 
-Frame AravisCamera::copyFrame(ArvBuffer* buffer, int pattern_index) const {
-  const std::string which = id() + ": frame " + std::to_string(arv_buffer_get_frame_id(buffer));
+// Only a complete frame's id is trusted: Aravis takes a buffer's id from the frame's leader
+// packet, so a frame that lost its leader carries the id of the buffer's previous frame. Between
+// two complete frames, the ids in between are the broken frames and the lost ones. Returns the
+// lost ones.
+std::uint64_t AravisCamera::countGap(std::uint64_t frame_id) {
+  std::uint64_t lost = 0;
+  if (last_frame_id_) {
+    const std::uint64_t missed = aravis::framesMissedBetween(*last_frame_id_, frame_id);
+    lost = missed - std::min(missed, incomplete_since_delivered_);
+    counts().lost += lost;
+  }
+  last_frame_id_ = frame_id;
+  incomplete_since_delivered_ = 0;
+  return lost;
+}
+
+Frame AravisCamera::copyFrame(ArvBuffer* buffer, int pattern_index) {
   const ArvBufferStatus status = arv_buffer_get_status(buffer);
-  if (status != ARV_BUFFER_STATUS_SUCCESS) throw Error(which + " is broken: " + statusName(status));
+  if (status != ARV_BUFFER_STATUS_SUCCESS) {
+    ++counts().incomplete;
+    ++incomplete_since_delivered_;
+    // Its own id may be stale (countGap), so it is named by the last good one.
+    throw FrameIncomplete(id() + ": a frame " +
+                          (last_frame_id_ ? "after frame " + std::to_string(*last_frame_id_)
+                                          : std::string("before the first complete one")) +
+                          " is incomplete: " + statusName(status));
+  }
+  const std::uint64_t frame_id = arv_buffer_get_frame_id(buffer);
+  const std::string which = id() + ": frame " + std::to_string(frame_id);
   if (arv_buffer_get_payload_type(buffer) != ARV_BUFFER_PAYLOAD_TYPE_IMAGE)
     throw Error(which + " is not an image (payload type " +
                 std::to_string(int(arv_buffer_get_payload_type(buffer))) + ")");
 
   Frame frame;
-  frame.id = arv_buffer_get_frame_id(buffer);
+  frame.id = frame_id;
   frame.device_timestamp_ns = std::int64_t(arv_buffer_get_timestamp(buffer));
   frame.host_timestamp_ns = std::int64_t(arv_buffer_get_system_timestamp(buffer));
   frame.pattern_index = pattern_index;
@@ -391,11 +561,13 @@ Frame AravisCamera::copyFrame(ArvBuffer* buffer, int pattern_index) const {
     copy(Image8(width, height));
   else
     copy(Image16(width, height));
+  frame.lost_before = countGap(frame_id);
   return frame;
 }
 
-std::unique_ptr<Camera> makeAravisCamera(std::string_view device_id, const DeviceContext&) {
-  return std::make_unique<AravisCamera>(std::string(device_id));
+std::unique_ptr<Camera> makeAravisCamera(std::string_view argument, const DeviceContext&) {
+  const std::string uri = "aravis:" + std::string(argument);
+  return std::make_unique<AravisCamera>(argument, aravis::parseAravisOptions(uri, argument));
 }
 
 // A GigE Vision camera is listed by its address, which stays valid as the URI's argument; others
@@ -409,7 +581,7 @@ std::vector<CameraInfo> listAravisCameras(const DeviceContext&) {
     const char* device_id = arv_get_device_id(i);
     const bool gige = protocol && std::string_view(protocol) == "GigEVision" && address;
     const std::string argument = gige ? address : (device_id ? device_id : "");
-    AravisCamera camera(argument);
+    AravisCamera camera(argument, aravis::parseAravisOptions("aravis:" + argument, argument));
     CameraInfo info;
     info.uri = camera.id();
     info.model = arv_get_device_model(i) ? arv_get_device_model(i) : "";
