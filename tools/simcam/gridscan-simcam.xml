@@ -317,7 +317,12 @@
     <Endianess>BigEndian</Endianess>
   </IntReg>
 
+  <!-- As in Aravis's own fake camera: Line0 is offered (so hardware trigger settings go through
+       GenICam as on a real camera), but the fake camera never fires on it. -->
   <Enumeration Name="TriggerSource" NameSpace="Standard">
+    <EnumEntry Name="Line0" NameSpace="Standard">
+      <Value>0</Value>
+    </EnumEntry>
     <EnumEntry Name="Software" NameSpace="Standard">
       <Value>1</Value>
     </EnumEntry>

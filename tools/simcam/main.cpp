@@ -34,6 +34,7 @@ struct Options {
   std::string sensor;
   std::string sequence = PatternSequence().text();
   double trigger_rate_hz = 1000;
+  double gvsp_lost_ratio = 0;
   bool verbose = false;
 };
 
@@ -53,7 +54,7 @@ int run(const Options& o, const sigset_t& signals) {
   sim::VirtualRig rig(makeRig(o.sensor), sim::namedScene(o.scene));
   rig.load(PatternSequence::parse(o.sequence));
   rig.imager().prepare(0);  // cast before serving, so the first frame is on time
-  SimcamDevice device({address, o.serial, o.trigger_rate_hz}, rig);
+  SimcamDevice device({address, o.serial, o.trigger_rate_hz, o.gvsp_lost_ratio}, rig);
   sim::ControlServer control(address, o.control_port, rig, o.verbose);
 
   const int signal_fd = signalfd(-1, &signals, SFD_CLOEXEC);
@@ -119,6 +120,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--trigger-rate", o.trigger_rate_hz,
                  "how often (Hz) the camera looks for a software trigger")
+      ->capture_default_str();
+  app.add_option("--gvsp-lost-ratio", o.gvsp_lost_ratio,
+                 "share (0 .. 1) of stream packets dropped instead of sent, to test a lossy link; "
+                 "dropped packets are not resent")
       ->capture_default_str();
   app.add_flag("-v,--verbose", o.verbose, "log every show request");
   CLI11_PARSE(app, argc, argv);

@@ -14,6 +14,7 @@
 #include <variant>
 
 #include "pipeline/core/error.h"
+#include "pipeline/core/format_number.h"
 #include "sim/virtual_rig/udp_socket.h"
 #include "tools/simcam/genicam_xml.h"
 
@@ -96,6 +97,19 @@ std::optional<PixelFormat> pixelFormat(ArvPixelFormat format) {
   }
 }
 
+// Aravis 0.8.26 (Debian 12) has the property; a build against an Aravis without it says so rather
+// than serve a loss-free stream under a lossy name.
+void setLostRatio(ArvGvFakeCamera* device, double ratio) {
+  if (!g_object_class_find_property(G_OBJECT_GET_CLASS(device), "gvsp-lost-ratio")) {
+    if (ratio == 0) return;
+    throw Error("this Aravis's fake camera has no gvsp-lost-ratio property (Aravis " +
+                std::to_string(arv_get_major_version()) + "." +
+                std::to_string(arv_get_minor_version()) + "." +
+                std::to_string(arv_get_micro_version()) + ")");
+  }
+  g_object_set(device, "gvsp-lost-ratio", ratio, nullptr);
+}
+
 }  // namespace
 
 SimcamDevice::SimcamDevice(const DeviceOptions& options, const sim::VirtualRig& rig)
@@ -105,12 +119,15 @@ SimcamDevice::SimcamDevice(const DeviceOptions& options, const sim::VirtualRig& 
   if (!(options_.trigger_rate_hz >= 1 && options_.trigger_rate_hz <= 100000))
     throw Error("trigger rate " + std::to_string(options_.trigger_rate_hz) +
                 " Hz is outside 1 .. 100000 Hz");
+  if (!(options_.gvsp_lost_ratio >= 0 && options_.gvsp_lost_ratio <= 1))
+    throw Error("GVSP lost ratio " + formatNumber(options_.gvsp_lost_ratio) + " is outside 0 .. 1");
 
   const MemoryFile xml("gridscan-simcam.xml", kGenicamXml);
   device_.reset(arv_gv_fake_camera_new_full(options_.address.c_str(), options_.serial.c_str(),
                                             xml.path().c_str()));
   if (!device_ || !arv_gv_fake_camera_is_running(device_.get()))
     throw Error("the Aravis fake camera did not start on " + options_.address);
+  setLostRatio(device_.get(), options_.gvsp_lost_ratio);
   ArvFakeCamera* camera = arv_gv_fake_camera_get_fake_camera(device_.get());
   std::size_t xml_size = 0;
   arv_fake_camera_get_genicam_xml(camera, &xml_size);

@@ -22,6 +22,9 @@ struct DeviceOptions {
   // How often the fake camera looks for a software trigger (its default is 25 Hz); frames follow
   // triggers by up to one period.
   double trigger_rate_hz = 1000;
+  // The share of GVSP packets the fake camera drops instead of sending (its "gvsp-lost-ratio"),
+  // 0 .. 1: a lossy link, for testing clients. The fake camera does not answer resend requests.
+  double gvsp_lost_ratio = 0;
 };
 
 class SimcamDevice {
@@ -29,7 +32,8 @@ class SimcamDevice {
   static constexpr int kGvcpPort = 3956;
 
   // `rig` is borrowed and must outlive the device. Throws gridscan::Error when the address is no
-  // local interface's, its GVCP port is taken, or the serial is not valid.
+  // local interface's, its GVCP port is taken, or the serial, trigger rate or lost ratio is not
+  // valid.
   SimcamDevice(const DeviceOptions& options, const sim::VirtualRig& rig);
   ~SimcamDevice();
   SimcamDevice(const SimcamDevice&) = delete;
