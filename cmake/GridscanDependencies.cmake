@@ -31,6 +31,8 @@ find_package(embree 3.13 QUIET)
 pkg_check_modules(ARAVIS QUIET IMPORTED_TARGET aravis-0.8)
 # Aravis's own client (aravis-tools), which the simcam tests point at gridscan-simcam.
 find_program(ARV_CAMERA_TEST_EXECUTABLE arv-camera-test-0.8)
+# Aravis's own fake GigE Vision camera (aravis-tools), a device with another GenICam description.
+find_program(ARV_FAKE_GV_CAMERA_EXECUTABLE arv-fake-gv-camera-0.8)
 
 # An option for an optional part, ON by default where its library is found; asked for without
 # the library, the configure stops and says what is missing.

@@ -2,13 +2,17 @@
 # is the folder (ctest -L drivers/sim).
 include(GoogleTest)
 
-# gridscan_test_suite(<name> <folder> [LINK <target>...] [SUPPORT <tests/support source>...]
-#                     [BACKENDS <backend>...] [RUNS <program target>...])
+# gridscan_test_suite(<name> <folder> [OWN_NETWORK] [LINK <target>...]
+#                     [SUPPORT <tests/support source>...] [BACKENDS <backend>...]
+#                     [RUNS <program target>...])
 # RUNS: the programs the tests start (gridscan, gridscan-simcam); they are built first, and
 # test_environment.h finds them. That file's source is generated per test program, the one source
 # that holds the build's paths.
+# OWN_NETWORK: each test runs in a network namespace of its own (support/run-in-own-network), so
+# that GigE Vision devices outside the test cannot answer on its 127.0.0.1. gtest_discover_tests
+# takes the target's CROSSCOMPILING_EMULATOR as the launcher of both the listing and the tests.
 function(gridscan_test_suite name folder)
-  cmake_parse_arguments(arg "" "" "LINK;SUPPORT;BACKENDS;RUNS" ${ARGN})
+  cmake_parse_arguments(arg "OWN_NETWORK" "" "LINK;SUPPORT;BACKENDS;RUNS" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
   list(TRANSFORM arg_SUPPORT PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/support/)
 
@@ -18,6 +22,10 @@ function(gridscan_test_suite name folder)
   set(test_arv_camera_test "${ARV_CAMERA_TEST_EXECUTABLE}")
   if(NOT test_arv_camera_test)
     set(test_arv_camera_test "")
+  endif()
+  set(test_arv_fake_gv_camera "${ARV_FAKE_GV_CAMERA_EXECUTABLE}")
+  if(NOT test_arv_fake_gv_camera)
+    set(test_arv_fake_gv_camera "")
   endif()
   if(gridscan-simcam IN_LIST arg_RUNS)
     set(test_simcam "$<TARGET_FILE:gridscan-simcam>")
@@ -36,6 +44,10 @@ function(gridscan_test_suite name folder)
   endif()
   if(arg_RUNS)
     add_dependencies(${name} ${arg_RUNS})
+  endif()
+  if(arg_OWN_NETWORK)
+    set_property(TARGET ${name} PROPERTY CROSSCOMPILING_EMULATOR
+                                         ${CMAKE_CURRENT_SOURCE_DIR}/support/run-in-own-network)
   endif()
   gtest_discover_tests(${name} PROPERTIES LABELS ${folder} DISCOVERY_TIMEOUT 60)
 endfunction()
@@ -90,12 +102,17 @@ if(GRIDSCAN_WITH_SIMULATOR)
 endif()
 
 if(GRIDSCAN_WITH_ARAVIS)
-  gridscan_test_suite(test_camera_aravis drivers/aravis BACKENDS gridscan_camera_aravis)
+  gridscan_test_suite(test_camera_aravis drivers/aravis OWN_NETWORK BACKENDS gridscan_camera_aravis)
 endif()
 
 if(TARGET gridscan-simcam)
   # gridscan-simcam through the Aravis backend, and the acquisition library through both.
-  gridscan_test_suite(test_simcam tools/simcam LINK gridscan_acquisition
-                      SUPPORT frame_check.cpp child_process.cpp simcam_process.cpp
+  gridscan_test_suite(test_simcam tools/simcam OWN_NETWORK LINK gridscan_acquisition
+                      SUPPORT frame_check.cpp child_process.cpp simcam_process.cpp simcam_frames.cpp
                       BACKENDS gridscan_camera_aravis gridscan_sim_devices RUNS gridscan-simcam)
+  add_test(NAME tools.simcam.a_stray_device_cannot_answer
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/simcam/stray_device_test.sh
+                   ${CMAKE_CURRENT_SOURCE_DIR}/support/run-in-own-network
+                   $<TARGET_FILE:test_simcam> $<TARGET_FILE:gridscan-simcam>)
+  set_tests_properties(tools.simcam.a_stray_device_cannot_answer PROPERTIES LABELS tools/simcam)
 endif()

@@ -3,7 +3,9 @@
 // Two GigE Vision devices cannot share an address (both want its GVCP port 3956), a loopback alias
 // such as 127.0.0.2 needs root to add, and ctest runs tests in parallel. So every test that runs a
 // device on an address first takes an exclusive lock on /tmp/gridscan-gige-<address>.lock, held
-// until its device is gone; GigE tests run one at a time while the others run beside them.
+// until its device is gone; GigE tests run one at a time while the others run beside them. With
+// the lock held, a GVCP port already taken on the address is a device the test did not start, and
+// the lock refuses at once ("another GigE Vision device answers on 127.0.0.1:3956").
 #pragma once
 
 #include <memory>

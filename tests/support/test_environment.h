@@ -15,5 +15,7 @@ std::string simcamExecutable();
 std::string cliExecutable();
 // Aravis's own arv-camera-test-0.8; empty when it is not installed.
 std::string arvCameraTestExecutable();
+// Aravis's own arv-fake-gv-camera-0.8; empty when it is not installed.
+std::string arvFakeGvCameraExecutable();
 
 }  // namespace gridscan::testing

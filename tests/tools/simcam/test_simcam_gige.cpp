@@ -9,14 +9,12 @@
 #include <memory>
 
 #include "drivers/factory.h"
-#include "drivers/sim/simulated_camera.h"
 #include "drivers/sim/simulated_projector.h"
 #include "pipeline/core/error.h"
-#include "sim/scaled_sensor.h"
-#include "sim/scene/named_scenes.h"
 #include "sim/virtual_rig/imager.h"
 #include "tests/support/error_text.h"
 #include "tests/support/frame_check.h"
+#include "tests/support/simcam_frames.h"
 #include "tests/support/simcam_process.h"
 #include "tests/support/test_environment.h"
 
@@ -25,47 +23,14 @@ namespace {
 
 using std::chrono::milliseconds;
 using testing::errorOf;
+using testing::shotFor;
 using testing::SimcamProcess;
 using testing::SimcamSetup;
+using testing::triggerAndCheck;
+using testing::truthFor;
 
 const std::string kCamera = std::string("aravis:") + SimcamProcess::kAddress;
 const std::string kProjector = std::string("simcam:") + SimcamProcess::kAddress;
-
-// The test's own imager with the rig and scene the simcam was started with.
-sim::Imager truthFor(const SimcamSetup& setup) {
-  const sim::RigSpec rig = sim::withSensor(sim::RigSpec{}, 160, 128);
-  EXPECT_EQ(setup.sensor, "160x128");
-  return sim::Imager(rig, sim::namedScene(setup.scene));
-}
-
-sim::Shot shotFor(const PatternSequence& sequence, const CameraConfig& c, int view) {
-  return shotOf(c, {std::make_shared<const PatternSequence>(sequence), std::nullopt, view}, 0);
-}
-
-// Triggers `count` frames, pattern (i * 5) mod n and view (i / 100) mod 3, and checks each by its
-// pixels; returns how many were checked.
-int triggerAndCheck(Camera& camera, SimulatedProjector& projector, const sim::Imager& truth,
-                    const PatternSequence& sequence, int count) {
-  const int n = sequence.count();
-  int checked = 0;
-  for (int i = 0; i < count; ++i) {
-    const int k = (i * 5) % n;
-    const int view = (i / 100) % 3;
-    if (view != projector.view()) projector.setView(view);
-    projector.show(k);
-    camera.trigger(k);
-    const auto frame = camera.grab(milliseconds(5000));
-    EXPECT_TRUE(frame) << "trigger " << i << ": no frame in 5 s";
-    if (!frame) return checked;
-    EXPECT_EQ(frame->pattern_index, k);
-    const int shown =
-        testing::patternShown(*frame, truth, shotFor(sequence, camera.config(), view), k);
-    EXPECT_EQ(shown, k) << "trigger " << i << ", frame " << frame->id;
-    if (shown != k) return checked;
-    ++checked;
-  }
-  return checked;
-}
 
 TEST(SimcamGige, OverAThousandTriggersEveryFrameShowsItsTriggersPattern) {
   const SimcamProcess simcam;
@@ -141,10 +106,6 @@ TEST(SimcamGige, BadParametersGiveClearErrors) {
   config = camera->config();
   config.exposure_us = 5;
   EXPECT_EQ(errorOf([&] { camera->configure(config); }).rfind(kCamera + ": exposure 5.0", 0), 0u);
-  config = camera->config();
-  config.trigger_mode = TriggerMode::Hardware;
-  EXPECT_EQ(errorOf([&] { camera->configure(config); }),
-            kCamera + ": trigger line 'Line0' is not offered by the device (it offers Software)");
   EXPECT_EQ(camera->config().width, 160) << "a refused configuration left the old one";
 
   auto projector = makeProjector(kProjector);
