@@ -4,9 +4,10 @@
 //
 //   cameras     sim                         the in-process simulated camera (on the context's
 //                                           virtual_rig)
-//               aravis:<device-id>          a GigE Vision or USB3 Vision camera through Aravis,
+//               aravis:<device-id>[?<opts>] a GigE Vision or USB3 Vision camera through Aravis,
 //                                           gridscan-simcam included; <device-id> as Aravis takes
-//                                           it (IP address or vendor-model-serial), empty: first
+//                                           it (IP address or vendor-model-serial), empty: first;
+//                                           options: drivers/camera/aravis/aravis_options.h
 //   projectors  sim                         the in-process simulated projector (on the context's
 //                                           virtual_rig)
 //               simcam:<address>[:<port>]   the simulated projector of a gridscan-simcam process

@@ -117,7 +117,7 @@ class AravisCamera final : public Camera {
   std::optional<Frame> doGrab(std::chrono::milliseconds timeout) override;
   void addTransportCounts(CameraStats& stats) const override;
 
-  void applyPacketSize(const aravis::AravisOptions& options);
+  void applyTransportOptions(const aravis::AravisOptions& options);
   void configureStream(ArvStream* stream) const;
   void throwIfControlLost() const;
   void checkRegion(const CameraConfig& c);
@@ -158,7 +158,7 @@ AravisCamera::AravisCamera(std::string_view argument, const aravis::AravisOption
   if (!camera_) throw Error(id() + ": cannot open the device: no device answered");
   if (loopbackDeviceFoundElsewhere(camera_.get()))
     arv_camera_gv_set_stream_options(camera_.get(), ARV_GV_STREAM_OPTION_PACKET_SOCKET_DISABLED);
-  applyPacketSize(options_);
+  applyTransportOptions(options_);
 
   SensorSize sensor;
   arv_camera_get_sensor_size(camera_.get(), &sensor.width, &sensor.height, err.out());
@@ -199,7 +199,7 @@ void AravisCamera::throwIfControlLost() const {
   if (control_lost_) throw Error(id() + ": control lost: the camera stopped answering");
 }
 
-void AravisCamera::applyPacketSize(const aravis::AravisOptions& o) {
+void AravisCamera::applyTransportOptions(const aravis::AravisOptions& o) {
   const bool gige = arv_camera_is_gv_device(camera_.get());
   if (!gige && (o.packet_size || o.socket_buffer_bytes || !o.packet_resend))
     throw Error(id() +
