@@ -40,17 +40,12 @@ struct CameraStats {
   bool operator==(const CameraStats&) const = default;
 };
 
-// grab()'s error for a frame that arrived broken: it is counted and never passed on as good. It
-// carries the frame's id, so that a caller that takes the frame again can still check that the
-// frames that follow are numbered on from it.
+// grab()'s error for a frame that arrived broken: it is counted and never passed on as good. Its
+// own id is not trusted (a GigE Vision frame that lost its leader packet has none), so the error
+// names the frame by what the camera knows.
 class FrameIncomplete : public Error {
  public:
-  FrameIncomplete(const std::string& message, std::uint64_t frame_id)
-      : Error(message), frame_id_(frame_id) {}
-  std::uint64_t frameId() const { return frame_id_; }
-
- private:
-  std::uint64_t frame_id_;
+  using Error::Error;
 };
 
 class Camera {

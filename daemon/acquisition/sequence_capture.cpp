@@ -30,9 +30,11 @@ std::string patternName(const PatternSequence& sequence, int k) {
   return what + "bit " + std::to_string(info.gray_bit) + ")";
 }
 
-// GigE Vision block ids are 16 bits and skip 0 when they wrap; other counters just count.
-bool follows(std::uint64_t previous, std::uint64_t id) {
-  return id == previous + 1 || (previous == 0xffff && id == 1);
+// The id `count` frames after `previous`. GigE Vision block ids are 16 bits and skip 0 when they
+// wrap; other counters just count.
+std::uint64_t idAfter(std::uint64_t previous, int count) {
+  for (int i = 0; i < count; ++i) previous = previous == 0xffff ? 1 : previous + 1;
+  return previous;
 }
 
 // Stops both devices however the capture ends. After a good capture a failing stop is the
@@ -71,18 +73,20 @@ class Running {
 
 // What is wrong with pattern k's frame, or nothing; `previous_id` is the frame id of pattern k - 1.
 std::optional<std::string> pairingProblem(const drivers::Frame& frame,
-                                          std::optional<std::uint64_t> previous_id, int k,
-                                          std::int64_t shown_ns) {
+                                          std::optional<std::uint64_t> previous_id, int retakes,
+                                          int k, std::int64_t shown_ns) {
   if (frame.pattern_index != drivers::Frame::kUnknownPattern && frame.pattern_index != k)
     return "the camera's frame " + std::to_string(frame.id) + " shows pattern " +
            std::to_string(frame.pattern_index);
   if (previous_id && frame.id == *previous_id)
     return "the camera delivered frame " + std::to_string(frame.id) +
            " again (it was the previous pattern's)";
-  if (previous_id && !follows(*previous_id, frame.id))
+  // Each broken frame before this one took an id of its own.
+  if (previous_id && frame.id != idAfter(*previous_id, 1 + retakes))
     return "frame id " + std::to_string(frame.id) + " does not follow " +
-           std::to_string(*previous_id) +
-           ", the previous pattern's: frames were lost or came out of order";
+           std::to_string(*previous_id) + ", the previous pattern's" +
+           (retakes ? " (after " + std::to_string(retakes) + " broken)" : std::string()) +
+           ": frames were lost or came out of order";
   // One microsecond of slack: Aravis stamps arrivals in microseconds.
   if (frame.host_timestamp_ns + 1000 < shown_ns)
     return "frame " + std::to_string(frame.id) + " reached the host " +
@@ -152,11 +156,10 @@ FrameSet captureFrameSet(drivers::Projector& projector, drivers::Camera& camera,
                       ": its frame arrived broken " + std::to_string(retakes + 1) + " times (" +
                       broken.what() + ")");
         ++retakes;
-        previous_id = broken.frameId();
       }
     }
     const std::optional<std::string> problem =
-        frame ? pairingProblem(*frame, previous_id, k, shown_ns)
+        frame ? pairingProblem(*frame, previous_id, retakes, k, shown_ns)
               : "no frame within " + std::to_string(options.frame_timeout.count()) +
                     " ms of its trigger";
     if (problem) throw Error(camera.id() + ": " + patternName(sequence, k) + ": " + *problem);

@@ -38,14 +38,15 @@ struct CaptureOptions {
 // in hardware trigger mode the projector's trigger out fires it) and grab. Both devices are
 // borrowed for the call and stopped when it returns or throws.
 //
-// A broken frame is taken again (CaptureOptions::retakes_per_pattern), and the retaken frame must
-// be numbered on from the broken one. Each frame is paired with its pattern and checked.
-// gridscan::Error, naming the camera and the pattern (index and what it is), when a frame is
-// missing (none within frame_timeout), late (it reached the host before its pattern was shown: the
-// frame of an earlier trigger), out of order (its frame id does not follow the previous frame's:
-// lost, repeated or reordered), or for another pattern (a camera that sees the projector, the
-// simulation, says which); also when the camera free-runs (nothing pairs its frames with patterns),
-// when a pattern's frames stay broken after every retake, and for the devices' own errors.
+// A broken frame is taken again (CaptureOptions::retakes_per_pattern); each broken frame took an
+// id of its own, so the retaken frame's id must be that many past the previous pattern's. Each
+// frame is paired with its pattern and checked. gridscan::Error, naming the camera and the pattern
+// (index and what it is), when a frame is missing (none within frame_timeout), late (it reached the
+// host before its pattern was shown: the frame of an earlier trigger), out of order (its frame id
+// does not follow the previous frame's: lost, repeated or reordered), or for another pattern (a
+// camera that sees the projector, the simulation, says which); also when the camera free-runs
+// (nothing pairs its frames with patterns), when a pattern's frames stay broken after every retake,
+// and for the devices' own errors.
 //
 // The frame set's metadata is `metadata` with timestamp_ns (when the capture started), the
 // camera's exposure and the sequence's text filled in. `records`, when given, receives each

@@ -175,8 +175,8 @@ class LyingCamera final : public Camera {
       if (frame && frame->pattern_index == at_ && broken_ < times_) {
         ++broken_;
         ++counts().incomplete;
-        throw drivers::FrameIncomplete(
-            "liar: frame " + std::to_string(frame->id) + " is broken: missing packets", frame->id);
+        throw drivers::FrameIncomplete("liar: frame " + std::to_string(frame->id) +
+                                       " is broken: missing packets");
       }
       return frame;
     }
@@ -270,8 +270,8 @@ TEST_F(Acquisition, ACameraThatLiesIsCaughtNamingThePattern) {
   EXPECT_NO_THROW(captureFrameSet(*projector_, honest, sequence_, {}, options));
 }
 
-// A broken frame is withheld and its pattern taken again; the retaken frame follows the broken
-// one's id, so nothing else in the capture moves. Once the retakes are spent the capture fails.
+// A broken frame is withheld and its pattern taken again; the retaken frame's id is past the
+// broken ones', so nothing else in the capture moves. Once the retakes are spent the capture fails.
 TEST_F(Acquisition, ABrokenFrameIsTakenAgainAndNeverUsed) {
   CaptureOptions options;
   options.frame_timeout = milliseconds(300);
