@@ -32,6 +32,10 @@ pkg_check_modules(ARAVIS QUIET IMPORTED_TARGET aravis-0.8)
 # Aravis's own client (aravis-tools), which the simcam tests point at gridscan-simcam.
 find_program(ARV_CAMERA_TEST_EXECUTABLE arv-camera-test-0.8)
 
+# V4L2 (drivers/camera/v4l2) needs only the kernel's user-space headers, which every Linux has.
+include(CheckIncludeFile)
+check_include_file(linux/videodev2.h GRIDSCAN_HAVE_VIDEODEV2)
+
 # An option for an optional part, ON by default where its library is found; asked for without
 # the library, the configure stops and says what is missing.
 # `found` is the name of the variable that says whether the library was found.

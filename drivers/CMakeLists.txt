@@ -8,6 +8,12 @@ gridscan_optional_feature(GRIDSCAN_WITH_ARAVIS
 if(GRIDSCAN_WITH_ARAVIS)
   add_subdirectory(camera/aravis)
 endif()
+gridscan_optional_feature(GRIDSCAN_WITH_V4L2
+  "Build the V4L2 camera backend (Video4Linux2 capture devices)" GRIDSCAN_HAVE_VIDEODEV2
+  "linux/videodev2.h (linux-libc-dev)")
+if(GRIDSCAN_WITH_V4L2)
+  add_subdirectory(camera/v4l2)
+endif()
 if(GRIDSCAN_WITH_SIMULATOR)
   add_subdirectory(sim)
 endif()
