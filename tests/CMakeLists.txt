@@ -2,13 +2,14 @@
 # is the folder (ctest -L drivers/sim).
 include(GoogleTest)
 
-# gridscan_test_suite(<name> <folder> [LINK <target>...] [SUPPORT <tests/support source>...]
+# gridscan_test_suite(<name> <folder> [IN_VM] [LINK <target>...] [SUPPORT <tests/support source>...]
 #                     [BACKENDS <backend>...] [RUNS <program target>...])
 # RUNS: the programs the tests start (gridscan, gridscan-simcam); they are built first, and
-# test_environment.h finds them. That file's source is generated per test program, the one source
+# test_environment.h finds them. IN_VM: the tests run inside a VM (tests/vm/vm-run), not here, so
+# ctest does not list them; a vm test runs the program. That file's source is generated per test program, the one source
 # that holds the build's paths.
 function(gridscan_test_suite name folder)
-  cmake_parse_arguments(arg "" "" "LINK;SUPPORT;BACKENDS;RUNS" ${ARGN})
+  cmake_parse_arguments(arg "IN_VM" "" "LINK;SUPPORT;BACKENDS;RUNS" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
   list(TRANSFORM arg_SUPPORT PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/support/)
 
@@ -37,8 +38,23 @@ function(gridscan_test_suite name folder)
   if(arg_RUNS)
     add_dependencies(${name} ${arg_RUNS})
   endif()
-  gtest_discover_tests(${name} PROPERTIES LABELS ${folder} DISCOVERY_TIMEOUT 60)
+  if(NOT arg_IN_VM)
+    gtest_discover_tests(${name} PROPERTIES LABELS ${folder} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
+
+# Tests against real kernel drivers in a QEMU VM (tests/vm/vm-run): the release preset runs them.
+option(GRIDSCAN_VM_TESTS "Run the tests that boot a QEMU VM on Debian's kernel (label vm)" OFF)
+if(GRIDSCAN_VM_TESTS)
+  foreach(tool qemu-system-x86_64 busybox cpio depmod v4l2-ctl)
+    string(MAKE_C_IDENTIFIER "VM_TOOL_${tool}" variable)
+    find_program(${variable} ${tool})
+    if(NOT ${variable})
+      message(FATAL_ERROR "GRIDSCAN_VM_TESTS is ON but ${tool} was not found (scripts/install-deps "
+                          "installs it; or configure with -DGRIDSCAN_VM_TESTS=OFF)")
+    endif()
+  endforeach()
+endif()
 
 # The layering check and its own test (a planted upward include must fail).
 find_program(PYTEST_EXECUTABLE NAMES pytest-3 pytest)
@@ -91,6 +107,20 @@ endif()
 
 if(GRIDSCAN_WITH_ARAVIS)
   gridscan_test_suite(test_camera_aravis drivers/aravis BACKENDS gridscan_camera_aravis)
+endif()
+
+if(GRIDSCAN_WITH_V4L2)
+  gridscan_test_suite(test_camera_v4l2 drivers/v4l2 BACKENDS gridscan_camera_v4l2)
+endif()
+if(GRIDSCAN_WITH_V4L2 AND GRIDSCAN_VM_TESTS)
+  # Every V4L2 test against vivid, in one VM boot; v4l2-ctl cross-checks the backend there.
+  gridscan_test_suite(test_camera_v4l2_vm drivers/v4l2/vm IN_VM BACKENDS gridscan_camera_v4l2)
+  add_test(NAME vm.v4l2_vivid
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vm/vm-run
+                   --guest ${CMAKE_CURRENT_SOURCE_DIR}/drivers/v4l2/vm/guest.sh
+                   --program $<TARGET_FILE:test_camera_v4l2_vm> --program ${VM_TOOL_v4l2_ctl}
+                   --module vivid --work ${CMAKE_CURRENT_BINARY_DIR}/vm/v4l2 --timeout 600)
+  set_tests_properties(vm.v4l2_vivid PROPERTIES LABELS vm TIMEOUT 900)
 endif()
 
 if(TARGET gridscan-simcam)
