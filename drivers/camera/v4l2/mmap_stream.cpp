@@ -33,6 +33,8 @@ MmapStream::MmapStream(const DeviceNode& node, int count) : node_(node) {
                           buffer.m.offset);
       if (data == MAP_FAILED) throw Error(node_.failure("mmap buffer " + std::to_string(i), errno));
       mappings_.push_back({data, buffer.length});
+      timestamp_flags_ =
+          buffer.flags & (V4L2_BUF_FLAG_TIMESTAMP_MASK | V4L2_BUF_FLAG_TSTAMP_SRC_MASK);
       node_.ioctl(VIDIOC_QBUF, &buffer, "VIDIOC_QBUF " + std::to_string(i));
     }
     int type = V4L2_BUF_TYPE_VIDEO_CAPTURE;

@@ -34,6 +34,9 @@ class MmapStream {
   std::optional<Filled> dequeue(std::chrono::milliseconds timeout);
   // QBUF; its errno, 0 on success (a failure shows at the next dequeue()).
   int requeue(const v4l2_buffer& buffer) noexcept;
+  // The buffers' timestamp flags (V4L2_BUF_FLAG_TIMESTAMP_MASK, V4L2_BUF_FLAG_TSTAMP_SRC_MASK), as
+  // QUERYBUF reports them.
+  std::uint32_t timestampFlags() const { return timestamp_flags_; }
 
  private:
   struct Mapping {
@@ -46,6 +49,7 @@ class MmapStream {
   std::vector<Mapping> mappings_;
   bool requested_ = false;
   bool streaming_ = false;
+  std::uint32_t timestamp_flags_ = 0;
 };
 
 }  // namespace gridscan::drivers::v4l2

@@ -1,13 +1,12 @@
 #include "drivers/camera/v4l2/v4l2_camera.h"
 
-#include <time.h>
-
 #include <cmath>
 #include <utility>
 
 #include "drivers/camera/v4l2/device_lookup.h"
 #include "drivers/camera/v4l2/device_uri.h"
 #include "drivers/camera/v4l2/formats.h"
+#include "drivers/camera/v4l2/software_trigger.h"
 #include "pipeline/core/error.h"
 #include "pipeline/core/format_number.h"
 
@@ -21,16 +20,6 @@ constexpr PixelFormat kPixelFormats[] = {PixelFormat::Mono8, PixelFormat::Mono12
 // What config() says of exposure and gain on a device without the control: CameraConfig's own
 // defaults, so that a default config asks for no change.
 const CameraConfig kUncontrolled{};
-
-std::int64_t nanoseconds(const timespec& t) {
-  return std::int64_t(t.tv_sec) * 1'000'000'000 + t.tv_nsec;
-}
-
-std::int64_t clockNs(clockid_t clock) {
-  timespec t{};
-  ::clock_gettime(clock, &t);
-  return nanoseconds(t);
-}
 
 }  // namespace
 
@@ -81,7 +70,6 @@ V4l2Camera::V4l2Camera(std::string_view argument) : Camera("v4l2:" + std::string
   initial.exposure_us = exposure_ ? 100.0 * node_->getControl(exposure_->id, exposure_->name)
                                   : kUncontrolled.exposure_us;
   initial.gain = gain_ ? node_->getControl(gain_->id, gain_->name) : kUncontrolled.gain;
-  initial.trigger_mode = TriggerMode::FreeRun;
   init(sensor, initial);
 }
 
@@ -161,10 +149,10 @@ std::int32_t V4l2Camera::apply(const Control& control, std::int32_t value) const
 }
 
 CameraConfig V4l2Camera::doConfigure(const CameraConfig& c) {
-  if (c.trigger_mode != TriggerMode::FreeRun)
-    throw Error(id() + ": trigger mode " + std::string(triggerModeName(c.trigger_mode)) +
-                " is not available: V4L2 has no per-frame trigger, so this backend free-runs "
-                "only (trigger mode free-run; frames are paired by order)");
+  if (c.trigger_mode == TriggerMode::Hardware)
+    throw Error(id() + ": hardware trigger (line '" + c.trigger_line +
+                "') is not available: V4L2 has no trigger input; use software trigger (emulated: "
+                "the first frame exposed after trigger()) or free-run");
   if (c.offset_x != 0 || c.offset_y != 0)
     throw Error(id() + ": region " + regionText(c) +
                 ": this backend cannot offset a region (it does not crop); offsets must be 0");
@@ -217,36 +205,70 @@ void V4l2Camera::applyInterval() {
 }
 
 void V4l2Camera::doStart() {
-  stream_ = std::make_unique<MmapStream>(*node_, kStreamBuffers);
+  auto stream = std::make_unique<MmapStream>(*node_, kStreamBuffers);
+  if (config().trigger_mode == TriggerMode::Software) {
+    const std::uint32_t flags = stream->timestampFlags();
+    if ((flags & V4L2_BUF_FLAG_TIMESTAMP_MASK) != V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC)
+      throw Error(id() +
+                  ": software trigger needs buffer timestamps on CLOCK_MONOTONIC, and the "
+                  "device's are not; use free-run");
+    if ((flags & V4L2_BUF_FLAG_TSTAMP_SRC_MASK) != V4L2_BUF_FLAG_TSTAMP_SRC_SOE &&
+        interval_.denominator == 0)
+      throw Error(id() +
+                  ": software trigger needs the frame interval, which the device does not "
+                  "report; use free-run");
+  }
+  stream_ = std::move(stream);
   last_sequence_.reset();
+  triggers_.clear();
 }
 
 void V4l2Camera::doStop() {
   stream_.reset();
+  triggers_.clear();
 }
 
-void V4l2Camera::doTrigger(int) {
-  throw Error(id() + ": software trigger is not available (this backend free-runs only)");
+void V4l2Camera::doTrigger(int pattern_index) {
+  triggers_.add(pattern_index);
 }
 
 std::optional<Frame> V4l2Camera::doGrab(std::chrono::milliseconds timeout) {
-  const std::optional<MmapStream::Filled> filled = stream_->dequeue(timeout);
-  if (!filled) return std::nullopt;
-  // Back to the driver whatever happens below, so the device never runs out of buffers.
-  struct Requeue {
-    MmapStream& stream;
-    const v4l2_buffer& buffer;
-    ~Requeue() { stream.requeue(buffer); }
-  } requeue{*stream_, filled->buffer};
-  return frameOf(*filled);
+  const bool triggered = config().trigger_mode == TriggerMode::Software;
+  const std::int64_t interval_ns = interval_.denominator ? std::int64_t(interval_.numerator) *
+                                                               1'000'000'000 / interval_.denominator
+                                                         : 0;
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    const std::optional<SoftwareTriggers::Trigger> trigger = triggers_.oldest();
+    if (triggered && !trigger) return std::nullopt;  // no trigger, no frame
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        deadline - std::chrono::steady_clock::now());
+    const std::optional<MmapStream::Filled> filled =
+        stream_->dequeue(std::max(left, std::chrono::milliseconds(0)));
+    if (!filled) return std::nullopt;
+    // Back to the driver whatever happens below, so the device never runs out of buffers.
+    struct Requeue {
+      MmapStream& stream;
+      const v4l2_buffer& buffer;
+      ~Requeue() { stream.requeue(buffer); }
+    } requeue{*stream_, filled->buffer};
+    if (!triggered) return frameOf(*filled, Frame::kUnknownPattern);
+    if (!exposedAfter(filled->buffer, trigger->monotonic_ns, interval_ns)) continue;  // stale
+    triggers_.done();  // a broken frame answered its trigger too
+    return frameOf(*filled, trigger->pattern_index);
+  }
 }
 
-Frame V4l2Camera::frameOf(const MmapStream::Filled& filled) {
+// Free-running, a gap in the device's numbering is frames lost; with a software trigger, frames
+// between triggers are unwanted, and the driver drops them when no buffer is free.
+Frame V4l2Camera::frameOf(const MmapStream::Filled& filled, int pattern_index) {
   const v4l2_buffer& b = filled.buffer;
   Frame frame;
   frame.id = b.sequence;
+  frame.pattern_index = pattern_index;
   // The device's numbering, 32 bits: a frame numbered below the last one restarts the count.
-  if (last_sequence_ && b.sequence > *last_sequence_ + 1) {
+  if (config().trigger_mode == TriggerMode::FreeRun && last_sequence_ &&
+      b.sequence > *last_sequence_ + 1) {
     frame.lost_before = b.sequence - *last_sequence_ - 1;
     counts().lost += frame.lost_before;
   }
@@ -257,11 +279,11 @@ Frame V4l2Camera::frameOf(const MmapStream::Filled& filled) {
     throw FrameIncomplete(which + " is broken (the driver flagged it V4L2_BUF_FLAG_ERROR)");
   }
 
-  frame.device_timestamp_ns = nanoseconds({b.timestamp.tv_sec, b.timestamp.tv_usec * 1000});
-  const std::int64_t realtime = clockNs(CLOCK_REALTIME);
+  frame.device_timestamp_ns = timestampNs(b);
+  const std::int64_t realtime = realtimeNs();
   frame.host_timestamp_ns =
       (b.flags & V4L2_BUF_FLAG_TIMESTAMP_MASK) == V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC
-          ? frame.device_timestamp_ns + (realtime - clockNs(CLOCK_MONOTONIC))
+          ? frame.device_timestamp_ns + (realtime - monotonicNs())
           : realtime;
   frame.pixel_format = *deliveredAs(fourcc_);
   frame.image = copyImage(fourcc_, filled.data, b.bytesused ? b.bytesused : b.length, width_,

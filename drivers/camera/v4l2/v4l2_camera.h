@@ -1,6 +1,7 @@
-// A V4L2 capture device as a Camera: URI "v4l2:<device>[?format=<fourcc>]" (device_uri.h). It
-// free-runs only: V4L2 has no per-frame trigger, so software and hardware trigger modes are
-// refused and frames are paired by order (docs/drivers.md, "The V4L2 backend").
+// A V4L2 capture device as a Camera: URI "v4l2:<device>[?format=<fourcc>]" (device_uri.h). V4L2
+// has no per-frame trigger: the device streams, software trigger mode is emulated (a trigger's
+// frame is the first exposed after it, software_trigger.h), and hardware trigger mode is refused
+// (docs/drivers.md, "The V4L2 backend").
 #pragma once
 
 #include <linux/videodev2.h>
@@ -15,6 +16,7 @@
 #include "drivers/camera.h"
 #include "drivers/camera/v4l2/device_node.h"
 #include "drivers/camera/v4l2/mmap_stream.h"
+#include "drivers/camera/v4l2/software_trigger.h"
 
 namespace gridscan::drivers::v4l2 {
 
@@ -57,7 +59,7 @@ class V4l2Camera final : public Camera {
                                            const char* unit, double uncontrolled) const;
   std::int32_t apply(const Control& control, std::int32_t value) const;
   void applyInterval();
-  Frame frameOf(const MmapStream::Filled& filled);
+  Frame frameOf(const MmapStream::Filled& filled, int pattern_index);
 
   std::unique_ptr<DeviceNode> node_;
   std::string card_;
@@ -75,6 +77,7 @@ class V4l2Camera final : public Camera {
   v4l2_fract interval_{};
   std::unique_ptr<MmapStream> stream_;  // exists exactly while started
   std::optional<std::uint32_t> last_sequence_;
+  SoftwareTriggers triggers_;
 };
 
 }  // namespace gridscan::drivers::v4l2

@@ -10,6 +10,7 @@
 
 #include "drivers/camera/v4l2/device_uri.h"
 #include "drivers/camera/v4l2/formats.h"
+#include "drivers/camera/v4l2/software_trigger.h"
 #include "drivers/factory.h"
 #include "tests/support/error_text.h"
 
@@ -100,6 +101,20 @@ TEST(V4l2Formats, ABufferTooSmallForItsFormatIsAnError) {
   EXPECT_EQ(error, "v4l2:x: frame 3 holds 100 bytes, too few for 10x10 Y16 with 20 bytes per line");
   EXPECT_CONTAINS(errorOf([&] { copyImage(V4L2_PIX_FMT_MJPEG, data.data(), 100, 2, 2, 2, "f"); }),
                   "f is in MJPG, which this backend does not convert");
+}
+
+TEST(V4l2SoftwareTrigger, AFrameCountsAsExposedAfterTheTriggerByItsTimestampsSource) {
+  v4l2_buffer buffer{};
+  buffer.timestamp = {.tv_sec = 10, .tv_usec = 100'000};  // 10.1 s
+  const std::int64_t interval = 25'000'000;               // 40 fps
+  // End of frame (the default): the exposure may have begun two intervals before.
+  buffer.flags = V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC | V4L2_BUF_FLAG_TSTAMP_SRC_EOF;
+  EXPECT_TRUE(exposedAfter(buffer, 10'050'000'000, interval));
+  EXPECT_FALSE(exposedAfter(buffer, 10'050'000'001, interval));
+  // Start of exposure: the timestamp says it.
+  buffer.flags = V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC | V4L2_BUF_FLAG_TSTAMP_SRC_SOE;
+  EXPECT_TRUE(exposedAfter(buffer, 10'100'000'000, interval));
+  EXPECT_FALSE(exposedAfter(buffer, 10'100'000'001, interval));
 }
 
 TEST(V4l2Uri, APathANameAndAFixedFormat) {

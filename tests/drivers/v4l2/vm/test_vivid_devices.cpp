@@ -140,6 +140,7 @@ TEST(VividDevices, BadInputIsNamedAndLeavesNoDescriptorOpen) {
 
   {
     std::unique_ptr<Camera> camera = makeCamera("v4l2:/dev/video0");
+    EXPECT_EQ(camera->config().trigger_mode, TriggerMode::Software);
     const SensorSize sensor = camera->sensor();
     CameraConfig config = camera->config();
     config.width = sensor.width + 2;
@@ -159,10 +160,11 @@ TEST(VividDevices, BadInputIsNamedAndLeavesNoDescriptorOpen) {
               "v4l2:/dev/video0: region 320x180 at (16, 0): this backend cannot offset a region "
               "(it does not crop); offsets must be 0");
     config.offset_x = 0;
-    config.trigger_mode = TriggerMode::Software;
-    EXPECT_CONTAINS(errorOf([&] { camera->configure(config); }),
-                    "v4l2:/dev/video0: trigger mode software is not available: V4L2 has no "
-                    "per-frame trigger");
+    config.trigger_mode = TriggerMode::Hardware;
+    EXPECT_EQ(errorOf([&] { camera->configure(config); }),
+              "v4l2:/dev/video0: hardware trigger (line 'Line0') is not available: V4L2 has no "
+              "trigger input; use software trigger (emulated: the first frame exposed after "
+              "trigger()) or free-run");
     config.trigger_mode = TriggerMode::FreeRun;
     camera->configure(config);
     EXPECT_EQ(camera->config().width, 320);

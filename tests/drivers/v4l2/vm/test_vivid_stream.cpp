@@ -9,6 +9,7 @@
 #include <ctime>
 #include <memory>
 #include <string>
+#include <thread>
 
 #include "drivers/camera/v4l2/formats.h"
 #include "drivers/camera/v4l2/v4l2_camera.h"
@@ -32,12 +33,14 @@ std::int64_t realtimeNs() {
   return std::int64_t(t.tv_sec) * 1'000'000'000 + t.tv_nsec;
 }
 
-std::unique_ptr<Camera> openAt640x360(const std::string& uri, PixelFormat format) {
+std::unique_ptr<Camera> openAt640x360(const std::string& uri, PixelFormat format,
+                                      TriggerMode trigger = TriggerMode::FreeRun) {
   std::unique_ptr<Camera> camera = makeCamera(uri);
   CameraConfig config = camera->config();
   config.width = kWidth;
   config.height = kHeight;
   config.pixel_format = format;
+  config.trigger_mode = trigger;
   camera->configure(config);
   return camera;
 }
@@ -107,6 +110,42 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"v4l2:/dev/video0?format=Y10", PixelFormat::Mono12, V4L2_PIX_FMT_Y10},
                       Case{"v4l2:/dev/video0", PixelFormat::Mono16, V4L2_PIX_FMT_Y16}),
     [](const auto& info) { return v4l2::fourccName(info.param.fourcc); });
+
+// Emulated: each trigger's frame shows what vivid drew after it, here its pattern switched between
+// colour bars and black just before each trigger. Each trigger comes once every buffer holds a
+// frame of the previous pattern, so a backend that took the next buffer would fail.
+TEST(VividStream, ASoftwareTriggersFrameIsOneExposedAfterIt) {
+  std::unique_ptr<Camera> camera =
+      openAt640x360("v4l2:/dev/video0", PixelFormat::Mono8, TriggerMode::Software);
+  camera->start();
+  EXPECT_FALSE(camera->grab(milliseconds(200)));  // no trigger, no frame
+  std::optional<std::uint64_t> previous;
+  for (int k = 0; k < 8; ++k) {
+    const bool black = k % 2 == 1;
+    std::this_thread::sleep_for(milliseconds(200));  // 8 frames: the 4 buffers fill
+    vivid::setControl(vivid::kTestPattern, black ? 5 : 0);
+    camera->trigger(k);
+    const std::optional<Frame> frame = camera->grab(milliseconds(2000));
+    ASSERT_TRUE(frame) << "trigger " << k;
+    EXPECT_EQ(frame->pattern_index, k);
+    EXPECT_EQ(vivid::colourBarProblem(*frame).empty(), !black) << "trigger " << k;
+    if (previous) {
+      EXPECT_GT(frame->id, *previous);
+    }
+    previous = frame->id;
+  }
+  vivid::setControl(vivid::kTestPattern, 0);
+  // Two triggers before a grab: two frames, in trigger order.
+  camera->trigger(10);
+  camera->trigger(11);
+  const std::optional<Frame> first = camera->grab(milliseconds(2000));
+  const std::optional<Frame> second = camera->grab(milliseconds(2000));
+  ASSERT_TRUE(first && second);
+  EXPECT_EQ(first->pattern_index, 10);
+  EXPECT_EQ(second->pattern_index, 11);
+  EXPECT_GT(second->id, first->id);
+  EXPECT_FALSE(camera->grab(milliseconds(200)));
+}
 
 // The pattern check can fail: vivid's black test pattern does not pass it.
 TEST(VividStream, ABlackFrameFailsTheColourBarCheck) {

@@ -23,6 +23,7 @@ TEST(VividUnplug, TheNextGrabNamesTheRemovedDeviceWithinItsTimeout) {
     CameraConfig config = camera->config();
     config.width = 640;
     config.height = 360;
+    config.trigger_mode = TriggerMode::FreeRun;
     camera->configure(config);
     camera->start();
     ASSERT_TRUE(camera->grab(milliseconds(2000)));
@@ -40,6 +41,7 @@ TEST(VividUnplug, TheNextGrabNamesTheRemovedDeviceWithinItsTimeout) {
   ASSERT_TRUE(vivid::bindVivid()) << "/dev/video0 did not come back";
   std::unique_ptr<Camera> camera = makeCamera("v4l2:/dev/video0");
   camera->start();
+  camera->trigger(0);
   EXPECT_TRUE(camera->grab(milliseconds(5000)));
 }
 
