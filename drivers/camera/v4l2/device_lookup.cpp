@@ -46,7 +46,17 @@ std::string findDevice(const DeviceUri& uri, const std::string& id) {
               "); name one by its path");
 }
 
+std::optional<v4l2_rect> cropBounds(const DeviceNode& node) {
+  v4l2_selection selection{};
+  selection.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+  selection.target = V4L2_SEL_TGT_CROP_BOUNDS;
+  if (node.tryIoctl(VIDIOC_G_SELECTION, &selection) != 0) return std::nullopt;
+  return selection.r;
+}
+
 SensorSize sensorSize(const DeviceNode& node, const std::vector<std::uint32_t>& fourccs) {
+  if (const std::optional<v4l2_rect> bounds = cropBounds(node))
+    return {int(bounds->width), int(bounds->height)};
   SensorSize best;
   for (const std::uint32_t fourcc : fourccs)
     forFrameSizes(node, fourcc, [&](const v4l2_frmsizeenum& size) {

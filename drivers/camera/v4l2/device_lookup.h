@@ -19,8 +19,12 @@ namespace gridscan::drivers::v4l2 {
 // device. Throws gridscan::Error starting with `id` when none or several match, listing the nodes.
 std::string findDevice(const DeviceUri& uri, const std::string& id);
 
-// The largest discrete frame size of any of `fourccs`; the current format's size where the device
-// offers only stepwise or continuous sizes.
+// Where the device crops (VIDIOC_G_SELECTION answers for the crop bounds), the bounds.
+std::optional<v4l2_rect> cropBounds(const DeviceNode& node);
+
+// The crop bounds where the device crops; otherwise the largest discrete frame size of any of
+// `fourccs`, or the current format's size where the device offers only stepwise or continuous
+// sizes.
 SensorSize sensorSize(const DeviceNode& node, const std::vector<std::uint32_t>& fourccs);
 
 // "320x180, 640x360" (discrete) or "16x16 .. 16384x8640 in steps of 2x2", for messages.

@@ -57,6 +57,7 @@ V4l2Camera::V4l2Camera(std::string_view argument) : Camera("v4l2:" + std::string
     if (const auto q = node_->control(cid); q && !gain_)
       gain_ = Control{cid, name, *q, node_->control(V4L2_CID_AUTOGAIN) ? V4L2_CID_AUTOGAIN : 0u, 0};
 
+  crop_bounds_ = cropBounds(*node_);
   const SensorSize sensor = sensorSize(*node_, usable);
   CameraConfig initial;
   initial.width = sensor.width;
@@ -153,9 +154,10 @@ CameraConfig V4l2Camera::doConfigure(const CameraConfig& c) {
     throw Error(id() + ": hardware trigger (line '" + c.trigger_line +
                 "') is not available: V4L2 has no trigger input; use software trigger (emulated: "
                 "the first frame exposed after trigger()) or free-run");
-  if (c.offset_x != 0 || c.offset_y != 0)
+  if ((c.offset_x != 0 || c.offset_y != 0) && !crop_bounds_)
     throw Error(id() + ": region " + regionText(c) +
-                ": this backend cannot offset a region (it does not crop); offsets must be 0");
+                ": the device does not crop (VIDIOC_G_SELECTION has no crop bounds), so the "
+                "offsets must be 0");
   const std::uint32_t fourcc = fourccFor(c.pixel_format);
   if (fourcc == 0) {
     if (fixed_fourcc_)
@@ -172,11 +174,12 @@ CameraConfig V4l2Camera::doConfigure(const CameraConfig& c) {
       controlValue(gain_, c.gain, config().gain, 1, "gain", "", kUncontrolled.gain);
 
   node_->ioctl(VIDIOC_S_FMT, &format, "VIDIOC_S_FMT " + fourccName(fourcc));
-  fourcc_ = format.fmt.pix.pixelformat;
-  width_ = int(format.fmt.pix.width);
-  height_ = int(format.fmt.pix.height);
-  bytes_per_line_ = std::max<std::size_t>(format.fmt.pix.bytesperline,
-                                          std::size_t(width_) * bytesPerSample(fourcc_));
+  if (crop_bounds_) applyCrop(c);
+  readFormat();
+  if (fourcc_ != fourcc || width_ != c.width || height_ != c.height)
+    throw Error(id() + ": region " + regionText(c) + ": the device then delivers " +
+                std::to_string(width_) + "x" + std::to_string(height_) + " " + fourccName(fourcc_) +
+                " frames");
   applyInterval();
 
   CameraConfig applied = c;
@@ -188,7 +191,40 @@ CameraConfig V4l2Camera::doConfigure(const CameraConfig& c) {
   return applied;
 }
 
-// Free-running, the frame rate is the fastest the device offers for the format and size.
+// On a device that crops, the region is the crop rectangle, and the frame (of the region's size)
+// takes it 1:1.
+void V4l2Camera::applyCrop(const CameraConfig& c) {
+  v4l2_selection selection{};
+  selection.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+  selection.target = V4L2_SEL_TGT_CROP;
+  selection.r = {crop_bounds_->left + c.offset_x, crop_bounds_->top + c.offset_y,
+                 std::uint32_t(c.width), std::uint32_t(c.height)};
+  const v4l2_rect wanted = selection.r;
+  node_->ioctl(VIDIOC_S_SELECTION, &selection,
+               "VIDIOC_S_SELECTION (crop to " + regionText(c) + ")");
+  const v4l2_rect& r = selection.r;
+  if (r.left != wanted.left || r.top != wanted.top || r.width != wanted.width ||
+      r.height != wanted.height)
+    throw Error(id() + ": region " + regionText(c) + ": the device cropped " +
+                std::to_string(r.width) + "x" + std::to_string(r.height) + " at (" +
+                std::to_string(r.left - crop_bounds_->left) + ", " +
+                std::to_string(r.top - crop_bounds_->top) + ") instead");
+}
+
+// The format in force, as the device reports it.
+void V4l2Camera::readFormat() {
+  v4l2_format format{};
+  format.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+  node_->ioctl(VIDIOC_G_FMT, &format, "VIDIOC_G_FMT");
+  fourcc_ = format.fmt.pix.pixelformat;
+  width_ = int(format.fmt.pix.width);
+  height_ = int(format.fmt.pix.height);
+  bytes_per_line_ = std::max<std::size_t>(format.fmt.pix.bytesperline,
+                                          std::size_t(width_) * bytesPerSample(fourcc_));
+}
+
+// The frame rate is the fastest the device offers for the format and size: free-running, frames
+// come as fast as they can; triggered, a trigger waits least for its frame.
 void V4l2Camera::applyInterval() {
   v4l2_streamparm parm{};
   parm.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;

@@ -58,6 +58,8 @@ class V4l2Camera final : public Camera {
                                            double current, double scale, const char* field,
                                            const char* unit, double uncontrolled) const;
   std::int32_t apply(const Control& control, std::int32_t value) const;
+  void applyCrop(const CameraConfig& c);
+  void readFormat();
   void applyInterval();
   Frame frameOf(const MmapStream::Filled& filled, int pattern_index);
 
@@ -69,6 +71,7 @@ class V4l2Camera final : public Camera {
   std::optional<Control> exposure_;            // V4L2_CID_EXPOSURE_ABSOLUTE, 100 us units
   std::optional<Control> gain_;                // V4L2_CID_GAIN or V4L2_CID_ANALOGUE_GAIN
   bool has_relative_exposure_ = false;         // V4L2_CID_EXPOSURE only, in the driver's units
+  std::optional<v4l2_rect> crop_bounds_;       // where the device crops: the sensor
   // The format in force.
   std::uint32_t fourcc_ = 0;
   int width_ = 0;

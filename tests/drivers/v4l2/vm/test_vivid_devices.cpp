@@ -157,8 +157,8 @@ TEST(VividDevices, BadInputIsNamedAndLeavesNoDescriptorOpen) {
     config.height = 180;
     config.offset_x = 16;
     EXPECT_EQ(errorOf([&] { camera->configure(config); }),
-              "v4l2:/dev/video0: region 320x180 at (16, 0): this backend cannot offset a region "
-              "(it does not crop); offsets must be 0");
+              "v4l2:/dev/video0: region 320x180 at (16, 0): the device does not crop "
+              "(VIDIOC_G_SELECTION has no crop bounds), so the offsets must be 0");
     config.offset_x = 0;
     config.trigger_mode = TriggerMode::Hardware;
     EXPECT_EQ(errorOf([&] { camera->configure(config); }),

@@ -25,6 +25,13 @@ void setControl(std::uint32_t id, std::int32_t value) {
   ::close(fd);
 }
 
+void setInput(int index) {
+  const int fd = ::open(kCapture, O_RDWR);
+  ASSERT_GE(fd, 0) << "open " << kCapture;
+  EXPECT_EQ(::ioctl(fd, VIDIOC_S_INPUT, &index), 0) << "VIDIOC_S_INPUT " << index;
+  ::close(fd);
+}
+
 std::string v4l2Ctl(const std::string& arguments) {
   const std::string command = std::string("v4l2-ctl -d ") + kCapture + " " + arguments;
   FILE* pipe = ::popen(command.c_str(), "r");

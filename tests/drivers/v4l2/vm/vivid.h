@@ -15,12 +15,16 @@ inline constexpr const char* kCapture = "/dev/video0";
 inline constexpr const char* kOutput = "/dev/video1";
 
 // vivid's private controls (VIVID_CID_CUSTOM_BASE + n, as v4l2-ctl --list-ctrls lists them).
+inline constexpr std::uint32_t kOsdTextMode = 0x00f0f001;  // 0: all, 2: none
 inline constexpr std::uint32_t kTestPattern = 0x00f0f000;  // 0: 75% colour bars, 5: 100% black
 inline constexpr std::uint32_t kInjectBufferError = 0x00f0f042;
 inline constexpr std::uint32_t kPercentDroppedBuffers = 0x00f0f040;
 
 // Sets a control through a node of its own, as another program would while the camera streams.
 void setControl(std::uint32_t id, std::int32_t value);
+
+// Selects vivid's input: 0 is its webcam (discrete sizes, no cropping), 3 its HDMI input (crops).
+void setInput(int index);
 
 // v4l2-ctl's output for `arguments` (the device is kCapture); fails the test when it fails.
 std::string v4l2Ctl(const std::string& arguments);
