@@ -7,6 +7,8 @@
 //               aravis:<device-id>          a GigE Vision or USB3 Vision camera through Aravis,
 //                                           gridscan-simcam included; <device-id> as Aravis takes
 //                                           it (IP address or vendor-model-serial), empty: first
+//               v4l2:<device>[?format=<f>]  a V4L2 capture device: /dev/videoN, or a card name or
+//                                           bus info as VIDIOC_QUERYCAP reports it
 //   projectors  sim                         the in-process simulated projector (on the context's
 //                                           virtual_rig)
 //               simcam:<address>[:<port>]   the simulated projector of a gridscan-simcam process
