@@ -23,6 +23,7 @@ MmapStream::MmapStream(const DeviceNode& node, int count) : node_(node) {
       throw Error(node_.failure(
           "VIDIOC_REQBUFS gave " + std::to_string(request.count) + " buffer(s), too few to stream",
           ENOMEM));
+    mappings_.reserve(request.count);  // so that recording a mapping cannot fail and leak it
     for (std::uint32_t i = 0; i < request.count; ++i) {
       v4l2_buffer buffer{};
       buffer.index = i;

@@ -62,15 +62,18 @@ V4l2Camera::V4l2Camera(std::string_view argument) : Camera("v4l2:" + std::string
   CameraConfig initial;
   initial.width = sensor.width;
   initial.height = sensor.height;
-  initial.pixel_format = *deliveredAs(usable.front());
   for (const PixelFormat p : kPixelFormats)
     if (fourccFor(p) != 0) {
       initial.pixel_format = p;
       break;
     }
-  initial.exposure_us = exposure_ ? 100.0 * node_->getControl(exposure_->id, exposure_->name)
-                                  : kUncontrolled.exposure_us;
-  initial.gain = gain_ ? node_->getControl(gain_->id, gain_->name) : kUncontrolled.gain;
+  // A pattern sequence needs one exposure and gain throughout: the automatic modes go off, and
+  // the values the device had stay.
+  initial.exposure_us =
+      exposure_ ? 100.0 * apply(*exposure_, node_->getControl(exposure_->id, exposure_->name))
+                : kUncontrolled.exposure_us;
+  initial.gain =
+      gain_ ? apply(*gain_, node_->getControl(gain_->id, gain_->name)) : kUncontrolled.gain;
   init(sensor, initial);
 }
 

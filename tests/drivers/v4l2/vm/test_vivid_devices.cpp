@@ -78,9 +78,13 @@ TEST(VividDevices, TheGainIsSetAndReadBackAndItsRangeIsTheDevices) {
     const std::string ctrls = vivid::v4l2Ctl("--list-ctrls");
     const long max = ctrlField(ctrls, "gain", "max");
     ASSERT_GT(max, 0) << ctrls;
+    vivid::setControl(V4L2_CID_AUTOGAIN, 1);
     std::unique_ptr<Camera> camera = makeCamera("v4l2:/dev/video0");
     CameraConfig config = camera->config();
-    EXPECT_EQ(config.gain, ctrlField(ctrls, "gain", "value"));
+    // Opened: automatic gain off, at the gain the device had.
+    const std::string opened = vivid::v4l2Ctl("--list-ctrls");
+    EXPECT_EQ(ctrlField(opened, "gain_automatic", "value"), 0);
+    EXPECT_EQ(config.gain, ctrlField(opened, "gain", "value"));
     config.width = 640;
     config.height = 360;
     config.gain = 42;
@@ -88,7 +92,6 @@ TEST(VividDevices, TheGainIsSetAndReadBackAndItsRangeIsTheDevices) {
     EXPECT_EQ(camera->config().gain, 42);
     const std::string after = vivid::v4l2Ctl("--list-ctrls");
     EXPECT_EQ(ctrlField(after, "gain", "value"), 42);
-    EXPECT_EQ(ctrlField(after, "gain_automatic", "value"), 0);  // off, or it would override
 
     config.gain = double(max + 1);
     EXPECT_EQ(errorOf([&] { camera->configure(config); }),
