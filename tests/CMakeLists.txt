@@ -5,9 +5,9 @@ include(GoogleTest)
 # gridscan_test_suite(<name> <folder> [IN_VM] [LINK <target>...] [SUPPORT <tests/support source>...]
 #                     [BACKENDS <backend>...] [RUNS <program target>...])
 # RUNS: the programs the tests start (gridscan, gridscan-simcam); they are built first, and
-# test_environment.h finds them. IN_VM: the tests run inside a VM (tests/vm/vm-run), not here, so
-# ctest does not list them; a vm test runs the program. That file's source is generated per test program, the one source
-# that holds the build's paths.
+# test_environment.h finds them. That file's source is generated per test program, the one source
+# that holds the build's paths. IN_VM: the tests run inside a VM (tests/vm/vm-run), not here, so
+# ctest does not list them; a vm test runs the program.
 function(gridscan_test_suite name folder)
   cmake_parse_arguments(arg "IN_VM" "" "LINK;SUPPORT;BACKENDS;RUNS" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
