@@ -159,7 +159,7 @@ TEST(VividStream, ABlackFrameFailsTheColourBarCheck) {
   EXPECT_CONTAINS(vivid::colourBarProblem(*frame), "bar 1 (0.000000) is not darker than bar 0");
 }
 
-TEST(VividStream, DroppedFramesAreCountedAsLost) {
+TEST(VividStream, DroppedFramesAreCountedAsLostAndNoFrameIsATimeout) {
   std::unique_ptr<Camera> camera = openAt640x360("v4l2:/dev/video0", PixelFormat::Mono8);
   vivid::setControl(vivid::kPercentDroppedBuffers, 50);
   camera->start();
@@ -174,9 +174,14 @@ TEST(VividStream, DroppedFramesAreCountedAsLost) {
     previous = frame->id;
     lost += frame->lost_before;
   }
-  vivid::setControl(vivid::kPercentDroppedBuffers, 0);
   EXPECT_GT(lost, 0u);
   EXPECT_EQ(camera->stats().lost, lost);
+  // All dropped: no frame comes, and grab() says so when its timeout is up.
+  vivid::setControl(vivid::kPercentDroppedBuffers, 100);
+  for (int i = 0; i < 4; ++i) camera->grab(milliseconds(0));  // those filled before
+  EXPECT_EQ(camera->grab(milliseconds(500)), std::nullopt);
+  vivid::setControl(vivid::kPercentDroppedBuffers, 0);
+  EXPECT_TRUE(camera->grab(milliseconds(2000)));
 }
 
 TEST(VividStream, ABrokenFrameIsCountedAndThrownAndTheStreamGoesOn) {
