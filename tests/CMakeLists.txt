@@ -153,4 +153,7 @@ if(TARGET gridscan-simcam)
                       nlohmann_json::nlohmann_json
                       SUPPORT cli_run.cpp child_process.cpp simcam_process.cpp
                       RUNS gridscan gridscan-simcam)
+  if(GRIDSCAN_WITH_V4L2)
+    target_compile_definitions(test_clients_gige PRIVATE GRIDSCAN_WITH_V4L2)
+  endif()
 endif()
