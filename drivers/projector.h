@@ -1,12 +1,14 @@
 // Projector: what every projector backend is (DLPC350 over USB HID, a GPIO-triggered projector,
-// the simulation). Load a PatternSequence, start, show pattern k, stop. The state rules are checked
-// here, once, before a backend's do*() is called.
+// the simulation). Load a PatternSequence, start, then either the host steps (show pattern k) or
+// the projector runs the whole sequence on its own clock, firing its trigger out at each pattern;
+// stop. The state rules are checked here, once, before a backend's do*() is called.
 //
 // Ownership as for Camera: the maker owns it (std::unique_ptr from the factory); it owns its device
 // handle and goes dark in its destructor. Driven from one thread at a time. Errors are
 // gridscan::Error whose message starts with id().
 #pragma once
 
+#include <chrono>
 #include <optional>
 #include <string>
 #include <utility>
@@ -14,6 +16,19 @@
 #include "pipeline/patterns/pattern_sequence.h"
 
 namespace gridscan::drivers {
+
+// The ways a projector can run a loaded sequence; a backend has one or both.
+struct ProjectorModes {
+  bool host_stepped = false;   // show(k)
+  bool projector_run = false;  // run(timing)
+};
+
+// A projector-run sequence: every pattern once, in order, lit for `exposure` at intervals of
+// `period`, with a trigger-out pulse at the start of each.
+struct RunTiming {
+  std::chrono::microseconds exposure{10000};
+  std::chrono::microseconds period{10000};
+};
 
 class Projector {
  public:
@@ -40,20 +55,32 @@ class Projector {
   // Started only; k in 0..patternCount()-1. Returns once pattern k is what a camera triggered from
   // now on sees.
   void show(int pattern_index);
-  // The pattern on the screen, std::nullopt while dark.
+  // The pattern on the screen, std::nullopt while dark (and while the projector runs, since the
+  // host no longer knows).
   std::optional<int> showing() const { return showing_; }
 
+  const ProjectorModes& modes() const { return modes_; }
+
+  // Started only, projector-run mode: starts a run of the loaded sequence and returns once it has
+  // begun; the projector goes dark after the last pattern. Throws naming the field when `timing`
+  // is not positive, its exposure exceeds its period, or the device cannot keep it. stop() aborts
+  // a run.
+  void run(const RunTiming& timing);
+
  protected:
-  explicit Projector(std::string id) : id_(std::move(id)) {}
+  Projector(std::string id, ProjectorModes modes) : id_(std::move(id)), modes_(modes) {}
 
  private:
   virtual void doLoad(const PatternSequence& sequence) = 0;
   // Both leave the projector dark.
   virtual void doStart() = 0;
   virtual void doStop() = 0;
-  virtual void doShow(int pattern_index) = 0;
+  // A backend overrides those of its modes.
+  virtual void doShow(int pattern_index);
+  virtual void doRun(const RunTiming& timing);
 
   std::string id_;
+  ProjectorModes modes_;
   int pattern_count_ = 0;
   bool started_ = false;
   std::optional<int> showing_;

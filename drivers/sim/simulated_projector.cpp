@@ -7,10 +7,12 @@
 namespace gridscan::drivers {
 
 SimulatedProjector::SimulatedProjector(std::string id, sim::PatternScreen& screen)
-    : Projector(std::move(id)), screen_(screen) {}
+    : Projector(std::move(id), {.host_stepped = true}), screen_(screen) {}
 
 SimulatedProjector::SimulatedProjector(std::string id, std::unique_ptr<sim::PatternScreen> screen)
-    : Projector(std::move(id)), owned_screen_(std::move(screen)), screen_(*owned_screen_) {}
+    : Projector(std::move(id), {.host_stepped = true}),
+      owned_screen_(std::move(screen)),
+      screen_(*owned_screen_) {}
 
 SimulatedProjector::~SimulatedProjector() {
   // Going dark may fail (the simcam process is gone); a destructor has no one to tell.

@@ -51,14 +51,16 @@ class ScriptedCamera final : public Camera {
 
 class ScriptedProjector final : public Projector {
  public:
-  ScriptedProjector() : Projector("scripted") {}
-  int loads = 0, shows = 0, darks = 0;
+  explicit ScriptedProjector(ProjectorModes modes = {.host_stepped = true})
+      : Projector("scripted", modes) {}
+  int loads = 0, shows = 0, darks = 0, runs = 0;
 
  private:
   void doLoad(const PatternSequence&) override { ++loads; }
   void doStart() override { ++darks; }
   void doStop() override { ++darks; }
   void doShow(int) override { ++shows; }
+  void doRun(const RunTiming&) override { ++runs; }
 };
 
 Frame frameOf(int width, int height, PixelFormat format) {
@@ -156,6 +158,35 @@ TEST(Projector, StateRulesAreCheckedBeforeTheBackendIsAsked) {
   EXPECT_FALSE(projector.showing());
   EXPECT_EQ(projector.loads, 1);
   EXPECT_EQ(projector.shows, 1) << "only the valid show reached the backend";
+}
+
+TEST(Projector, EachModeIsOnlyAskedOfAProjectorThatHasIt) {
+  const PatternSequence sequence;
+  ScriptedProjector stepped;
+  stepped.load(sequence);
+  stepped.start();
+  EXPECT_EQ(errorOf([&] { stepped.run({}); }),
+            "scripted: the projector cannot run a sequence on its own; step it with show()");
+
+  ScriptedProjector runs({.projector_run = true});
+  runs.load(sequence);
+  EXPECT_EQ(errorOf([&] { runs.run({}); }), "scripted: run while stopped");
+  runs.start();
+  EXPECT_EQ(errorOf([&] { runs.show(0); }),
+            "scripted: the projector cannot be stepped by the host; it runs sequences (run())");
+  using std::chrono::microseconds;
+  EXPECT_EQ(errorOf([&] {
+              runs.run({microseconds(0), microseconds(10000)});
+            }),
+            "scripted: run timing: exposure 0 us and period 10000 us must both be positive");
+  EXPECT_EQ(errorOf([&] {
+              runs.run({microseconds(12000), microseconds(10000)});
+            }),
+            "scripted: run timing: exposure 12000 us is longer than the period 10000 us");
+  runs.run({microseconds(8000), microseconds(10000)});
+  EXPECT_FALSE(runs.showing()) << "the host does not know what a running projector shows";
+  EXPECT_EQ(runs.runs, 1) << "only the valid run reached the backend";
+  EXPECT_EQ(stepped.runs + runs.shows, 0);
 }
 
 }  // namespace
