@@ -14,6 +14,12 @@ gridscan_optional_feature(GRIDSCAN_WITH_V4L2
 if(GRIDSCAN_WITH_V4L2)
   add_subdirectory(camera/v4l2)
 endif()
+gridscan_optional_feature(GRIDSCAN_WITH_GPIO
+  "Build the GPIO projector backend (a projector that a wire triggers)" GPIOD_FOUND
+  "libgpiod (libgpiod-dev)")
+if(GRIDSCAN_WITH_GPIO)
+  add_subdirectory(projector/gpio)
+endif()
 if(GRIDSCAN_WITH_SIMULATOR)
   add_subdirectory(sim)
 endif()

@@ -13,6 +13,10 @@
 //   projectors  sim                         the in-process simulated projector (on the context's
 //                                           virtual_rig)
 //               simcam:<address>[:<port>]   the simulated projector of a gridscan-simcam process
+//               gpio:<line>[?<opts>]        a projector that a GPIO line triggers (libgpiod);
+//                                           <line> is <chip>:<offset> or a line name; options:
+//                                           active-low, width=, period=, input=<line>,
+//                                           input-active-low (drivers/projector/gpio/gpio_uri.h)
 #pragma once
 
 #include <memory>

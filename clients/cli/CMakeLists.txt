@@ -1,6 +1,7 @@
 # `gridscan`, the command-line client. Its demo and sim commands are built on the simulator and
 # come with GRIDSCAN_WITH_SIMULATOR; without it the program carries no ray tracer. It links every
-# camera backend this configuration builds, so that `gridscan devices` lists what they find.
+# camera backend this configuration builds, so that `gridscan devices` lists what they find, and
+# every projector backend.
 add_executable(gridscan main.cpp decode_command.cpp decode_summary.cpp devices_command.cpp)
 target_link_libraries(gridscan PRIVATE gridscan_pipeline gridscan_drivers CLI11::CLI11
                       nlohmann_json::nlohmann_json)
@@ -17,4 +18,7 @@ if(GRIDSCAN_WITH_ARAVIS)
 endif()
 if(GRIDSCAN_WITH_V4L2)
   gridscan_link_backends(gridscan gridscan_camera_v4l2)
+endif()
+if(GRIDSCAN_WITH_GPIO)
+  gridscan_link_backends(gridscan gridscan_projector_gpio)
 endif()
