@@ -94,6 +94,9 @@ endif()
 if(NOT GRIDSCAN_WITH_ARAVIS)
   list(APPEND left_out aravis)
 endif()
+if(NOT GRIDSCAN_WITH_GPIO)
+  list(APPEND left_out gpiod)
+endif()
 if(left_out)
   add_test(NAME programs.gridscan_carries_no_left_out_library
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check-program-links $<TARGET_FILE:gridscan>
@@ -135,6 +138,22 @@ if(GRIDSCAN_WITH_V4L2 AND GRIDSCAN_VM_TESTS)
                    --program $<TARGET_FILE:test_camera_v4l2_vm> --program ${VM_TOOL_v4l2_ctl}
                    --module vivid --work ${CMAKE_CURRENT_BINARY_DIR}/vm/v4l2 --timeout 600)
   set_tests_properties(vm.v4l2_vivid PROPERTIES LABELS vm TIMEOUT 900)
+endif()
+
+if(GRIDSCAN_WITH_GPIO)
+  gridscan_test_suite(test_projector_gpio drivers/gpio BACKENDS gridscan_projector_gpio)
+endif()
+if(GRIDSCAN_WITH_GPIO AND GRIDSCAN_VM_TESTS)
+  # The GPIO backend against gpio-sim (built for the VM's kernel by tests/vm/build-gpio-sim), in a
+  # boot of its own: a real gpiochip whose lines the tests read and drive from the simulator's side.
+  gridscan_test_suite(test_projector_gpio_vm drivers/gpio/vm IN_VM LINK PkgConfig::GPIOD
+                      BACKENDS gridscan_projector_gpio)
+  add_test(NAME vm.gpio_sim
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vm/vm-run
+                   --guest ${CMAKE_CURRENT_SOURCE_DIR}/drivers/gpio/vm/guest.sh
+                   --program $<TARGET_FILE:test_projector_gpio_vm> --gpio-sim yes
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/vm/gpio --timeout 600)
+  set_tests_properties(vm.gpio_sim PROPERTIES LABELS vm TIMEOUT 900)
 endif()
 
 if(TARGET gridscan-simcam)
