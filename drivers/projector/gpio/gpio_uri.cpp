@@ -48,10 +48,6 @@ std::chrono::nanoseconds parseDuration(std::string_view text, const std::string&
 
 }  // namespace
 
-std::string LineSpec::text() const {
-  return chip.empty() ? name : chip + ":" + std::to_string(offset);
-}
-
 std::string durationText(std::chrono::nanoseconds d) {
   const std::int64_t ns = d.count();
   if (ns % 1000000000 == 0) return std::to_string(ns / 1000000000) + "s";

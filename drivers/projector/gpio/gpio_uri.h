@@ -19,9 +19,6 @@ struct LineSpec {
   unsigned offset = 0;
   std::string name;  // the line's name, when chip is empty
   bool active_low = false;
-
-  // As written in the URI: "gpiochip0:3" or the name.
-  std::string text() const;
 };
 
 struct GpioUri {

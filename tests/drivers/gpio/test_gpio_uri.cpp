@@ -26,7 +26,6 @@ TEST(GpioUri, ALineByChipAndOffsetOrByName) {
   EXPECT_FALSE(a.input);
   EXPECT_EQ(a.width, 100us);
   EXPECT_EQ(a.period, 10ms);
-  EXPECT_EQ(a.output.text(), "gpiochip0:3");
 
   const GpioUri b = parseGpioUri("/dev/gpiochip1:12", kId);
   EXPECT_EQ(b.output.chip, "/dev/gpiochip1");
@@ -35,7 +34,6 @@ TEST(GpioUri, ALineByChipAndOffsetOrByName) {
   const GpioUri c = parseGpioUri("PROJ_TRIG", kId);
   EXPECT_TRUE(c.output.chip.empty());
   EXPECT_EQ(c.output.name, "PROJ_TRIG");
-  EXPECT_EQ(c.output.text(), "PROJ_TRIG");
 }
 
 TEST(GpioUri, EveryOption) {
