@@ -47,7 +47,8 @@ class GpioProjector final : public Projector {
   void waitRun();
 
   // Since start(): the pulses driven, and the edges the input line saw (empty without input=).
-  // Comparing the input's rising edges with the pulses shows a pulse the projector missed.
+  // Comparing the input's rising edges with the pulses shows a pulse the projector missed. A
+  // failure to read the input line ends its watching; stop() throws it.
   std::vector<Pulse> pulses() const;
   std::vector<Edge> inputEdges() const;
   // The pulses (indices into pulses()) that the input line saw no rising edge for: none from the
