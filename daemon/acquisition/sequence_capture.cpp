@@ -1,7 +1,9 @@
 #include "daemon/acquisition/sequence_capture.h"
 
 #include <chrono>
+#include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <optional>
 #include <string>
 #include <utility>
@@ -95,49 +97,79 @@ std::optional<std::string> pairingProblem(const drivers::Frame& frame,
   return std::nullopt;
 }
 
-}  // namespace
-
-int frameSetBitDepth(PixelFormat format) {
-  switch (format) {
-    case PixelFormat::Mono8:
-      return 8;
-    case PixelFormat::Mono12:
-      return 12;
-    case PixelFormat::Mono16:
-      return 16;
-  }
-  throw Error("pixel format " + std::to_string(int(format)) + " has no frame-set bit depth");
+std::string milliseconds(std::int64_t ns) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f ms", double(ns) / 1e6);
+  return text;
 }
 
-FrameSet captureFrameSet(drivers::Projector& projector, drivers::Camera& camera,
-                         const PatternSequence& sequence, const PatchMetadata& metadata,
-                         const CaptureOptions& options, std::vector<FrameRecord>* records) {
+std::string periods(double count) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f periods", count);
+  return text;
+}
+
+// What is wrong with the k-th frame of a projector-run capture, or nothing. `first` and `previous`
+// are the frames paired with patterns 0 and k - 1 (k > 0).
+std::optional<std::string> runPairingProblem(const PatternSequence& sequence,
+                                             const drivers::Frame& frame, const FrameRecord& first,
+                                             const FrameRecord& previous, int k,
+                                             std::int64_t period_ns) {
+  if (frame.lost_before > 0)
+    return std::to_string(frame.lost_before) + " frame(s) before frame " +
+           std::to_string(frame.id) + " were exposed but lost on the way";
+  if (frame.id != idAfter(previous.frame_id, 1))
+    return "frame id " + std::to_string(frame.id) + " does not follow " +
+           std::to_string(previous.frame_id) + ", pattern " + std::to_string(k - 1) +
+           "'s: frames were lost or came out of order";
+  const bool device_clock = first.device_timestamp_ns != 0;
+  const std::int64_t at = device_clock ? frame.device_timestamp_ns : frame.host_timestamp_ns;
+  const std::int64_t first_at = device_clock ? first.device_timestamp_ns : first.host_timestamp_ns;
+  const std::int64_t previous_at =
+      device_clock ? previous.device_timestamp_ns : previous.host_timestamp_ns;
+  const std::int64_t offset = at - first_at;
+  const std::int64_t gap = at - previous_at;
+  const long nearest = std::lround(double(offset) / double(period_ns));
+  const std::string clock = device_clock ? "device" : "host";
+  if (nearest > k)
+    return "no frame for its trigger pulse: the frame after pattern " + std::to_string(k - 1) +
+           "'s came " + milliseconds(gap) + " later, " + periods(double(gap) / double(period_ns)) +
+           " (" + clock + " timestamps; frame " + std::to_string(frame.id) + " is " +
+           (nearest < sequence.count() ? patternName(sequence, int(nearest))
+                                       : "past the sequence's end") +
+           "'s)";
+  if (nearest < k)
+    return "frame " + std::to_string(frame.id) + " came " + milliseconds(gap) + " after pattern " +
+           std::to_string(k - 1) + "'s, " + periods(double(gap) / double(period_ns)) +
+           ": a trigger pulse the projector's schedule does not have (" + clock + " timestamps)";
+  const std::int64_t expected = std::int64_t(k) * period_ns;
+  if (double(std::llabs(offset - expected)) > kRunTimingTolerance * double(period_ns))
+    return "frame " + std::to_string(frame.id) + " came " + milliseconds(offset) +
+           " after pattern 0's, not within " +
+           milliseconds(std::int64_t(kRunTimingTolerance * double(period_ns))) + " of " +
+           milliseconds(expected) + ": it is not on the projector's schedule (" + clock +
+           " timestamps)";
+  return std::nullopt;
+}
+
+// The pattern a camera that sees the projector says the frame shows, when it is not k.
+std::optional<std::string> patternProblem(const drivers::Frame& frame, int k) {
+  if (frame.pattern_index != drivers::Frame::kUnknownPattern && frame.pattern_index != k)
+    return "the camera's frame " + std::to_string(frame.id) + " shows pattern " +
+           std::to_string(frame.pattern_index);
+  return std::nullopt;
+}
+
+FrameRecord recordOf(const drivers::Frame& frame, int retakes) {
+  return {frame.id, frame.device_timestamp_ns, frame.host_timestamp_ns, retakes,
+          frame.pattern_index};
+}
+
+// Host-stepped: show, trigger, grab, pattern by pattern, retaking broken frames.
+void stepSequence(drivers::Projector& projector, drivers::Camera& camera,
+                  const PatternSequence& sequence, const CaptureOptions& options, FrameSet& set,
+                  std::vector<FrameRecord>& paired) {
   const drivers::CameraConfig& config = camera.config();
-  if (config.trigger_mode == drivers::TriggerMode::FreeRun)
-    throw Error(camera.id() +
-                ": a free-running camera's frames cannot be paired with patterns; configure "
-                "software or hardware trigger");
-  if (options.retakes_per_pattern < 0)
-    throw Error("capture options: retakes_per_pattern " +
-                std::to_string(options.retakes_per_pattern) + " is negative");
-  camera.stop();
-  projector.stop();
-  projector.load(sequence);
-
-  FrameSet set;
-  set.sequence = sequence;
-  set.bit_depth = frameSetBitDepth(config.pixel_format);
-  set.metadata = metadata;
-  set.metadata.timestamp_ns = realtimeNs();
-  set.metadata.exposure_us = config.exposure_us;
-  set.metadata.pattern = sequence.text();
-  set.frames.reserve(std::size_t(sequence.count()));
-
-  std::vector<FrameRecord> paired;
-  paired.reserve(std::size_t(sequence.count()));
-  Running running(projector, camera);
-  camera.start();
-  projector.start();
   std::optional<std::uint64_t> previous_id;
   for (int k = 0; k < sequence.count(); ++k) {
     std::optional<drivers::Frame> frame;
@@ -164,9 +196,97 @@ FrameSet captureFrameSet(drivers::Projector& projector, drivers::Camera& camera,
                     " ms of its trigger";
     if (problem) throw Error(camera.id() + ": " + patternName(sequence, k) + ": " + *problem);
     previous_id = frame->id;
-    paired.push_back({frame->id, frame->device_timestamp_ns, frame->host_timestamp_ns, retakes});
+    paired.push_back(recordOf(*frame, retakes));
     set.frames.push_back(std::move(frame->image));
   }
+}
+
+// Projector-run: the projector fires the camera; the host grabs and checks.
+void runSequence(drivers::Projector& projector, drivers::Camera& camera,
+                 const PatternSequence& sequence, const CaptureOptions& options,
+                 const drivers::RunTiming& timing, FrameSet& set,
+                 std::vector<FrameRecord>& paired) {
+  const std::int64_t period_ns =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(timing.period).count();
+  const auto wait =
+      options.frame_timeout + std::chrono::ceil<std::chrono::milliseconds>(timing.period);
+  projector.run(timing);
+  for (int k = 0; k < sequence.count(); ++k) {
+    std::optional<drivers::Frame> frame;
+    try {
+      frame = camera.grab(wait);
+    } catch (const drivers::FrameIncomplete& broken) {
+      throw Error(camera.id() + ": " + patternName(sequence, k) + ": its frame arrived broken (" +
+                  broken.what() +
+                  "); a projector-run capture is not retaken pattern by pattern (the projector "
+                  "runs the whole sequence), so the view must be taken again");
+    }
+    std::optional<std::string> problem;
+    if (!frame)
+      problem = "no frame within " + std::to_string(wait.count()) + " ms" +
+                (k ? " after pattern " + std::to_string(k - 1) + "'s" : " of the run's start") +
+                " (its trigger pulse was missed or its frame lost)";
+    else if (k > 0)
+      problem = runPairingProblem(sequence, *frame, paired.front(), paired.back(), k, period_ns);
+    if (!problem) problem = patternProblem(*frame, k);
+    if (problem) throw Error(camera.id() + ": " + patternName(sequence, k) + ": " + *problem);
+    paired.push_back(recordOf(*frame, 0));
+    set.frames.push_back(std::move(frame->image));
+  }
+}
+
+}  // namespace
+
+int frameSetBitDepth(PixelFormat format) {
+  switch (format) {
+    case PixelFormat::Mono8:
+      return 8;
+    case PixelFormat::Mono12:
+      return 12;
+    case PixelFormat::Mono16:
+      return 16;
+  }
+  throw Error("pixel format " + std::to_string(int(format)) + " has no frame-set bit depth");
+}
+
+FrameSet captureFrameSet(drivers::Projector& projector, drivers::Camera& camera,
+                         const PatternSequence& sequence, const PatchMetadata& metadata,
+                         const CaptureOptions& options, std::vector<FrameRecord>* records) {
+  const drivers::CameraConfig& config = camera.config();
+  if (config.trigger_mode == drivers::TriggerMode::FreeRun)
+    throw Error(camera.id() +
+                ": a free-running camera's frames cannot be paired with patterns; configure "
+                "software or hardware trigger");
+  if (options.projector_run && config.trigger_mode != drivers::TriggerMode::Hardware)
+    throw Error(camera.id() +
+                ": a projector-run capture needs the camera in hardware trigger mode " +
+                "(the projector's trigger out fires it); it is in " +
+                std::string(drivers::triggerModeName(config.trigger_mode)) + " trigger mode");
+  if (options.retakes_per_pattern < 0)
+    throw Error("capture options: retakes_per_pattern " +
+                std::to_string(options.retakes_per_pattern) + " is negative");
+  camera.stop();
+  projector.stop();
+  projector.load(sequence);
+
+  FrameSet set;
+  set.sequence = sequence;
+  set.bit_depth = frameSetBitDepth(config.pixel_format);
+  set.metadata = metadata;
+  set.metadata.timestamp_ns = realtimeNs();
+  set.metadata.exposure_us = config.exposure_us;
+  set.metadata.pattern = sequence.text();
+  set.frames.reserve(std::size_t(sequence.count()));
+
+  std::vector<FrameRecord> paired;
+  paired.reserve(std::size_t(sequence.count()));
+  Running running(projector, camera);
+  camera.start();
+  projector.start();
+  if (options.projector_run)
+    runSequence(projector, camera, sequence, options, *options.projector_run, set, paired);
+  else
+    stepSequence(projector, camera, sequence, options, set, paired);
   running.stopNow();
   set.validate("frames captured by " + camera.id());
   if (records) *records = std::move(paired);

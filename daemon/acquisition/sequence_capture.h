@@ -1,9 +1,12 @@
-// captureFrameSet: one PatternSequence run on a projector and a camera, host-stepped, into the
-// FrameSet that decoding reads (and `gridscan decode` replays).
+// captureFrameSet: one PatternSequence run on a projector and a camera, into the FrameSet that
+// decoding reads (and `gridscan decode` replays). Host-stepped (the default) or projector-run
+// (CaptureOptions::projector_run): one function, so the view scanner, the daemon and calibration
+// capture choose the mode by their options alone.
 #pragma once
 
 #include <chrono>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "drivers/camera.h"
@@ -20,8 +23,11 @@ struct FrameRecord {
   std::uint64_t frame_id = 0;
   std::int64_t device_timestamp_ns = 0;
   std::int64_t host_timestamp_ns = 0;
-  // How often the pattern was taken again because its frame arrived broken.
+  // How often the pattern was taken again because its frame arrived broken (host-stepped only).
   int retakes = 0;
+  // The pattern the camera says the frame shows, drivers::Frame::kUnknownPattern when it cannot
+  // tell (the simulation can; a real camera cannot).
+  int pattern_index = drivers::Frame::kUnknownPattern;
 };
 
 struct CaptureOptions {
@@ -31,7 +37,16 @@ struct CaptureOptions {
   // by the camera; its pattern is shown and triggered again, up to this many times, before the
   // capture fails.
   int retakes_per_pattern = 2;
+  // Set: the projector runs the sequence at this timing (projector-run mode) instead of the host
+  // stepping it. The camera must be in hardware trigger mode, fired by the projector's trigger out.
+  std::optional<drivers::RunTiming> projector_run;
 };
+
+// A projector-run frame is paired with its pattern when its timestamp, relative to the first
+// frame's, is within this share of a period of k * period: wide enough for a host-timed schedule's
+// jitter (and host timestamps' transfer jitter), narrow enough that a frame one period off (a
+// missed pulse) is never taken for its neighbour.
+constexpr double kRunTimingTolerance = 0.4;
 
 // Loads `sequence` on the projector, starts both devices afresh (frames and patterns of an earlier
 // run are dropped), then for each pattern k: show(k), trigger the camera (software trigger mode;
@@ -47,6 +62,22 @@ struct CaptureOptions {
 // camera that sees the projector, the simulation, says which); also when the camera free-runs
 // (nothing pairs its frames with patterns), when a pattern's frames stay broken after every retake,
 // and for the devices' own errors.
+//
+// Projector-run (options.projector_run): the camera starts, then projector.run(timing); the
+// projector fires the camera at each pattern and the host only grabs, waiting up to frame_timeout
+// plus one period per frame. Frames are paired by order and checked by timestamp and frame id: the
+// k-th frame's timestamp (the device's where the camera has one, i.e. the first frame's is not 0;
+// else the host's) less the first frame's must be within kRunTimingTolerance periods of
+// k * period, and its id must follow the previous frame's with no frame lost before it
+// (Frame::lost_before). A frame one or more periods late means a trigger pulse without a frame: the
+// error names the pattern whose frame is missing and how late the next frame came ("pattern 7 of 12
+// (...): no frame for its trigger pulse: the frame after pattern 6's came 20.0 ms later, 2.0
+// periods"); a missing last frame is a timeout naming its pattern. The first frame anchors the
+// timing, so a missed first pulse shows as a missing last frame (and, where the camera tells the
+// pattern, as frame 0 showing pattern 1). Nothing is retaken in this mode: the projector runs the
+// whole sequence on its own, so one pattern cannot be shown again; a broken frame fails the capture
+// and the caller takes the whole view again. Errors also for a camera not in hardware trigger mode,
+// a projector without the projector-run mode, and timing the projector cannot keep.
 //
 // The frame set's metadata is `metadata` with timestamp_ns (when the capture started), the
 // camera's exposure and the sequence's text filled in. `records`, when given, receives each

@@ -60,13 +60,14 @@ std::optional<Frame> SimulatedCamera::doGrab(std::chrono::milliseconds timeout) 
       }
       const sim::VirtualRig::Showing showing = std::move(pending_.front());
       pending_.pop_front();
-      return image(showing);
+      return image(showing, std::chrono::steady_clock::now());
     }
     case TriggerMode::Hardware: {
       const auto pulse = rig_.waitForPulse(last_pulse_, now + timeout);
       if (!pulse) return std::nullopt;
       last_pulse_ = pulse->number;
-      return image(pulse->showing);
+      // Stamped when the pulse fired, as a camera stamps the start of its exposure.
+      return image(pulse->showing, pulse->time);
     }
     case TriggerMode::FreeRun: {
       // A slow grabber gets the latest image, not a backlog: the sensor does not queue frames.
@@ -77,7 +78,7 @@ std::optional<Frame> SimulatedCamera::doGrab(std::chrono::milliseconds timeout) 
       }
       std::this_thread::sleep_until(due);
       next_free_run_ = due + kFreeRunPeriod;
-      return image(rig_.showing());
+      return image(rig_.showing(), std::chrono::steady_clock::now());
     }
   }
   return std::nullopt;
@@ -100,13 +101,13 @@ sim::Shot shotOf(const CameraConfig& config, const sim::VirtualRig::Showing& sho
   return shot;
 }
 
-Frame SimulatedCamera::image(const sim::VirtualRig::Showing& showing) {
+Frame SimulatedCamera::image(const sim::VirtualRig::Showing& showing,
+                             std::chrono::steady_clock::time_point exposed) {
   const sim::Shot shot = shotOf(config(), showing, next_frame_id_);
   Frame frame;
   frame.id = next_frame_id_++;
-  frame.device_timestamp_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                  std::chrono::steady_clock::now() - opened_)
-                                  .count();
+  frame.device_timestamp_ns =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(exposed - opened_).count();
   frame.host_timestamp_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
                                 std::chrono::system_clock::now().time_since_epoch())
                                 .count();

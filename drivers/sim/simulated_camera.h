@@ -2,7 +2,8 @@
 // projector showed at trigger k: trigger() takes a snapshot of the rig and grab() renders it, so
 // the projector may move on at once. In hardware trigger mode it follows the rig's trigger line
 // ("Line0"), and free-running it images whatever is shown at 25 frames/s (the Aravis fake camera's
-// default rate). Frame ids count from 1 and are the frames' noise seeds (sim::Shot).
+// default rate). Device timestamps are the exposure's start: a hardware-triggered frame's is its
+// pulse's. Frame ids count from 1 and are the frames' noise seeds (sim::Shot).
 #pragma once
 
 #include <chrono>
@@ -33,7 +34,8 @@ class SimulatedCamera final : public Camera {
   void doTrigger(int pattern_index) override;
   std::optional<Frame> doGrab(std::chrono::milliseconds timeout) override;
 
-  Frame image(const sim::VirtualRig::Showing& showing);
+  Frame image(const sim::VirtualRig::Showing& showing,
+              std::chrono::steady_clock::time_point exposed);
 
   const sim::VirtualRig& rig_;
   std::deque<sim::VirtualRig::Showing> pending_;  // software triggers not yet grabbed, oldest first

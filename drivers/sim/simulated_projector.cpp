@@ -7,10 +7,10 @@
 namespace gridscan::drivers {
 
 SimulatedProjector::SimulatedProjector(std::string id, sim::PatternScreen& screen)
-    : Projector(std::move(id), {.host_stepped = true}), screen_(screen) {}
+    : Projector(std::move(id), {.host_stepped = true, .projector_run = true}), screen_(screen) {}
 
 SimulatedProjector::SimulatedProjector(std::string id, std::unique_ptr<sim::PatternScreen> screen)
-    : Projector(std::move(id), {.host_stepped = true}),
+    : Projector(std::move(id), {.host_stepped = true, .projector_run = true}),
       owned_screen_(std::move(screen)),
       screen_(*owned_screen_) {}
 
@@ -40,6 +40,14 @@ void SimulatedProjector::doStop() {
 
 void SimulatedProjector::doShow(int pattern_index) {
   publish(pattern_index, view_);
+}
+
+void SimulatedProjector::doRun(const RunTiming& timing) {
+  try {
+    screen_.run(timing.exposure, timing.period, view_);
+  } catch (const Error& e) {
+    throw Error(id() + ": " + e.what());
+  }
 }
 
 void SimulatedProjector::setView(int view) {

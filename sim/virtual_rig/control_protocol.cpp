@@ -54,6 +54,9 @@ std::string formatRequest(const Request& r) {
     case Request::Command::kShow:
       return out + "show " + (r.pattern ? std::to_string(*r.pattern) : "dark") + " " +
              std::to_string(r.view);
+    case Request::Command::kRun:
+      return out + "run " + std::to_string(r.exposure_us) + " " + std::to_string(r.period_us) +
+             " " + std::to_string(r.view);
     case Request::Command::kStatus:
       return out + "status";
   }
@@ -79,11 +82,21 @@ Request parseRequest(std::string_view datagram) {
     }
     if (!number(word(rest), r.view) || r.view < 0) fail(datagram, "show needs a view number");
     if (!trimmed(rest).empty()) fail(datagram, "show takes two arguments");
+  } else if (command == "run") {
+    r.command = Request::Command::kRun;
+    if (!number(word(rest), r.exposure_us) || r.exposure_us <= 0)
+      fail(datagram, "run needs a positive exposure in microseconds");
+    if (!number(word(rest), r.period_us) || r.period_us <= 0)
+      fail(datagram, "run needs a positive period in microseconds");
+    if (r.exposure_us > r.period_us) fail(datagram, "run's exposure is longer than its period");
+    if (!number(word(rest), r.view) || r.view < 0) fail(datagram, "run needs a view number");
+    if (!trimmed(rest).empty()) fail(datagram, "run takes three arguments");
   } else if (command == "status") {
     r.command = Request::Command::kStatus;
     if (!trimmed(rest).empty()) fail(datagram, "status takes no arguments");
   } else {
-    fail(datagram, "unknown command '" + std::string(command) + "' (known: load, show, status)");
+    fail(datagram,
+         "unknown command '" + std::string(command) + "' (known: load, show, run, status)");
   }
   return r;
 }

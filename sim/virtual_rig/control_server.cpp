@@ -5,8 +5,10 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <utility>
 
 #include "pipeline/core/error.h"
 #include "sim/virtual_rig/control_protocol.h"
@@ -14,8 +16,9 @@
 
 namespace gridscan::sim {
 
-ControlServer::ControlServer(const std::string& address, int port, VirtualRig& rig, bool verbose)
-    : rig_(rig), verbose_(verbose) {
+ControlServer::ControlServer(const std::string& address, int port, VirtualRig& rig, bool verbose,
+                             std::function<void()> on_load)
+    : rig_(rig), verbose_(verbose), on_load_(std::move(on_load)) {
   const std::string where = address + ":" + std::to_string(port) + " (control)";
   const sockaddr_in at = ipv4SocketAddress(address, port, where);
   fd_ = udpSocket(where);
@@ -61,6 +64,7 @@ std::string ControlServer::apply(const std::string& datagram) {
     case Command::kLoad: {
       const PatternSequence sequence = PatternSequence::parse(request.sequence);
       rig_.load(sequence);
+      if (on_load_) on_load_();
       std::fprintf(stderr, "control port: loaded %s (%d patterns)\n", sequence.text().c_str(),
                    sequence.count());
       return {};
@@ -71,6 +75,13 @@ std::string ControlServer::apply(const std::string& datagram) {
         std::fprintf(stderr, "control port: showing %s on view %d\n",
                      request.pattern ? std::to_string(*request.pattern).c_str() : "dark",
                      request.view);
+      return {};
+    case Command::kRun:
+      rig_.run(std::chrono::microseconds(request.exposure_us),
+               std::chrono::microseconds(request.period_us), request.view);
+      if (verbose_)
+        std::fprintf(stderr, "control port: running the sequence at %lld us on view %d\n",
+                     static_cast<long long>(request.period_us), request.view);
       return {};
     case Command::kStatus: {
       const VirtualRig::Showing s = rig_.showing();

@@ -4,6 +4,7 @@
 // replies, so the sender's next trigger sees it.
 #pragma once
 
+#include <functional>
 #include <string>
 
 #include "sim/virtual_rig/virtual_rig.h"
@@ -14,7 +15,9 @@ class ControlServer {
  public:
   // Binds UDP `address`:`port`; throws gridscan::Error when it is taken. `rig` is borrowed and must
   // outlive the server. `verbose` logs every show request to stderr.
-  ControlServer(const std::string& address, int port, VirtualRig& rig, bool verbose);
+  // `on_load` runs after each sequence is loaded (gridscan-simcam flushes its trigger wire).
+  ControlServer(const std::string& address, int port, VirtualRig& rig, bool verbose,
+                std::function<void()> on_load = {});
   ~ControlServer();
   ControlServer(const ControlServer&) = delete;
   ControlServer& operator=(const ControlServer&) = delete;
@@ -29,6 +32,7 @@ class ControlServer {
 
   VirtualRig& rig_;
   bool verbose_;
+  std::function<void()> on_load_;
   int fd_ = -1;
 };
 

@@ -45,6 +45,16 @@ void RemoteScreen::show(std::optional<int> pattern, int view) {
   request(std::move(r));
 }
 
+void RemoteScreen::run(std::chrono::microseconds exposure, std::chrono::microseconds period,
+                       int view) {
+  control::Request r;
+  r.command = control::Request::Command::kRun;
+  r.exposure_us = exposure.count();
+  r.period_us = period.count();
+  r.view = view;
+  request(std::move(r));
+}
+
 std::string RemoteScreen::status() {
   control::Request r;
   r.command = control::Request::Command::kStatus;

@@ -25,6 +25,9 @@ class RemoteScreen final : public PatternScreen {
 
   void load(const PatternSequence& sequence) override;
   void show(std::optional<int> pattern, int view) override;
+  // The simcam runs the schedule on its side and fires its camera from it; this returns once the
+  // simcam has begun. A lost reply makes the resent request restart the run.
+  void run(std::chrono::microseconds exposure, std::chrono::microseconds period, int view) override;
   // The simcam's status line: "pattern=<k|dark> view=<v> sequence=<text>".
   std::string status();
 

@@ -2,6 +2,8 @@
 // simcam answers.
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include "pipeline/core/error.h"
 #include "sim/virtual_rig/control_protocol.h"
 
@@ -29,6 +31,18 @@ TEST(ControlProtocol, RequestsRoundTrip) {
   EXPECT_EQ(load.command, Request::Command::kLoad);
   EXPECT_EQ(load.sequence, "het:steps=4;periods=20,22,24");
   EXPECT_EQ(parseRequest("10 status").command, Request::Command::kStatus);
+  Request run;
+  run.seq = 11;
+  run.command = Request::Command::kRun;
+  run.exposure_us = 8000;
+  run.period_us = 10000;
+  run.view = 2;
+  EXPECT_EQ(formatRequest(run), "11 run 8000 10000 2");
+  const Request run_back = parseRequest("11 run 8000 10000 2");
+  EXPECT_EQ(run_back.command, Request::Command::kRun);
+  EXPECT_EQ(run_back.exposure_us, 8000);
+  EXPECT_EQ(run_back.period_us, 10000);
+  EXPECT_EQ(run_back.view, 2);
 }
 
 TEST(ControlProtocol, RepliesRoundTrip) {
@@ -54,8 +68,31 @@ TEST(ControlProtocol, MalformedMessagesAreRefusedSayingWhy) {
   } catch (const Error& e) {
     EXPECT_STREQ(e.what(),
                  "simcam control message '5 blink 3': unknown command 'blink' (known: load, "
-                 "show, status)");
+                 "show, run, status)");
   }
+  const auto runError = [](const char* datagram) {
+    try {
+      parseRequest(datagram);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(
+      runError("7 run 10000 5000 0"),
+      "simcam control message '7 run 10000 5000 0': run's exposure is longer than its period");
+  EXPECT_EQ(runError("7 run 0 5000 0"),
+            "simcam control message '7 run 0 5000 0': run needs a positive exposure in "
+            "microseconds");
+  EXPECT_EQ(runError("7 run 100 -5 0"),
+            "simcam control message '7 run 100 -5 0': run needs a positive period in microseconds");
+  EXPECT_EQ(runError("7 run 100 200"),
+            "simcam control message '7 run 100 200': run needs a view number");
+  EXPECT_EQ(runError("7 run 100 200 0 1"),
+            "simcam control message '7 run 100 200 0 1': run takes three arguments");
+  EXPECT_EQ(runError("7 run 1e3 2000 0"),
+            "simcam control message '7 run 1e3 2000 0': run needs a positive exposure in "
+            "microseconds");
   EXPECT_EQ(requestNumber("5 blink 3"), 5u);
   EXPECT_EQ(requestNumber("blink"), 0u);
   EXPECT_THROW(parseReply("1 maybe"), Error);

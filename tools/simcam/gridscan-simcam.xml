@@ -4,7 +4,8 @@
   arvfakecamera.h, GigE Vision bootstrap strings below 0x100), named by the GenICam SFNC, and only
   the features gridscan-simcam serves: Mono8, Mono12 and Mono16; software trigger; exposure and
   gain as the simulated sensor applies them. The fake camera never fires on a trigger line, so
-  TriggerSource offers Software alone.
+  TriggerSource is kept in a register of gridscan-simcam's own (0x310), and the simcam fires the
+  fake camera for each pulse of its emulated trigger wire while Line0 is chosen.
 -->
 <RegisterDescription
     ModelName="simcam"
@@ -317,8 +318,9 @@
     <Endianess>BigEndian</Endianess>
   </IntReg>
 
-  <!-- As in Aravis's own fake camera: Line0 is offered (so hardware trigger settings go through
-       GenICam as on a real camera), but the fake camera never fires on it. -->
+  <!-- Line0 is the emulated trigger wire of the simcam's projector. The choice lives at 0x310,
+       which the fake camera does not read: its own TriggerSource register (0x304) stays at
+       Software, and gridscan-simcam writes TriggerSoftware for each pulse on the wire. -->
   <Enumeration Name="TriggerSource" NameSpace="Standard">
     <EnumEntry Name="Line0" NameSpace="Standard">
       <Value>0</Value>
@@ -330,7 +332,7 @@
   </Enumeration>
 
   <IntReg Name="TriggerSourceReg" NameSpace="Custom">
-    <Address>0x304</Address>
+    <Address>0x310</Address>
     <Length>4</Length>
     <AccessMode>RW</AccessMode>
     <pPort>Device</pPort>

@@ -8,9 +8,14 @@
 #include <CLI/CLI.hpp>
 #include <cerrno>
 #include <charconv>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <set>
 #include <string>
+#include <vector>
 
 #include "pipeline/core/error.h"
 #include "pipeline/patterns/pattern_sequence.h"
@@ -35,6 +40,7 @@ struct Options {
   std::string sequence = PatternSequence().text();
   double trigger_rate_hz = 1000;
   double gvsp_lost_ratio = 0;
+  std::vector<std::uint64_t> drop_pulses;
   bool verbose = false;
 };
 
@@ -54,8 +60,13 @@ int run(const Options& o, const sigset_t& signals) {
   sim::VirtualRig rig(makeRig(o.sensor), sim::namedScene(o.scene));
   rig.load(PatternSequence::parse(o.sequence));
   rig.imager().prepare(0);  // cast before serving, so the first frame is on time
+  rig.dropPulses({o.drop_pulses.begin(), o.drop_pulses.end()});
   SimcamDevice device({address, o.serial, o.trigger_rate_hz, o.gvsp_lost_ratio}, rig);
-  sim::ControlServer control(address, o.control_port, rig, o.verbose);
+  // The fake camera looks for a trigger once per 1/rate: two pulses within one look would merge.
+  rig.setShortestRunPeriod(
+      std::chrono::microseconds(std::int64_t(std::ceil(2e6 / o.trigger_rate_hz))));
+  sim::ControlServer control(address, o.control_port, rig, o.verbose,
+                             [&device] { device.flushWire(); });
 
   const int signal_fd = signalfd(-1, &signals, SFD_CLOEXEC);
   if (signal_fd < 0) throw Error(std::string("cannot watch signals: ") + std::strerror(errno));
@@ -125,6 +136,10 @@ int main(int argc, char** argv) {
                  "share (0 .. 1) of stream packets dropped instead of sent, to test a lossy link; "
                  "dropped packets are not resent")
       ->capture_default_str();
+  app.add_option("--drop-pulse", o.drop_pulses,
+                 "simulated wire fault: the N-th trigger pulse the projector fires (from 1, over "
+                 "the simcam's life) never reaches the camera; repeatable")
+      ->check(CLI::PositiveNumber);
   app.add_flag("-v,--verbose", o.verbose, "log every show request");
   CLI11_PARSE(app, argc, argv);
 

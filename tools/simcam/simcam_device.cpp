@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <optional>
@@ -28,6 +29,13 @@ constexpr guint32 kModelNameAddress = 0x68;         // 32 bytes
 constexpr guint32 kManufacturerInfoAddress = 0xa8;  // 48 bytes
 constexpr const char* kVendor = "gridscan";
 constexpr const char* kModel = "simcam";
+// Where gridscan-simcam.xml keeps the client's TriggerSource (0 Line0, 1 Software); the fake
+// camera's own register stays at Software.
+constexpr guint32 kClientTriggerSourceAddress = 0x310;
+constexpr guint32 kSoftwareSource = 1;
+constexpr guint32 kLine0Source = 0;
+// How often the wire thread looks whether the device is being destroyed.
+constexpr std::chrono::milliseconds kWirePoll{50};
 
 void writeString(ArvFakeCamera* camera, guint32 address, std::size_t size,
                  const std::string& text) {
@@ -142,12 +150,59 @@ SimcamDevice::SimcamDevice(const DeviceOptions& options, const sim::VirtualRig& 
   arv_fake_camera_write_register(camera, ARV_FAKE_CAMERA_REGISTER_WIDTH, width);
   arv_fake_camera_write_register(camera, ARV_FAKE_CAMERA_REGISTER_HEIGHT, height);
   arv_fake_camera_set_trigger_frequency(camera, options_.trigger_rate_hz);
+  arv_fake_camera_write_register(camera, ARV_FAKE_CAMERA_REGISTER_TRIGGER_SOURCE, kSoftwareSource);
+  arv_fake_camera_write_register(camera, kClientTriggerSourceAddress, kSoftwareSource);
   arv_fake_camera_set_fill_pattern(camera, &SimcamDevice::fillPattern, this);
+  wire_ = std::thread(&SimcamDevice::followWire, this);
 }
 
 SimcamDevice::~SimcamDevice() {
+  stopping_ = true;
+  wire_.join();
   // Finalizing joins the fake camera's thread, so no callback runs on a dead object.
   device_.reset();
+}
+
+bool SimcamDevice::wiredTrigger() const {
+  ArvFakeCamera* camera = arv_gv_fake_camera_get_fake_camera(device_.get());
+  guint32 mode = 0, source = 0;
+  arv_fake_camera_read_register(camera, ARV_FAKE_CAMERA_REGISTER_TRIGGER_MODE, &mode);
+  arv_fake_camera_read_register(camera, kClientTriggerSourceAddress, &source);
+  return mode == 1 && source == kLine0Source;
+}
+
+void SimcamDevice::followWire() {
+  ArvFakeCamera* camera = arv_gv_fake_camera_get_fake_camera(device_.get());
+  std::uint64_t last = rig_.lastPulse();
+  while (!stopping_) {
+    const auto pulse = rig_.waitForPulse(last, std::chrono::steady_clock::now() + kWirePoll);
+    if (!pulse) continue;
+    last = pulse->number;
+    // The fake camera takes a trigger only when it next looks; one written before it took the
+    // last would merge with it. A wired camera takes every pulse, so the wire waits.
+    guint32 pending = 1;
+    while (!stopping_ && wiredTrigger() && arv_fake_camera_get_acquisition_status(camera) != 0 &&
+           arv_fake_camera_read_register(camera, ARV_FAKE_CAMERA_REGISTER_TRIGGER_SOFTWARE,
+                                         &pending) &&
+           pending != 0)
+      std::this_thread::sleep_for(std::chrono::microseconds(100));
+    std::lock_guard lock(wire_mutex_);
+    // A camera not listening on Line0, or not acquiring, ignores the line; a pulse from before the
+    // last flushWire() belongs to a sequence no one waits for.
+    if (!wiredTrigger() || arv_fake_camera_get_acquisition_status(camera) == 0 ||
+        pulse->number <= flushed_up_to_)
+      continue;
+    wired_.push_back(*pulse);
+    arv_fake_camera_write_register(camera, ARV_FAKE_CAMERA_REGISTER_TRIGGER_SOFTWARE, 1);
+  }
+}
+
+void SimcamDevice::flushWire() {
+  std::lock_guard lock(wire_mutex_);
+  flushed_up_to_ = rig_.lastPulse();
+  wired_.clear();
+  arv_fake_camera_write_register(arv_gv_fake_camera_get_fake_camera(device_.get()),
+                                 ARV_FAKE_CAMERA_REGISTER_TRIGGER_SOFTWARE, 0);
 }
 
 std::string SimcamDevice::deviceId() const {
@@ -162,7 +217,26 @@ void SimcamDevice::fillPattern(ArvBuffer* buffer, void* self, guint32 exposure_u
 void SimcamDevice::fill(ArvBuffer* buffer, guint32 exposure_us, guint32 gain,
                         ArvPixelFormat pixel_format) {
   const std::optional<PixelFormat> format = pixelFormat(pixel_format);
-  const sim::VirtualRig::Showing showing = rig_.showing();
+  sim::VirtualRig::Showing showing;
+  std::optional<sim::VirtualRig::Pulse> pulse;
+  if (wiredTrigger()) {
+    std::lock_guard lock(wire_mutex_);
+    if (!wired_.empty()) {
+      pulse = std::move(wired_.front());
+      wired_.pop_front();
+    }
+  }
+  if (pulse) {
+    showing = pulse->showing;
+    // The fake camera stamps CLOCK_REALTIME at fill; this frame's exposure began at the pulse.
+    const auto age = std::chrono::steady_clock::now() - pulse->time;
+    arv_buffer_set_timestamp(
+        buffer, guint64(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                            (std::chrono::system_clock::now() - age).time_since_epoch())
+                            .count()));
+  } else {
+    showing = rig_.showing();
+  }
   sim::Shot shot;
   shot.sequence = showing.sequence;
   shot.pattern = showing.pattern;

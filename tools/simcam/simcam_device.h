@@ -3,14 +3,24 @@
 // description); its fill-pattern callback renders what the VirtualRig shows, for the Width,
 // Height, OffsetX/Y, PixelFormat, ExposureTime and Gain in its registers, with the frame id as
 // noise seed.
+//
+// The fake camera fires only free-running or on TriggerSoftware, never on a line. So the simcam
+// emulates a wired camera: its TriggerSource is kept in a register of its own, and while the client
+// chose Line0 with TriggerMode On, a wire thread follows the rig's trigger line and, for each pulse
+// that reaches it, fires the fake camera (TriggerSoftware) and hands the fill callback what that
+// pulse lit and when, which becomes the frame's image and device timestamp (the exposure's start,
+// as a wired camera stamps it).
 #pragma once
 
 #include <arv.h>
 
 #include <atomic>
 #include <cstdint>
+#include <deque>
 #include <memory>
+#include <mutex>
 #include <string>
+#include <thread>
 
 #include "sim/virtual_rig/virtual_rig.h"
 
@@ -42,11 +52,16 @@ class SimcamDevice {
   // How Aravis names the device: "gridscan-simcam-<serial>".
   std::string deviceId() const;
   std::uint64_t framesServed() const { return frames_served_; }
+  // Forgets the pulses on the wire that no frame took yet (and a trigger the fake camera has not
+  // taken): called when a sequence is loaded, so frames of an aborted run never reach the next.
+  void flushWire();
 
  private:
   static void fillPattern(ArvBuffer* buffer, void* self, guint32 exposure_us, guint32 gain,
                           ArvPixelFormat pixel_format);
   void fill(ArvBuffer* buffer, guint32 exposure_us, guint32 gain, ArvPixelFormat pixel_format);
+  bool wiredTrigger() const;  // the client chose TriggerMode On, TriggerSource Line0
+  void followWire();          // the wire thread
 
   struct Unref {
     void operator()(ArvGvFakeCamera* device) const { g_object_unref(device); }
@@ -56,6 +71,11 @@ class SimcamDevice {
   const sim::VirtualRig& rig_;
   std::unique_ptr<ArvGvFakeCamera, Unref> device_;
   std::atomic<std::uint64_t> frames_served_{0};
+  std::mutex wire_mutex_;
+  std::deque<sim::VirtualRig::Pulse> wired_;  // pulses that fired the camera, not yet filled
+  std::uint64_t flushed_up_to_ = 0;           // pulses up to this number are ignored
+  std::atomic<bool> stopping_{false};
+  std::thread wire_;
 };
 
 }  // namespace gridscan::simcam
