@@ -39,7 +39,6 @@ class ProjectorRun : public ::testing::Test {
     config.trigger_mode = TriggerMode::Hardware;
     camera_->configure(config);
     options_.projector_run = RunTiming{kPeriod, kPeriod};
-    options_.frame_timeout = milliseconds(300);
   }
 
   // A small sensor keeps 12 000 renders cheap.
@@ -116,6 +115,7 @@ TEST_F(ProjectorRun, APulseDroppedOnTheWireIsNamedNotShifted) {
 
 TEST_F(ProjectorRun, ADroppedLastPulseIsATimeoutNamingTheLastPattern) {
   rig_.dropPulses({rig_.firedPulses() + 12});
+  options_.frame_timeout = milliseconds(300);
   const std::string error =
       errorOf([&] { captureFrameSet(*projector_, *camera_, sequence_, {}, options_); });
   EXPECT_NE(error.find("sim: pattern 11 of 12 (phase"), std::string::npos) << error;
