@@ -69,6 +69,33 @@ if(GRIDSCAN_VM_TESTS)
   endforeach()
 endif()
 
+# gridscan_cli_backends(<test target>): the device backends `gridscan` links in this build, by
+# their URI names, as GRIDSCAN_CLI_CAMERA_BACKENDS and GRIDSCAN_CLI_PROJECTOR_BACKENDS ("aravis,
+# sim, v4l2"), so that a test of `gridscan devices` checks that the program has exactly those.
+function(gridscan_cli_backends target)
+  set(cameras)
+  set(projectors)
+  if(GRIDSCAN_WITH_ARAVIS)
+    list(APPEND cameras aravis)
+  endif()
+  if(GRIDSCAN_WITH_V4L2)
+    list(APPEND cameras v4l2)
+  endif()
+  if(GRIDSCAN_WITH_GPIO)
+    list(APPEND projectors gpio)
+  endif()
+  if(GRIDSCAN_WITH_SIMULATOR)
+    list(APPEND cameras sim)
+    list(APPEND projectors sim simcam)
+  endif()
+  list(SORT cameras)
+  list(SORT projectors)
+  list(JOIN cameras ", " cameras)
+  list(JOIN projectors ", " projectors)
+  target_compile_definitions(${target} PRIVATE "GRIDSCAN_CLI_CAMERA_BACKENDS=\"${cameras}\""
+                                               "GRIDSCAN_CLI_PROJECTOR_BACKENDS=\"${projectors}\"")
+endfunction()
+
 # The layering check and its own test (a planted upward include must fail).
 find_program(PYTEST_EXECUTABLE NAMES pytest-3 pytest)
 if(PYTEST_EXECUTABLE)
@@ -118,6 +145,7 @@ if(GRIDSCAN_WITH_SIMULATOR)
                       BACKENDS gridscan_sim_devices)
   gridscan_test_suite(test_clients clients LINK nlohmann_json::nlohmann_json SUPPORT cli_run.cpp
                       RUNS gridscan)
+  gridscan_cli_backends(test_clients)
   gridscan_test_suite(test_acquisition daemon/acquisition LINK gridscan_acquisition
                       BACKENDS gridscan_sim_devices)
 endif()
@@ -172,7 +200,5 @@ if(TARGET gridscan-simcam)
                       nlohmann_json::nlohmann_json
                       SUPPORT cli_run.cpp child_process.cpp simcam_process.cpp
                       RUNS gridscan gridscan-simcam)
-  if(GRIDSCAN_WITH_V4L2)
-    target_compile_definitions(test_clients_gige PRIVATE GRIDSCAN_WITH_V4L2)
-  endif()
+  gridscan_cli_backends(test_clients_gige)
 endif()

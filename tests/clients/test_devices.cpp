@@ -42,7 +42,10 @@ TEST(Devices, SimListsTheSimulatedCameraOfTheDefaultRig) {
   EXPECT_EQ(sim->at("pixel_formats"), nlohmann::json({"Mono8", "Mono12", "Mono16"}));
   EXPECT_EQ(sim->at("sensor"), nlohmann::json({{"width", 1280}, {"height", 1024}}));
   EXPECT_TRUE(contains(listing.at("camera_backends"), "sim")) << run.out;
-  EXPECT_EQ(listing.at("projector_backends"), nlohmann::json({"sim", "simcam"}));
+  EXPECT_EQ(listing.at("camera_backends"),
+            nlohmann::json(testing::splitList(GRIDSCAN_CLI_CAMERA_BACKENDS)));
+  EXPECT_EQ(listing.at("projector_backends"),
+            nlohmann::json(testing::splitList(GRIDSCAN_CLI_PROJECTOR_BACKENDS)));
 }
 
 TEST(Devices, WithoutSimThereIsNoSimulatedCamera) {
@@ -59,8 +62,11 @@ TEST(Devices, TheTableSaysWhatTheJsonSays) {
   EXPECT_CONTAINS(row, "gridscan simulated camera");
   EXPECT_CONTAINS(row, "1280x1024");
   EXPECT_CONTAINS(row, "Mono8,Mono12,Mono16");
-  EXPECT_CONTAINS(run.out, "camera backends built: ");
-  EXPECT_CONTAINS(run.out, "projector backends built: sim, simcam (projectors are not listed yet)");
+  EXPECT_CONTAINS(run.out,
+                  std::string("camera backends built: ") + GRIDSCAN_CLI_CAMERA_BACKENDS + "\n");
+  EXPECT_CONTAINS(run.out, std::string("projector backends built: ") +
+                               GRIDSCAN_CLI_PROJECTOR_BACKENDS +
+                               " (projectors are not listed yet)");
 }
 
 TEST(Devices, AnUnknownOptionIsAUsageError) {

@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <sstream>
@@ -64,6 +65,16 @@ RunResult runGridscan(const std::vector<std::string>& args, const fs::path& log_
   run.out = slurp(out);
   run.err = slurp(err);
   return run;
+}
+
+std::vector<std::string> splitList(const std::string& text) {
+  std::vector<std::string> out;
+  for (std::size_t start = 0; start < text.size();) {
+    const std::size_t end = std::min(text.find(", ", start), text.size());
+    out.push_back(text.substr(start, end - start));
+    start = end + 2;
+  }
+  return out;
 }
 
 }  // namespace gridscan::testing

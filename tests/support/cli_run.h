@@ -22,6 +22,9 @@ RunResult runGridscan(const std::vector<std::string>& args, const std::filesyste
 // none does.
 std::string lineStartingWith(const std::string& text, const std::string& start);
 
+// "aravis, sim, v4l2" as {"aravis", "sim", "v4l2"}, as `gridscan devices` joins names.
+std::vector<std::string> splitList(const std::string& text);
+
 // The whole of a text file.
 std::string slurp(const std::filesystem::path& path);
 

@@ -30,14 +30,7 @@ using testing::SimcamSetup;
 
 const std::string kUri = std::string("aravis:") + SimcamProcess::kAddress;
 
-// The camera backends of this build's gridscan: the suite needs Aravis and the simulator.
-#ifdef GRIDSCAN_WITH_V4L2
-const std::vector<std::string> kCameraBackends{"aravis", "sim", "v4l2"};
-const std::string kCameraBackendsText = "aravis, sim, v4l2";
-#else
-const std::vector<std::string> kCameraBackends{"aravis", "sim"};
-const std::string kCameraBackendsText = "aravis, sim";
-#endif
+const std::string kCameraBackends = GRIDSCAN_CLI_CAMERA_BACKENDS;
 
 SimcamSetup listedSimcam() {
   SimcamSetup setup;
@@ -68,7 +61,7 @@ TEST(DevicesGige, ListsTheSimcamWithItsModelSerialFormatsAndSensor) {
   EXPECT_EQ(c.at("serial"), "LISTME7");
   EXPECT_EQ(c.at("pixel_formats"), nlohmann::json({"Mono8", "Mono12", "Mono16"}));
   EXPECT_EQ(c.at("sensor"), nlohmann::json({{"width", 320}, {"height", 256}}));
-  EXPECT_EQ(listing.at("camera_backends"), nlohmann::json(kCameraBackends));
+  EXPECT_EQ(listing.at("camera_backends"), nlohmann::json(testing::splitList(kCameraBackends)));
 }
 
 TEST(DevicesGige, TheTableSaysTheSame) {
@@ -81,7 +74,7 @@ TEST(DevicesGige, TheTableSaysTheSame) {
   EXPECT_CONTAINS(row, " LISTME7 ");
   EXPECT_CONTAINS(row, " 320x256 ");
   EXPECT_CONTAINS(row, " Mono8,Mono12,Mono16");
-  EXPECT_CONTAINS(run.out, "camera backends built: " + kCameraBackendsText + "\n");
+  EXPECT_CONTAINS(run.out, "camera backends built: " + kCameraBackends + "\n");
 }
 
 std::string text(const char* value) {
@@ -143,8 +136,7 @@ TEST(DevicesGige, WithoutASimcamNoAravisCameraIsListed) {
   const RunResult table = runGridscan({"devices"}, dir / "table");
   EXPECT_EQ(table.status, 0) << table.err;
   EXPECT_EQ(
-      table.out.rfind("no cameras found; camera backends built: " + kCameraBackendsText + "\n", 0),
-      0u)
+      table.out.rfind("no cameras found; camera backends built: " + kCameraBackends + "\n", 0), 0u)
       << table.out;
 }
 
