@@ -73,13 +73,19 @@ class Running {
   bool stopped_ = false;
 };
 
+// The pattern a camera that sees the projector says the frame shows, when it is not k.
+std::optional<std::string> patternProblem(const drivers::Frame& frame, int k) {
+  if (frame.pattern_index != drivers::Frame::kUnknownPattern && frame.pattern_index != k)
+    return "the camera's frame " + std::to_string(frame.id) + " shows pattern " +
+           std::to_string(frame.pattern_index);
+  return std::nullopt;
+}
+
 // What is wrong with pattern k's frame, or nothing; `previous_id` is the frame id of pattern k - 1.
 std::optional<std::string> pairingProblem(const drivers::Frame& frame,
                                           std::optional<std::uint64_t> previous_id, int retakes,
                                           int k, std::int64_t shown_ns) {
-  if (frame.pattern_index != drivers::Frame::kUnknownPattern && frame.pattern_index != k)
-    return "the camera's frame " + std::to_string(frame.id) + " shows pattern " +
-           std::to_string(frame.pattern_index);
+  if (auto problem = patternProblem(frame, k)) return problem;
   if (previous_id && frame.id == *previous_id)
     return "the camera delivered frame " + std::to_string(frame.id) +
            " again (it was the previous pattern's)";
@@ -149,14 +155,6 @@ std::optional<std::string> runPairingProblem(const PatternSequence& sequence,
            milliseconds(std::int64_t(kRunTimingTolerance * double(period_ns))) + " of " +
            milliseconds(expected) + ": it is not on the projector's schedule (" + clock +
            " timestamps)";
-  return std::nullopt;
-}
-
-// The pattern a camera that sees the projector says the frame shows, when it is not k.
-std::optional<std::string> patternProblem(const drivers::Frame& frame, int k) {
-  if (frame.pattern_index != drivers::Frame::kUnknownPattern && frame.pattern_index != k)
-    return "the camera's frame " + std::to_string(frame.id) + " shows pattern " +
-           std::to_string(frame.pattern_index);
   return std::nullopt;
 }
 
