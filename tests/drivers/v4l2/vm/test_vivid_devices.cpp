@@ -15,6 +15,7 @@
 #include "drivers/factory.h"
 #include "tests/drivers/v4l2/vm/vivid.h"
 #include "tests/support/error_text.h"
+#include "tests/support/open_fds.h"
 
 namespace gridscan::drivers {
 namespace {
@@ -73,7 +74,7 @@ TEST(VividDevices, TheListingIsWhatV4l2CtlSees) {
 }
 
 TEST(VividDevices, TheGainIsSetAndReadBackAndItsRangeIsTheDevices) {
-  const int fds = vivid::openFds();
+  const int fds = gridscan::testing::openFdCount();
   {
     const std::string ctrls = vivid::v4l2Ctl("--list-ctrls");
     const long max = ctrlField(ctrls, "gain", "max");
@@ -109,11 +110,11 @@ TEST(VividDevices, TheGainIsSetAndReadBackAndItsRangeIsTheDevices) {
               "v4l2:/dev/video0: exposure 5000 us: the device has no exposure control, so "
               "exposure must stay at 10000 us, which stands for the device's own");
   }
-  EXPECT_EQ(vivid::openFds(), fds);
+  EXPECT_EQ(gridscan::testing::openFdCount(), fds);
 }
 
 TEST(VividDevices, ADeviceIsFoundByCardNameOrBusInfo) {
-  const int fds = vivid::openFds();
+  const int fds = gridscan::testing::openFdCount();
   {
     // The output node has the same names; only the capture node is a camera.
     EXPECT_EQ(dynamic_cast<v4l2::V4l2Camera&>(*makeCamera("v4l2:vivid")).path(), "/dev/video0");
@@ -123,11 +124,11 @@ TEST(VividDevices, ADeviceIsFoundByCardNameOrBusInfo) {
               "v4l2:nosuch-card: no capture device has the card name or bus info 'nosuch-card' "
               "(found: /dev/video0 'vivid' at platform:vivid-000)");
   }
-  EXPECT_EQ(vivid::openFds(), fds);
+  EXPECT_EQ(gridscan::testing::openFdCount(), fds);
 }
 
 TEST(VividDevices, BadInputIsNamedAndLeavesNoDescriptorOpen) {
-  const int fds = vivid::openFds();
+  const int fds = gridscan::testing::openFdCount();
   EXPECT_EQ(errorOf([] { makeCamera("v4l2:/dev/video7"); }),
             "v4l2:/dev/video7: cannot open /dev/video7: No such file or directory");
   EXPECT_EQ(errorOf([] { makeCamera("v4l2:/dev/null"); }),
@@ -139,7 +140,7 @@ TEST(VividDevices, BadInputIsNamedAndLeavesNoDescriptorOpen) {
   EXPECT_EQ(errorOf([] { makeCamera("v4l2:/dev/video0?format=MJPG"); }),
             "v4l2:/dev/video0?format=MJPG: format 'MJPG' is not one this backend delivers (it "
             "delivers GREY, YUYV, Y12, Y10, Y16)");
-  EXPECT_EQ(vivid::openFds(), fds);
+  EXPECT_EQ(gridscan::testing::openFdCount(), fds);
 
   {
     std::unique_ptr<Camera> camera = makeCamera("v4l2:/dev/video0");
@@ -174,7 +175,7 @@ TEST(VividDevices, BadInputIsNamedAndLeavesNoDescriptorOpen) {
     camera->start();
     EXPECT_TRUE(camera->grab(std::chrono::milliseconds(2000)));
   }
-  EXPECT_EQ(vivid::openFds(), fds);
+  EXPECT_EQ(gridscan::testing::openFdCount(), fds);
 }
 
 }  // namespace

@@ -16,6 +16,7 @@
 #include "drivers/factory.h"
 #include "tests/drivers/v4l2/vm/vivid.h"
 #include "tests/support/error_text.h"
+#include "tests/support/open_fds.h"
 
 namespace gridscan::drivers {
 namespace {
@@ -55,7 +56,7 @@ class VividStream : public ::testing::TestWithParam<Case> {};
 
 TEST_P(VividStream, FramesOfTheFormatAndSizeNumberedWithoutGapsShowTheColourBars) {
   const Case c = GetParam();
-  const int fds = vivid::openFds();
+  const int fds = gridscan::testing::openFdCount();
   {
     std::unique_ptr<Camera> camera = openAt640x360(c.uri, c.format);
     const auto& v4l2 = dynamic_cast<const v4l2::V4l2Camera&>(*camera);
@@ -99,7 +100,7 @@ TEST_P(VividStream, FramesOfTheFormatAndSizeNumberedWithoutGapsShowTheColourBars
                 (kFrames - 1) / seconds);
     camera->stop();
   }
-  EXPECT_EQ(vivid::openFds(), fds);
+  EXPECT_EQ(gridscan::testing::openFdCount(), fds);
 }
 
 INSTANTIATE_TEST_SUITE_P(

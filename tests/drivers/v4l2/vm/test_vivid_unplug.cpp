@@ -9,6 +9,7 @@
 #include "drivers/factory.h"
 #include "tests/drivers/v4l2/vm/vivid.h"
 #include "tests/support/error_text.h"
+#include "tests/support/open_fds.h"
 
 namespace gridscan::drivers {
 namespace {
@@ -17,7 +18,7 @@ namespace vivid = gridscan::testing::vivid;
 using std::chrono::milliseconds;
 
 TEST(VividUnplug, TheNextGrabNamesTheRemovedDeviceWithinItsTimeout) {
-  const int fds = vivid::openFds();
+  const int fds = gridscan::testing::openFdCount();
   {
     std::unique_ptr<Camera> camera = makeCamera("v4l2:/dev/video0");
     CameraConfig config = camera->config();
@@ -36,7 +37,7 @@ TEST(VividUnplug, TheNextGrabNamesTheRemovedDeviceWithinItsTimeout) {
     EXPECT_CONTAINS(error, "the device was removed");
     EXPECT_TRUE(camera->started());
   }
-  EXPECT_EQ(vivid::openFds(), fds);
+  EXPECT_EQ(gridscan::testing::openFdCount(), fds);
 
   ASSERT_TRUE(vivid::bindVivid()) << "/dev/video0 did not come back";
   std::unique_ptr<Camera> camera = makeCamera("v4l2:/dev/video0");

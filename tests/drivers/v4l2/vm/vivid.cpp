@@ -47,13 +47,6 @@ std::string v4l2Ctl(const std::string& arguments) {
   return out;
 }
 
-int openFds() {
-  int n = 0;
-  for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator("/proc/self/fd"))
-    ++n;
-  return n;
-}
-
 std::string colourBarProblem(const drivers::Frame& frame) {
   const int width = frame.width(), height = frame.height();
   const double full_scale = frame.pixel_format == PixelFormat::Mono8    ? 255

@@ -29,9 +29,6 @@ void setInput(int index);
 // v4l2-ctl's output for `arguments` (the device is kCapture); fails the test when it fails.
 std::string v4l2Ctl(const std::string& arguments);
 
-// The number of file descriptors this process has open.
-int openFds();
-
 // Whether the frame shows vivid's default pattern, 75% colour bars: 8 bars, each of one luma,
 // brighter to darker from left to right (white, yellow, cyan, green, magenta, red, blue, black).
 // Checked below the text vivid writes at the top. Empty when it does; otherwise what is wrong.
