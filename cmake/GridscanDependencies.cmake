@@ -37,6 +37,9 @@ find_program(ARV_FAKE_GV_CAMERA_EXECUTABLE arv-fake-gv-camera-0.8)
 # libgpiod 1.6: the GPIO projector backend (drivers/projector/gpio).
 pkg_check_modules(GPIOD QUIET IMPORTED_TARGET libgpiod)
 
+# libusb-1.0: the DLPC350 projector backend (drivers/projector/dlpc350).
+pkg_check_modules(LIBUSB QUIET IMPORTED_TARGET libusb-1.0)
+
 # V4L2 (drivers/camera/v4l2) needs only the kernel's user-space headers, which every Linux has.
 include(CheckIncludeFile)
 check_include_file(linux/videodev2.h GRIDSCAN_HAVE_VIDEODEV2)

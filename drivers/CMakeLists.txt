@@ -20,6 +20,12 @@ gridscan_optional_feature(GRIDSCAN_WITH_GPIO
 if(GRIDSCAN_WITH_GPIO)
   add_subdirectory(projector/gpio)
 endif()
+gridscan_optional_feature(GRIDSCAN_WITH_DLPC350
+  "Build the DLPC350 projector backend (DLP LightCrafter 4500 over USB)" LIBUSB_FOUND
+  "libusb-1.0 (libusb-1.0-0-dev)")
+if(GRIDSCAN_WITH_DLPC350)
+  add_subdirectory(projector/dlpc350)
+endif()
 if(GRIDSCAN_WITH_SIMULATOR)
   add_subdirectory(sim)
 endif()
