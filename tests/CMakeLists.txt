@@ -193,6 +193,25 @@ endif()
 if(GRIDSCAN_WITH_DLPC350)
   gridscan_test_suite(test_projector_dlpc350 drivers/dlpc350 BACKENDS gridscan_projector_dlpc350)
 endif()
+if(GRIDSCAN_WITH_DLPC350 AND GRIDSCAN_VM_TESTS)
+  # The DLPC350 backend against a USB device of the VM's kernel: dummy_hcd and a configfs HID
+  # gadget 0451:6401, whose firmware side fake-dlpc350 plays and records, in a boot of its own.
+  add_executable(fake-dlpc350 drivers/dlpc350/vm/firmware/fake_dlpc350.cpp)
+  gridscan_test_suite(test_projector_dlpc350_vm drivers/dlpc350/vm IN_VM
+                      SUPPORT child_process.cpp BACKENDS gridscan_projector_dlpc350)
+  target_compile_definitions(test_projector_dlpc350_vm
+                             PRIVATE "GRIDSCAN_FAKE_DLPC350=\"$<TARGET_FILE:fake-dlpc350>\"")
+  add_dependencies(test_projector_dlpc350_vm fake-dlpc350)
+  add_test(NAME vm.dlpc350_gadget
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vm/vm-run
+                   --guest ${CMAKE_CURRENT_SOURCE_DIR}/drivers/dlpc350/vm/guest.sh
+                   --program $<TARGET_FILE:test_projector_dlpc350_vm>
+                   --program $<TARGET_FILE:fake-dlpc350>
+                   --module dummy_hcd --module libcomposite --module usb_f_hid --module usbhid
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/vm/dlpc350 --timeout 600)
+  set_tests_properties(vm.dlpc350_gadget PROPERTIES LABELS vm TIMEOUT 900)
+endif()
+
 if(TARGET gridscan-simcam)
   # gridscan-simcam through the Aravis backend, and the acquisition library through both.
   gridscan_test_suite(test_simcam tools/simcam OWN_NETWORK LINK gridscan_acquisition
