@@ -40,8 +40,7 @@ void Dlpc350Projector::doStart() {
     if (count[0] <= last)
       throw Error(id() + ": the sequence needs flash images " +
                   std::to_string(flash_.images.front()) + ".." + std::to_string(last) +
-                  ", and the DLPC350's flash holds " + std::to_string(count[0]) + " (0.." +
-                  std::to_string(int(count[0]) - 1) + ")");
+                  ", and the DLPC350's flash holds " + std::to_string(count[0]) + " images");
   } catch (const Error&) {
     stopQuietly();
     throw;

@@ -208,7 +208,7 @@ TEST_F(Dlpc350Gadget, TooFewFlashImagesAreNamedAtStart) {
   EXPECT_EQ(errorOf([&] { projector->start(); }),
             kUri +
                 "&image=1: the sequence needs flash images 1..4, and the DLPC350's flash holds "
-                "3 (0..2)");
+                "3 images");
   EXPECT_FALSE(projector->started());
   EXPECT_EQ(gadget::received(*firmware).back(), "40 06 03 00 24 1a 00");
 }
