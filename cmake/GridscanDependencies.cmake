@@ -7,6 +7,8 @@ find_package(ZLIB REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+# Highway: the decoder's SIMD kernel, one source for every target (pipeline/decode).
+find_package(hwy 1.0 REQUIRED)
 
 # Debian ships OpenCV's CMake config only with libopencv-dev, which drags in contrib (a benchmark
 # peer). So the modules we use are found one by one.

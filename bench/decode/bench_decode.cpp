@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <cstring>
 #include <functional>
+#include <optional>
 #include <span>
 #include <string>
 #include <thread>
@@ -24,7 +25,6 @@
 #include "bench/report.h"
 #include "bench/timing.h"
 #include "pipeline/decode/fringe_decoder.h"
-#include "pipeline/decode/internal/fused_heterodyne.h"
 #include "pipeline/decode/internal/phase_shift.h"
 #include "pipeline/decode/internal/projector_triangulation.h"
 #include "pipeline/decode/internal/simd.h"
@@ -60,6 +60,18 @@ std::string goal(bool met) {
   return met ? "met" : "NOT met";
 }
 
+// Issue 13's time goal for a patch on one core, by target (0: none).
+double goalMs(const std::string& target) {
+  return target == "avx3" ? 4 : target == "avx2" ? 6 : 0;
+}
+
+std::string targetGoal(const std::string& target, double ms) {
+  const double limit = goalMs(target);
+  return limit > 0 ? format("goal for %s: at most %.0f ms on one core: %s", target.c_str(), limit,
+                            goal(ms <= limit).c_str())
+                   : format("no time goal for %s", target.c_str());
+}
+
 // ---- The memory floor ----
 
 using Bytes = std::span<const std::byte>;
@@ -84,38 +96,34 @@ long minorFaults() {
   return usage.ru_minflt;
 }
 
-// ---- Which SIMD clone GRIDSCAN_DECODE_LOOP (pipeline/decode/internal/simd.h) selects ----
+// ---- Which SIMD code runs ----
 
 struct SimdPath {
-  int level = 1;  // x86-64 micro-architecture level of the clone: 1 default, 3 or 4
+  int level = 1;  // x86-64 micro-architecture level of the row passes' clone: 1 default, 3 or 4
   std::string text;
 };
 
-SimdPath simdPath() {
+SimdPath simdPath(const FringeDecoder& decoder) {
+  std::string built, runs;
+  for (const std::string& t : decodeTargets()) built += (built.empty() ? "" : ", ") + t;
+  for (const std::string& t : runnableDecodeTargets()) runs += (runs.empty() ? "" : ", ") + t;
+  SimdPath p;
+  p.text = format(
+      "SIMD: the decode without DecodeMaps runs the Highway kernel "
+      "(pipeline/decode/internal/decode_kernel.cpp, HWY_DYNAMIC_DISPATCH over the targets built: "
+      "%s; this CPU runs %s; the dispatch picked %s); the row passes (with DecodeMaps) are GCC "
+      "auto-vectorised loops built as target_clones",
+      built.c_str(), runs.c_str(), decoder.target().c_str());
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
   __builtin_cpu_init();
-  const bool avx512f = __builtin_cpu_supports("avx512f"), avx2 = __builtin_cpu_supports("avx2"),
-             fma = __builtin_cpu_supports("fma");
   const bool v3 = __builtin_cpu_supports("x86-64-v3"), v4 = __builtin_cpu_supports("x86-64-v4");
-  SimdPath p;
   p.level = v4 ? 4 : v3 ? 3 : 1;
-  const char* clone = v4   ? "arch=x86-64-v4 (AVX-512)"
-                      : v3 ? "arch=x86-64-v3 (AVX2 + FMA)"
-                           : "default (x86-64 baseline, SSE2)";
-  p.text = format(
-      "SIMD: the fused kernel (GCC vector extensions, 16 floats, a few AVX-512 intrinsics for "
-      "widening samples and single-instruction helpers, its file built with -march=x86-64-v4) when "
-      "the CPU has AVX-512, else GCC auto-vectorised row loops built as "
-      "target_clones default / arch=x86-64-v3 / arch=x86-64-v4 (no Highway); this CPU: avx512f "
-      "%s, avx2 %s, fma %s, x86-64-v3 %s, x86-64-v4 %s; so this decode runs %s, and the row "
-      "passes (with DecodeMaps) the %s clone",
-      avx512f ? "yes" : "no", avx2 ? "yes" : "no", fma ? "yes" : "no", v3 ? "yes" : "no",
-      v4 ? "yes" : "no", detail::fusedHeterodyneAvailable() ? "the fused kernel" : "the row passes",
-      clone);
-  return p;
-#else
-  return {1, "SIMD: no target clones on this compiler/architecture (the default build only)"};
+  p.text += format(" default / arch=x86-64-v3 / arch=x86-64-v4, of which this CPU runs %s",
+                   v4   ? "arch=x86-64-v4 (AVX-512)"
+                   : v3 ? "arch=x86-64-v3 (AVX2 + FMA)"
+                        : "default (x86-64 baseline, SSE2)");
 #endif
+  return p;
 }
 
 // ---- The decoder's stages, one at a time ----
@@ -261,8 +269,6 @@ int run(const char* out_path) {
       "%.1f MB), gamma pre-compensated",
       width, height, sequence.text().c_str(), sequence.count(), frame_mb);
   std::printf("%s\n", input.c_str());
-  const SimdPath simd = simdPath();
-  std::printf("%s\n", simd.text.c_str());
 
   const double speedup = twoThreadSpeedup();
   report.add({"machine_two_thread_speedup", speedup, "x", "", std::nullopt,
@@ -272,6 +278,16 @@ int run(const char* out_path) {
   // ---- Ours, 1 thread and all threads, against the memory floor, interleaved ----
   const FringeDecoder decoder1(model, sequence, {.threads = 1});
   const FringeDecoder decoder_all(model, sequence, {.threads = 0});
+  const SimdPath simd = simdPath(decoder1);
+  std::printf("%s\n", simd.text.c_str());
+  // One decoder per target this CPU runs, forced, timed in the same rounds.
+  const std::vector<std::string> targets = runnableDecodeTargets();
+  std::vector<FringeDecoder> by_target;
+  std::vector<DepthPatch> by_target_patch;
+  for (const std::string& t : targets) {
+    by_target.emplace_back(model, sequence, DecodeOptions{.threads = 1, .target = t});
+    by_target_patch.emplace_back(model.camera);
+  }
   const int all_threads = int(std::max(1u, std::thread::hardware_concurrency()));
   std::vector<std::byte> scratch(3 * std::size_t(width) * std::size_t(height) * sizeof(float));
   // The decoder writes into a patch it is given (reusing its grids, as a stream of frame sets
@@ -279,13 +295,19 @@ int run(const char* out_path) {
   DepthPatch reused1(model.camera), reused_all(model.camera), with_maps(model.camera);
   DecodeMaps maps;
   StageSplit stages(model, sequence, frames);
-  const std::vector<Timing> ms = interleaved(
-      kRounds,
-      {[&] { readOnce(frame_bytes, {}); }, [&] { readOnce(frame_bytes, scratch); },
-       [&] { decoder1.decode(frames, reused1); }, [&] { decoder_all.decode(frames, reused_all); },
-       [&] { sink += std::uint64_t(decoder1.decode(frames).width()); },
-       [&] { sink += std::uint64_t(decoder_all.decode(frames).width()); }, [&] { stages.run(); },
-       [&] { decoder1.decode(frames, with_maps, &maps); }});
+  std::vector<std::function<void()>> runs = {
+      [&] { readOnce(frame_bytes, {}); },
+      [&] { readOnce(frame_bytes, scratch); },
+      [&] { decoder1.decode(frames, reused1); },
+      [&] { decoder_all.decode(frames, reused_all); },
+      [&] { sink += std::uint64_t(decoder1.decode(frames).width()); },
+      [&] { sink += std::uint64_t(decoder_all.decode(frames).width()); },
+      [&] { stages.run(); },
+      [&] { decoder1.decode(frames, with_maps, &maps); }};
+  constexpr std::size_t kFirstTarget = 8;  // runs[kFirstTarget + i]: targets[i]
+  for (std::size_t i = 0; i < targets.size(); ++i)
+    runs.push_back([&, i] { by_target[i].decode(frames, by_target_patch[i]); });
+  const std::vector<Timing> ms = interleaved(kRounds, runs);
   const double floor_ms = ms[0].wall_ms, floor_rw_ms = ms[1].wall_ms, ours1_ms = ms[2].wall_ms,
                ours_all_ms = ms[3].wall_ms, fresh1_ms = ms[4].wall_ms, fresh_all_ms = ms[5].wall_ms;
   // Page faults of one decode once warm, into the reused patch and into a new one.
@@ -321,9 +343,10 @@ int run(const char* out_path) {
       {"decode_1_thread", ours1_ms, "ms", "memory floor: read the 12 frames once, 1 thread",
        floor_ms,
        format("%s; DecodeOptions threads = 1; %s; %s. Goal 1: at most 5 ms per patch on one "
-              "core: %s. Goal 2: at most 4x the floor (ratio >= 0.25): %.2fx the floor, %s. %s",
+              "core: %s; %s. Goal 2: at most 4x the floor (ratio >= 0.25): %.2fx the floor, %s. %s",
               input.c_str(), timing_note.c_str(), cpu_note.c_str(), goal(ours1_ms <= 5).c_str(),
-              ours1_ms / floor_ms, goal(ours1_ms <= 4 * floor_ms).c_str(), simd.text.c_str())});
+              targetGoal(decoder1.target(), ours1_ms).c_str(), ours1_ms / floor_ms,
+              goal(ours1_ms <= 4 * floor_ms).c_str(), simd.text.c_str())});
   report.add({"decode_1_thread_cpu_time", ms[2].cpu_ms, "ms",
               "memory floor, CPU time of its thread", ms[0].cpu_ms,
               format("the decode_1_thread rounds timed by CPU time of the decoding thread "
@@ -335,8 +358,10 @@ int run(const char* out_path) {
                      goal(ms[2].cpu_ms <= 4 * ms[0].cpu_ms).c_str())});
   report.add({"decode_all_threads", ours_all_ms, "ms", "ours, 1 thread", ours1_ms,
               format("DecodeOptions threads = 0: %d row bands on %d hardware threads; ratio = "
-                     "speed-up over 1 thread (the machine gives at most %.2f, first row); %s",
-                     all_threads, all_threads, speedup, timing_note.c_str())});
+                     "speed-up over 1 thread (the machine gives at most %.2f, first row); %s. "
+                     "Goal: at the read-plus-write floor (%.2f ms) within 1.2x: %.2fx, %s",
+                     all_threads, all_threads, speedup, timing_note.c_str(), floor_rw_ms,
+                     ours_all_ms / floor_rw_ms, goal(ours_all_ms <= 1.2 * floor_rw_ms).c_str())});
   report.add(
       {"decode_1_thread_new_patch", fresh1_ms, "ms",
        "memory floor: read the 12 frames once, 1 thread", floor_ms,
@@ -379,6 +404,7 @@ int run(const char* out_path) {
               baseline_patch.validCount())});
 
   // ---- OpenCV contrib structured_light ----
+  std::optional<double> opencv_ms;
 #ifdef GRIDSCAN_BENCH_PEERS
   {
     // Three frames of the finest frequency, steps 0, 1, 2: shifts 0, pi/2, pi, and its PSP
@@ -396,6 +422,7 @@ int run(const char* out_path) {
         images, width, height, proj_w, proj_h, periods, float(kPi / 2), kPeerReps, unwrapped);
     std::printf("OpenCV structured_light PSP: %.0f ms (phase map %.0f, unwrap %.0f)\n", cv.total_ms,
                 cv.phase_map_ms, cv.unwrap_ms);
+    opencv_ms = cv.total_ms;
     const double ratio = cv.total_ms / ours1_ms;
     report.add(
         {"decode_vs_opencv_structured_light", ours1_ms, "ms",
@@ -421,6 +448,38 @@ int run(const char* out_path) {
   std::printf("OpenCV structured_light: not built (GRIDSCAN_BENCH_PEERS is OFF), row skipped\n");
 #endif
 
+  // ---- Each target this CPU runs, forced, from the same rounds ----
+  std::printf("%-8s %9s %9s %7s %10s %8s %10s %8s\n", "target", "ms", "floor ms", "x floor",
+              "scalar ms", "x faster", "OpenCV ms", "x faster");
+  for (std::size_t i = 0; i < targets.size(); ++i) {
+    const std::string& t = targets[i];
+    const Timing& time = ms[kFirstTarget + i];
+    const double cv = opencv_ms.value_or(NAN);
+    std::printf("%-8s %9.2f %9.2f %7.2f %10.1f %8.1f %10.0f %8.0f\n", t.c_str(), time.wall_ms,
+                floor_ms, time.wall_ms / floor_ms, baseline_ms, baseline_ms / time.wall_ms, cv,
+                cv / time.wall_ms);
+    const std::string forced = format(
+        "FringeDecoder with DecodeOptions{.threads = 1, .target = \"%s\"} (Highway target %s "
+        "forced), into a reused patch, same interleaved rounds as decode_1_thread; CPU time "
+        "%.2f ms",
+        t.c_str(), t.c_str(), time.cpu_ms);
+    report.add({"decode_" + t + "_1_thread", time.wall_ms, "ms",
+                "memory floor: read the 12 frames once, 1 thread", floor_ms,
+                format("%s. %s; within 4x of the floor: %.2fx, %s", forced.c_str(),
+                       targetGoal(t, time.wall_ms).c_str(), time.wall_ms / floor_ms,
+                       goal(time.wall_ms <= 4 * floor_ms).c_str())});
+    report.add({"decode_" + t + "_vs_scalar_baseline", time.wall_ms, "ms",
+                "plain scalar decoder (bench/decode/scalar_decoder.cpp), 1 thread", baseline_ms,
+                forced});
+    if (opencv_ms)
+      report.add({"decode_" + t + "_vs_opencv_structured_light", time.wall_ms, "ms",
+                  "OpenCV structured_light SinusoidalPattern PSP + unwrapPhaseMap", *opencv_ms,
+                  format("%s; OpenCV as in decode_vs_opencv_structured_light. At least 150x: "
+                         "%.0fx, %s",
+                         forced.c_str(), *opencv_ms / time.wall_ms,
+                         goal(*opencv_ms >= 150 * time.wall_ms).c_str())});
+  }
+
   // ---- What the decoder yields ----
   report.add({"decode_acquisition_ratio", ours.acquisitionRatio(), "e", "", std::nullopt,
               format("valid points over sensor pixels of the decoded patch (%zu of %d); the "
@@ -445,7 +504,7 @@ int run(const char* out_path) {
   const double stage_sum = stage_phase + stage_unwrap + stage_triangulate;
   const std::string stage_note = format(
       "the decoder's row passes (pipeline/decode internals, the path of a decode with DecodeMaps; "
-      "without them the fused kernel decodes, decode_1_thread_vs_row_passes), called per row as "
+      "without them the Highway kernel decodes, decode_1_thread_vs_row_passes), called per row as "
       "FringeDecoder::decode calls them, 1 thread, each stage's time summed over the %d rows "
       "(a clock read between stages), median of the %d interleaved rounds; the stages add up to "
       "%.2f ms of the row passes' whole decode's %.2f ms",
@@ -477,8 +536,8 @@ int run(const char* out_path) {
               "the row passes with DecodeMaps (wrapped phases, projector coordinates, status), "
               "1 thread",
               row_passes_ms,
-              "the decode without DecodeMaps takes the fused one-pass kernel "
-              "(pipeline/decode/internal/fused_heterodyne.h); asked for the maps, the decoder runs "
+              "the decode without DecodeMaps takes the one-pass Highway kernel "
+              "(pipeline/decode/internal/decode_kernel.h); asked for the maps, the decoder runs "
               "its row passes, which the stage split above times"});
 
   report.write(out_path);

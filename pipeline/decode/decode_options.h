@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 
 namespace gridscan {
 
@@ -23,6 +24,10 @@ struct DecodeOptions {
   float max_period_residual = 0.1f;
   // Threads that decode rows, taking a few at a time as they finish (0 = one per hardware thread).
   int threads = 1;
+  // The SIMD target of the decoding kernel (Highway): "" for the environment variable
+  // GRIDSCAN_DECODE_TARGET, or when that is unset the best this CPU runs; else one of
+  // decodeTargets() (fringe_decoder.h), so that one machine can test and time each.
+  std::string target{};
 };
 
 // Why a pixel has no depth (kValid when it has one).

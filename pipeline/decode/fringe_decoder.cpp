@@ -6,7 +6,7 @@
 #include <string>
 
 #include "pipeline/core/error.h"
-#include "pipeline/decode/internal/fused_heterodyne.h"
+#include "pipeline/decode/internal/decode_kernel.h"
 #include "pipeline/decode/internal/phase_shift.h"
 #include "pipeline/decode/internal/projector_triangulation.h"
 #include "pipeline/decode/internal/simd.h"
@@ -74,7 +74,8 @@ struct Thresholds {
 // The last pass, in place: A from its sum over the frequencies to the mean, B to the RMS of the
 // frequencies' modulations (from the sum of their squares), the status, and NaN depth where it
 // is not kValid. The saturated, dark and low-modulation tests must stay those of unmaskedFlag
-// (phase_shift.h), by which liveChunks and the fused kernel skip the pixels they remove.
+// (phase_shift.h), by which liveChunks and the kernel (decode_kernel.h) skip the pixels they
+// remove.
 GRIDSCAN_DECODE_LOOP void finishRow(const Thresholds& t, int width, float group_scale,
                                     const float* __restrict peak, float* __restrict background,
                                     float* __restrict modulation, const float* __restrict cu,
@@ -108,14 +109,15 @@ struct FringeDecoder::State {
   DecodeOptions options;
   detail::ProjectorTriangulation triangulation;
   std::vector<AxisFrames> axes;  // kU first
-  bool fused = false;            // the sequence suits fused_heterodyne.h
+  bool fast = false;             // the sequence suits decode_kernel.h
+  int target = detail::kBestTarget;
 
   template <typename T>
   void decodeRows(const std::vector<const Grid<T>*>& frames, int v0, int v1,
                   const Thresholds& thresholds, DepthPatch& patch, DecodeMaps* maps) const;
   template <typename T>
-  void decodeRowsFused(const std::vector<const Grid<T>*>& frames, int v0, int v1,
-                       const Thresholds& thresholds, DepthPatch& patch) const;
+  void decodeRowsFast(const std::vector<const Grid<T>*>& frames, int v0, int v1,
+                      const Thresholds& thresholds, DepthPatch& patch) const;
 };
 
 FringeDecoder::FringeDecoder(const RigModel& rig, const PatternSequence& sequence,
@@ -152,10 +154,10 @@ FringeDecoder::FringeDecoder(const RigModel& rig, const PatternSequence& sequenc
     state_->axes.push_back(std::move(a));
   }
   const AxisFrames& first = state_->axes.front();
-  state_->fused = state_->axes.size() == 1 && first.gray.empty() &&
-                  first.unwrap.codec() == PatternCodec::kHeterodyne &&
-                  detail::fusedHeterodyneAvailable() &&
-                  detail::fusedHeterodyneSupports(steps, first.unwrap.frequencies());
+  state_->fast = state_->axes.size() == 1 && first.gray.empty() &&
+                 first.unwrap.codec() == PatternCodec::kHeterodyne &&
+                 detail::kernelSupports(steps, first.unwrap.frequencies());
+  state_->target = detail::resolveKernelTarget(options.target, "decode options: target");
 }
 
 FringeDecoder::~FringeDecoder() = default;
@@ -171,26 +173,34 @@ const PatternSequence& FringeDecoder::sequence() const {
 const DecodeOptions& FringeDecoder::options() const {
   return state_->options;
 }
+std::string FringeDecoder::target() const {
+  return detail::kernelTargetName(state_->target);
+}
+
+std::vector<std::string> decodeTargets() {
+  return detail::compiledKernelTargets();
+}
+std::vector<std::string> runnableDecodeTargets() {
+  return detail::runnableKernelTargets();
+}
 
 template <typename T>
-void FringeDecoder::State::decodeRowsFused(const std::vector<const Grid<T>*>& frames, int v0,
-                                           int v1, const Thresholds& thresholds,
-                                           DepthPatch& patch) const {
+void FringeDecoder::State::decodeRowsFast(const std::vector<const Grid<T>*>& frames, int v0, int v1,
+                                          const Thresholds& thresholds, DepthPatch& patch) const {
   const int width = patch.width();
   const AxisFrames& axis = axes.front();
-  const detail::FusedHeterodyne f{&axis.unwrap.heterodynePlan(), &triangulation.constants(),
-                                  triangulation.columnSteps(),   thresholds.mask,
-                                  thresholds.extent_u,           sequence.spec().steps,
-                                  axis.unwrap.frequencies()};
+  const detail::KernelPlan f{&axis.unwrap.heterodynePlan(), &triangulation.constants(),
+                             triangulation.columnSteps(),   thresholds.mask,
+                             thresholds.extent_u,           sequence.spec().steps,
+                             axis.unwrap.frequencies()};
   const CameraModel& camera = *rig.camera;
   std::vector<const T*> samples;  // frequency-major, step order
   for (int v = v0; v < v1; ++v) {
     samples.clear();
     for (const std::vector<int>& steps : axis.phase)
       for (int k : steps) samples.push_back(frames[std::size_t(k)]->row(v));
-    detail::fusedHeterodyneRow(f, samples.data(), camera.rayX().row(v), camera.rayY().row(v), width,
-                               patch.depth().row(v), patch.texture()->row(v),
-                               patch.confidence()->row(v));
+    detail::kernelRow(target, f, samples.data(), camera.rayX().row(v), camera.rayY().row(v), width,
+                      patch.depth().row(v), patch.texture()->row(v), patch.confidence()->row(v));
   }
 }
 
@@ -198,7 +208,7 @@ template <typename T>
 void FringeDecoder::State::decodeRows(const std::vector<const Grid<T>*>& frames, int v0, int v1,
                                       const Thresholds& thresholds, DepthPatch& patch,
                                       DecodeMaps* maps) const {
-  if (fused && !maps) return decodeRowsFused(frames, v0, v1, thresholds, patch);
+  if (fast && !maps) return decodeRowsFast(frames, v0, v1, thresholds, patch);
   const int width = patch.width();
   const std::size_t frequencies = sequence.spec().periods.size();
   const int steps = sequence.spec().steps;

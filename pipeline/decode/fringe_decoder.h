@@ -12,6 +12,7 @@
 #pragma once
 
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "pipeline/core/depth_patch.h"
@@ -52,11 +53,18 @@ class FringeDecoder {
   const RigModel& rig() const;
   const PatternSequence& sequence() const;
   const DecodeOptions& options() const;
+  // The SIMD target that decodes without DecodeMaps ("avx2", "sse4", ...; DecodeOptions::target).
+  std::string target() const;
 
   struct State;  // defined in fringe_decoder.cpp
 
  private:
   std::unique_ptr<State> state_;
 };
+
+// The kernel's SIMD targets in this build, best first ("avx3", "avx2", "sse4", "scalar" on x86-64;
+// "neon", "scalar" on aarch64), and those of them that this CPU runs.
+std::vector<std::string> decodeTargets();
+std::vector<std::string> runnableDecodeTargets();
 
 }  // namespace gridscan

@@ -1,4 +1,4 @@
-// Straight-line per-pixel helpers for the decoder's row loops and its fused kernel (internal to
+// Straight-line per-pixel helpers for the decoder's row loops and its kernel (internal to
 // pipeline/decode), and the row loops' SIMD clones. docs/decoding.md says how they vectorise.
 #pragma once
 
@@ -10,10 +10,6 @@
 #include <type_traits>
 
 #include "pipeline/internal/branchless.h"
-
-#if defined(__AVX512F__)
-#include <immintrin.h>
-#endif
 
 // A row function compiled for the x86-64 baseline, x86-64-v3 (AVX2 + FMA) and x86-64-v4 (AVX-512),
 // the loader picking what the CPU runs. These clones may contract to FMA, so a decode may differ in
@@ -36,36 +32,13 @@ namespace gridscan::detail {
 constexpr float kPi = std::numbers::pi_v<float>;
 constexpr float kTwoPi = 2 * std::numbers::pi_v<float>;
 
-// The per-pixel expressions here and in the other internal headers take V = float (the row loops)
-// or V = Floats (the fused kernel, fused_heterodyne.h): sixteen floats as one GCC vector value.
-#pragma GCC diagnostic push
-// Floats values pass between always-inlined functions only, so no ABI is crossed (-Wpsabi warns
-// that one would change with AVX-512).
-#pragma GCC diagnostic ignored "-Wpsabi"
-using Floats = float __attribute__((vector_size(64)));
-using Mask = std::int32_t __attribute__((vector_size(64)));  // the lanes' bits
-
-template <typename V>
-GRIDSCAN_DECODE_INLINE V splat(float x) {
-  if constexpr (std::is_same_v<V, float>)
-    return x;
-  else
-    return x - V{};  // x - 0 is x for every x (also -0), so GCC folds it to a broadcast
-}
-
+// The per-pixel expressions here and in the *.inc files take V = float (the row loops) or, in
+// decode_kernel.cpp, V = HwyFloats (hwy_floats-inl.h), which brings its own overloads of these.
 GRIDSCAN_DECODE_INLINE float absValue(float x) {
   return std::fabs(x);
 }
-GRIDSCAN_DECODE_INLINE Floats absValue(Floats x) {
-  return (Floats)((Mask)x & 0x7fffffff);
-}
 template <typename V>
-using MaskOf = decltype(V{} < V{});  // bool, or -1 / 0 per lane
-
-// m ? a : b per lane; for one float, select(bool, float, float) of pipeline/internal/branchless.h.
-GRIDSCAN_DECODE_INLINE Floats select(Mask m, Floats a, Floats b) {
-  return m ? a : b;
-}
+using MaskOf = decltype(V{} < V{});  // bool, or a vector mask
 
 // b where a < b, else a (larger); a where a < b, else b (smaller). NaN handling as written.
 template <typename V>
@@ -80,9 +53,6 @@ GRIDSCAN_DECODE_INLINE V smaller(V a, V b) {
 // r (>= 0) with the sign bit of y: -r where y < 0 or y is -0.
 GRIDSCAN_DECODE_INLINE float withSignOf(float r, float y) {
   return std::copysign(r, y);
-}
-GRIDSCAN_DECODE_INLINE Floats withSignOf(Floats r, Floats y) {
-  return (Floats)((Mask)r | ((Mask)y & std::int32_t(0x80000000u)));
 }
 
 // x where a < b (a <= b), else y.
@@ -110,45 +80,9 @@ GRIDSCAN_DECODE_INLINE V minusNearest(V x) {
   return x - roundNearest(x);
 }
 
-#if defined(__AVX512F__) && defined(__AVX512DQ__)
-// In the fused kernel's build (-march=x86-64-v4), the same results by one instruction each. The
-// zero-masking forms with every lane kept: some plain forms trip GCC 12's -Wmaybe-uninitialized on
-// their own _mm512_undefined operand.
-GRIDSCAN_DECODE_INLINE Floats roundNearest(Floats x) {
-  return (Floats)_mm512_maskz_roundscale_ps(0xffff, (__m512)x,
-                                            _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
-}
-GRIDSCAN_DECODE_INLINE Floats minusNearest(Floats x) {
-  return (Floats)_mm512_maskz_reduce_ps(0xffff, (__m512)x,
-                                        _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
-}
-GRIDSCAN_DECODE_INLINE Floats larger(Floats a, Floats b) {
-  return (Floats)_mm512_maskz_max_ps(0xffff, (__m512)b, (__m512)a);  // b > a ? b : a
-}
-GRIDSCAN_DECODE_INLINE Floats smaller(Floats a, Floats b) {
-  return (Floats)_mm512_maskz_min_ps(0xffff, (__m512)a, (__m512)b);  // a < b ? a : b
-}
+#if !defined(GRIDSCAN_DECODE_PIXEL_PER_TARGET)  // see decode_kernel.cpp
+#include "pipeline/decode/internal/simd_pixel.inc"
 #endif
-
-// atan2(y, x) in [-pi, pi] to within 1.2e-5 rad, signed as std::atan2 (atan2(-0, -1) = -pi);
-// atan2(0, 0) is NaN.
-template <typename V>
-GRIDSCAN_DECODE_INLINE V atan2Approx(V y, V x) {
-  const V zero{};
-  const V ax = absValue(x), ay = absValue(y);
-  const V big = larger(ay, ax), small = smaller(ay, ax);
-  // 0 / 0 for atan2(0, 0): a pixel without modulation, which the masks remove anyway.
-  const V t = small / big, s = t * t;
-  // atan on [0, 1], an odd minimax polynomial of degree 9; the octant folds back by the selects and
-  // the sign of y comes last.
-  V r = t * (0.99986632f +
-             s * (-0.33030470f + s * (0.18015894f + s * (-0.08515579f + s * 0.02084483f))));
-  r = ifLess(ax, ay, kPi / 2 - r, r);
-  r = ifLess(x, zero, kPi - r, r);
-  return withSignOf(r, y);
-}
-
-#pragma GCC diagnostic pop
 
 // Calls f(std::integral_constant<int, K>{}) with K = n clamped to [Lo, Hi], so that f's loops over
 // K unroll and only its loop over pixels is left to vectorise; f is compiled in the caller's clone.

@@ -1,8 +1,11 @@
-// The fused one-pass decode (pipeline/decode/internal/fused_heterodyne.h) against the row passes: a
-// decode without DecodeMaps takes the fused path for heterodyne vertical fringes, one with maps the
-// row passes. Texture and confidence must be the same bits and the same pixels must be valid; depth
-// may differ in its last bits, where GCC contracts a product and a sum into one FMA in one build
-// of the unwrapping or triangulation and not in the other.
+// The one-pass kernel (pipeline/decode/internal/decode_kernel.h) on every SIMD target this CPU
+// runs, forced by DecodeOptions::target, against the row passes: a decode without DecodeMaps takes
+// the kernel for heterodyne vertical fringes, one with maps the row passes. The same pixels must be
+// valid; texture and confidence must be the same bits where their sums are exact (4 steps of 8
+// bits); elsewhere they, and depth everywhere, may differ in their last bits, where GCC contracts
+// a product and a sum into one FMA in one build and not in the other (the row passes' AVX2 clone
+// does, the SSE4 and scalar targets cannot). The targets this CPU does not run (AVX-512 on an AVX2
+// machine) are built, and DecodeTargets checks that they are there, but they cannot run here.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -10,10 +13,10 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <optional>
 #include <random>
 #include <string>
 
-#include "pipeline/decode/internal/fused_heterodyne.h"
 #include "tests/pipeline/decode_scenes.h"
 
 namespace gridscan {
@@ -35,8 +38,20 @@ std::int64_t ulps(float a, float b) {
 // the Newton step and the depth's division. 8 ulps at 450 mm is 0.24 um, about the 2e-4 projector
 // pixels the triangulation's own step count allows and a hundredth of the depth noise.
 constexpr std::int64_t kMaxUlps = 8;
+// Texture and confidence where the sums are not exact (steps other than 4, or more than 8 bits):
+// A is F roundings of a sum of samples and B a square root of F, so a contraction moves each by
+// about an ulp; but where S and C nearly cancel (B near 0) the difference is that of their own
+// N roundings of products of samples, each at most an ulp of full scale.
+constexpr std::int64_t kMaxSumUlps = 2;
 
-void expectSameDepths(const Grid<float>& a, const Grid<float>& b) {
+float sumTolerance(int steps, int bit_depth) {
+  const float full = float((1 << bit_depth) - 1);
+  return float(steps) * (std::nextafter(full, 2 * full) - full);
+}
+
+// The same pixels valid (not NaN) in both, and the values within `max_ulps` or `max_difference`.
+void expectWithinUlps(const Grid<float>& a, const Grid<float>& b, std::int64_t max_ulps,
+                      const char* what, float max_difference = 0) {
   ASSERT_EQ(a.size(), b.size());
   std::size_t validity = 0, far = 0;
   std::int64_t worst = 0;
@@ -46,32 +61,45 @@ void expectSameDepths(const Grid<float>& a, const Grid<float>& b) {
       continue;
     }
     const std::int64_t d = ulps(a[i], b[i]);
-    far += d > kMaxUlps;
+    far += d > max_ulps && !(std::abs(a[i] - b[i]) <= max_difference);
     worst = std::max(worst, d);
   }
-  EXPECT_EQ(validity, 0u) << "pixels valid in one decode only";
-  EXPECT_EQ(far, 0u) << "depths more than " << kMaxUlps << " ulps apart; the worst " << worst;
+  EXPECT_EQ(validity, 0u) << what << ": pixels valid in one decode only";
+  EXPECT_EQ(far, 0u) << what << ": values more than " << max_ulps << " ulps and " << max_difference
+                     << " apart; the worst " << worst << " ulps";
 }
 
 // Decodes `frames` without maps (the fused kernel) and with them (the row passes) and compares;
 // returns the kernel's patch.
+// returns the kernel's patch of the last target.
 DepthPatch expectSameDecodes(const sim::RigSpec& rig, const PatternSequence& sequence,
                              const FrameSet& frames) {
-  const FringeDecoder decoder(rig.model(), sequence, {.threads = 2});
-  DepthPatch fused = decoder.decode(frames);
   DecodeMaps maps;
-  const DepthPatch rows = decoder.decode(frames, &maps);
-  SCOPED_TRACE(sequence.text() + ", " + std::to_string(frames.bit_depth) + "-bit, " +
-               std::to_string(fused.width()) + " px wide");
-  expectSameDepths(fused.depth(), rows.depth());
-  expectSameBits(*fused.confidence(), *rows.confidence(), "confidence");
-  expectSameBits(*fused.texture(), *rows.texture(), "texture");
-  return fused;
+  const DepthPatch rows = FringeDecoder(rig.model(), sequence).decode(frames, &maps);
+  std::optional<DepthPatch> fused;
+  for (const std::string& target : runnableDecodeTargets()) {
+    const FringeDecoder decoder(rig.model(), sequence, {.threads = 2, .target = target});
+    EXPECT_EQ(decoder.target(), target);
+    fused = decoder.decode(frames);
+    SCOPED_TRACE(target + ": " + sequence.text() + ", " + std::to_string(frames.bit_depth) +
+                 "-bit, " + std::to_string(fused->width()) + " px wide");
+    expectWithinUlps(fused->depth(), rows.depth(), kMaxUlps, "depth");
+    // With 4 steps of 8 bits S and C are differences of samples and every sum is an integer below
+    // 2^24, exact in float on every target, contracted or not.
+    if (sequence.spec().steps == 4 && frames.bit_depth == 8) {
+      expectSameBits(*fused->confidence(), *rows.confidence(), "confidence");
+      expectSameBits(*fused->texture(), *rows.texture(), "texture");
+    } else {
+      const float tolerance = sumTolerance(sequence.spec().steps, frames.bit_depth);
+      expectWithinUlps(*fused->confidence(), *rows.confidence(), kMaxSumUlps, "confidence",
+                       tolerance);
+      expectWithinUlps(*fused->texture(), *rows.texture(), kMaxSumUlps, "texture", tolerance);
+    }
+  }
+  return std::move(*fused);
 }
 
 void expectFusedMatchesRowPasses(const sim::RigSpec& rig, const std::string& sequence_text) {
-  if (!detail::fusedHeterodyneAvailable())
-    GTEST_SKIP() << "no AVX-512 here: every decode takes the row passes";
   const sim::ViewRenderer view(rig, sim::namedScene("sphere-on-plane"), 0);
   const PatternSequence sequence =
       compensatedSequence(rig, PatternSequence::parse(sequence_text).spec());
@@ -80,11 +108,11 @@ void expectFusedMatchesRowPasses(const sim::RigSpec& rig, const std::string& seq
   EXPECT_GT(fused.acquisitionRatio(), 0.4);
 }
 
-TEST(DecodeFused, MatchesTheRowPassesForTheDefaultSequence) {
+TEST(DecodeKernel, MatchesTheRowPassesForTheDefaultSequence) {
   expectFusedMatchesRowPasses(sim::RigSpec{}, "het:steps=4;periods=20,22,24");
 }
 
-TEST(DecodeFused, MatchesTheRowPassesForOtherStepAndFrequencyCounts) {
+TEST(DecodeKernel, MatchesTheRowPassesForOtherStepAndFrequencyCounts) {
   expectFusedMatchesRowPasses(sim::RigSpec{}, "het:steps=3;periods=32,33");
   expectFusedMatchesRowPasses(sim::RigSpec{}, "het:steps=8;periods=18,20,22,24");
   // 8-bit 4-step frames take the kernel's 16-bit integer sums at every frequency count.
@@ -92,12 +120,12 @@ TEST(DecodeFused, MatchesTheRowPassesForOtherStepAndFrequencyCounts) {
   expectFusedMatchesRowPasses(sim::RigSpec{}, "het:steps=4;periods=18,20,22,24");
 }
 
-TEST(DecodeFused, MatchesTheRowPassesForTwelveBitsAndARowThatIsNotWholeVectors) {
+TEST(DecodeKernel, MatchesTheRowPassesForTwelveBitsAndARowThatIsNotWholeVectors) {
   // 1000 columns: 62 vectors of 16 and 8 pixels for the kernel's one-pixel tail.
   expectFusedMatchesRowPasses(rigOfWidth(1000, 12), "het:steps=4;periods=20,22,24");
 }
 
-TEST(DecodeFused, MatchesTheRowPassesForEightBitsAndARowThatIsNotWholeVectors) {
+TEST(DecodeKernel, MatchesTheRowPassesForEightBitsAndARowThatIsNotWholeVectors) {
   // 1016 columns: 31 blocks of the 32 pixels the 8-bit 4-step sums take, one vector of 16 and 8
   // pixels for the one-pixel tail.
   expectFusedMatchesRowPasses(rigOfWidth(1016, 8), "het:steps=4;periods=20,22,24");
@@ -107,9 +135,7 @@ TEST(DecodeFused, MatchesTheRowPassesForEightBitsAndARowThatIsNotWholeVectors) {
 // and a third 255, so that many pixels reach |S| or |C| = 255: the integer sums must be the float
 // sums' to the bit there too. (Their largest possible values, A summed over 16 frames 4080 and B^2
 // over four frequencies 520200, fit the 16- and 32-bit lanes and stay below 2^24.)
-TEST(DecodeFused, EightBitSumsAreExactOverTheWholeSampleRange) {
-  if (!detail::fusedHeterodyneAvailable())
-    GTEST_SKIP() << "no AVX-512 here: every decode takes the row passes";
+TEST(DecodeKernel, EightBitSumsAreExactOverTheWholeSampleRange) {
   const sim::RigSpec rig = rigOfWidth(1016, 8);
   const PatternSequence sequence =
       compensatedSequence(rig, PatternSequence::parse("het:steps=4;periods=18,20,22,24").spec());

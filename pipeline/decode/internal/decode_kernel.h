@@ -1,0 +1,56 @@
+// The decoder's one-pass kernel (internal to pipeline/decode), one Highway source for every SIMD
+// target, chosen at run time: heterodyne unwrapping of vertical fringes, 3 to 8 steps at 2 to 4
+// frequencies, 8- or 16-bit samples. A camera row's frame rows go straight to the patch's depth,
+// texture and confidence rows, through the per-pixel templates that the row passes use
+// (*.inc), so it gives their results. docs/decoding.md says how it works.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "pipeline/decode/internal/phase_shift.h"
+#include "pipeline/decode/internal/projector_triangulation.h"
+#include "pipeline/decode/internal/temporal_unwrap.h"
+
+namespace gridscan::detail {
+
+// What a row needs besides its samples; the pointers are borrowed from the decoder, which outlives
+// the calls.
+struct KernelPlan {
+  const HeterodynePlan* plan;
+  const ProjectorTriangulation::Constants* triangulation;
+  int newton_steps;  // ProjectorTriangulation::columnSteps()
+  MaskThresholds mask;
+  float extent_u;  // projector columns
+  int steps, frequencies;
+};
+
+// Whether the kernel takes N steps at F frequencies.
+bool kernelSupports(int steps, int frequencies);
+
+// A kernel target: its index in the dispatch tables, or kBestTarget for Highway's own choice.
+constexpr int kBestTarget = -1;
+
+// The targets of this build (names as in decodeTargets(), best first), and those this CPU runs.
+std::vector<std::string> compiledKernelTargets();
+std::vector<std::string> runnableKernelTargets();
+
+// The target named `name` ("" = the environment variable GRIDSCAN_DECODE_TARGET, and if that is
+// unset or empty the best this CPU runs). gridscan::Error naming `what` (where the name came from)
+// for a name that this build does not have or this CPU does not run.
+int resolveKernelTarget(std::string_view name, std::string_view what);
+std::string kernelTargetName(int target);
+
+// One camera row of `width` pixels: `samples` holds its F * N frame rows (frequency-major, step
+// order), `rx` and `ry` the row of the camera's ray table; writes depth (mm, NaN where the pixel
+// has none), texture (A) and confidence (B) for every pixel. Call only when
+// kernelSupports(f.steps, f.frequencies).
+void kernelRow(int target, const KernelPlan& f, const std::uint8_t* const* samples, const float* rx,
+               const float* ry, int width, float* depth, float* texture, float* confidence);
+void kernelRow(int target, const KernelPlan& f, const std::uint16_t* const* samples,
+               const float* rx, const float* ry, int width, float* depth, float* texture,
+               float* confidence);
+
+}  // namespace gridscan::detail
