@@ -55,8 +55,8 @@ void runDecode(const DecodeCommandOptions& o) {
   const double t_setup = secondsSince(start);
 
   start = std::chrono::steady_clock::now();
-  DecodeMaps maps;
-  const DepthPatch patch = naming([&] { return decoder.decode(frames, &maps); });
+  DecodeCounts counts;
+  const DepthPatch patch = naming([&] { return decoder.decode(frames, counts); });
   const double t_decode = secondsSince(start);
 
   start = std::chrono::steady_clock::now();
@@ -81,7 +81,7 @@ void runDecode(const DecodeCommandOptions& o) {
   std::printf("gridscan decode: %s, %d frames of %dx%d at %d bits (%s)\n", o.frames.c_str(),
               int(frames.frames.size()), frames.width(), frames.height(), frames.bit_depth,
               frames.sequence.text().c_str());
-  printDecodeSummary(patch, maps);
+  printDecodeSummary(decoder, patch, counts);
   std::printf("  wrote        %s (%ju bytes)\n", o.out.c_str(),
               std::uintmax_t(std::filesystem::file_size(o.out)));
   if (!o.ply.empty())

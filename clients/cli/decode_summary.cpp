@@ -7,20 +7,14 @@
 
 namespace gridscan::cli {
 
-std::array<std::size_t, 6> statusCounts(const DecodeMaps& maps) {
-  std::array<std::size_t, 6> counts{};
-  for (std::size_t i = 0; i < maps.status.size(); ++i) {
-    const auto s = std::size_t(maps.status[i]);
-    if (s < counts.size()) ++counts[s];
-  }
-  return counts;
-}
-
-void printDecodeSummary(const DepthPatch& patch, const DecodeMaps& maps) {
+void printDecodeSummary(const FringeDecoder& decoder, const DepthPatch& patch,
+                        const DecodeCounts& counts) {
   const std::size_t pixels = patch.depth().size();
+  std::printf("  decoder      SIMD target %s (Highway; GRIDSCAN_DECODE_TARGET forces one)\n",
+              decoder.target().c_str());
   std::printf("  points       %zu valid of %zu pixels, acquisition ratio e = %.3f\n",
               patch.validCount(), pixels, patch.acquisitionRatio());
-  const std::array<std::size_t, 6> n = statusCounts(maps);
+  const std::array<std::size_t, 6>& n = counts.pixels;
   std::printf(
       "  rejected     saturated %zu, dark %zu, low modulation %zu, inconsistent %zu, out of range "
       "%zu\n",

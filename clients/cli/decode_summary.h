@@ -1,7 +1,6 @@
 // The lines `gridscan decode` and `gridscan demo` print about a decoded patch and its stages.
 #pragma once
 
-#include <array>
 #include <chrono>
 #include <cstddef>
 
@@ -15,10 +14,9 @@ inline double secondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-// Pixels per DecodeStatus, indexed by its value.
-std::array<std::size_t, 6> statusCounts(const DecodeMaps& maps);
-
-// Valid pixels and the acquisition ratio, the count per status, and the depth range.
-void printDecodeSummary(const DepthPatch& patch, const DecodeMaps& maps);
+// The decoder's SIMD target, valid pixels and the acquisition ratio, the count per status (which
+// the decoder's fast path gives, so no DecodeMaps are needed), and the depth range.
+void printDecodeSummary(const FringeDecoder& decoder, const DepthPatch& patch,
+                        const DecodeCounts& counts);
 
 }  // namespace gridscan::cli

@@ -111,8 +111,8 @@ void runDemo(const std::filesystem::path& out_dir) {
   const double t_capture = secondsSince(start);
 
   start = std::chrono::steady_clock::now();
-  DecodeMaps maps;
-  DepthPatch patch = scanner.decode(frames, &maps);
+  DecodeCounts counts;
+  DepthPatch patch = scanner.decoder().decode(frames, counts);
   patch.setPose(renderer.cameraToWorld());
   const double t_decode = secondsSince(start);
 
@@ -147,7 +147,7 @@ void runDemo(const std::filesystem::path& out_dir) {
       "  decoded with the rig's true model (rig.model()), %d-bit camera, noise seeded by frame "
       "id\n",
       rig.camera.bit_depth);
-  printDecodeSummary(patch, maps);
+  printDecodeSummary(scanner.decoder(), patch, counts);
   std::printf("  truth        %zu valid pixels (e = %.3f); decoded %.1f%% of them, missed %zu\n",
               truth_valid, double(truth_valid) / double(pixels),
               truth_valid ? 100.0 * double(error.both) / double(truth_valid) : 0.0,

@@ -1,6 +1,8 @@
 // What the decoder accepts as a measurement, and why it rejects a pixel.
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 
@@ -39,6 +41,12 @@ enum class DecodeStatus : std::uint8_t {
   kInconsistent = 4,   // the frequencies (or Gray code and phase) disagree
   kOutOfRange = 5,     // the projector coordinate is outside the projector, or the depth is not
                        // in front of both camera and projector
+};
+
+// Pixels per DecodeStatus, which every decode can give (FringeDecoder::decode), fast or with maps.
+struct DecodeCounts {
+  std::array<std::size_t, 6> pixels{};  // indexed by the status' value
+  std::size_t operator[](DecodeStatus s) const { return pixels[std::size_t(s)]; }
 };
 
 }  // namespace gridscan

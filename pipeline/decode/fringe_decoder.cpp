@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <string>
 
 #include "pipeline/core/error.h"
@@ -112,12 +113,16 @@ struct FringeDecoder::State {
   bool fast = false;             // the sequence suits decode_kernel.h
   int target = detail::kBestTarget;
 
+  // `counts` (this thread's) gets the pixels per status, when given.
   template <typename T>
   void decodeRows(const std::vector<const Grid<T>*>& frames, int v0, int v1,
-                  const Thresholds& thresholds, DepthPatch& patch, DecodeMaps* maps) const;
+                  const Thresholds& thresholds, DepthPatch& patch, DecodeCounts* counts,
+                  DecodeMaps* maps) const;
   template <typename T>
   void decodeRowsFast(const std::vector<const Grid<T>*>& frames, int v0, int v1,
-                      const Thresholds& thresholds, DepthPatch& patch) const;
+                      const Thresholds& thresholds, DepthPatch& patch, DecodeCounts* counts) const;
+  void decode(const FrameSet& frames, DepthPatch& patch, DecodeCounts* counts,
+              DecodeMaps* maps) const;
 };
 
 FringeDecoder::FringeDecoder(const RigModel& rig, const PatternSequence& sequence,
@@ -186,7 +191,8 @@ std::vector<std::string> runnableDecodeTargets() {
 
 template <typename T>
 void FringeDecoder::State::decodeRowsFast(const std::vector<const Grid<T>*>& frames, int v0, int v1,
-                                          const Thresholds& thresholds, DepthPatch& patch) const {
+                                          const Thresholds& thresholds, DepthPatch& patch,
+                                          DecodeCounts* counts) const {
   const int width = patch.width();
   const AxisFrames& axis = axes.front();
   const detail::KernelPlan f{&axis.unwrap.heterodynePlan(), &triangulation.constants(),
@@ -200,15 +206,16 @@ void FringeDecoder::State::decodeRowsFast(const std::vector<const Grid<T>*>& fra
     for (const std::vector<int>& steps : axis.phase)
       for (int k : steps) samples.push_back(frames[std::size_t(k)]->row(v));
     detail::kernelRow(target, f, samples.data(), camera.rayX().row(v), camera.rayY().row(v), width,
-                      patch.depth().row(v), patch.texture()->row(v), patch.confidence()->row(v));
+                      patch.depth().row(v), patch.texture()->row(v), patch.confidence()->row(v),
+                      counts ? counts->pixels.data() : nullptr);
   }
 }
 
 template <typename T>
 void FringeDecoder::State::decodeRows(const std::vector<const Grid<T>*>& frames, int v0, int v1,
                                       const Thresholds& thresholds, DepthPatch& patch,
-                                      DecodeMaps* maps) const {
-  if (fast && !maps) return decodeRowsFast(frames, v0, v1, thresholds, patch);
+                                      DecodeCounts* counts, DecodeMaps* maps) const {
+  if (fast && !maps) return decodeRowsFast(frames, v0, v1, thresholds, patch, counts);
   const int width = patch.width();
   const std::size_t frequencies = sequence.spec().periods.size();
   const int steps = sequence.spec().steps;
@@ -268,6 +275,8 @@ void FringeDecoder::State::decodeRows(const std::vector<const Grid<T>*>& frames,
     DecodeStatus* status = maps ? maps->status.row(v) : b.status.data();
     finishRow(thresholds, width, group_scale, b.peak.data(), background, modulation, cu, cv, depth,
               status);
+    if (counts)
+      for (int u = 0; u < width; ++u) ++counts->pixels[std::size_t(status[u])];
     if (!maps) continue;
     for (std::size_t i = 0; i < b.phase.size(); ++i)
       std::copy(b.phase[i].begin(), b.phase[i].end(), maps->wrapped_phase[i].row(v));
@@ -288,7 +297,25 @@ DepthPatch FringeDecoder::decode(const FrameSet& frames, DecodeMaps* maps) const
 }
 
 void FringeDecoder::decode(const FrameSet& frames, DepthPatch& patch, DecodeMaps* maps) const {
-  const State& s = *state_;
+  state_->decode(frames, patch, nullptr, maps);
+}
+
+DepthPatch FringeDecoder::decode(const FrameSet& frames, DecodeCounts& counts,
+                                 DecodeMaps* maps) const {
+  const CameraModel& camera = *state_->rig.camera;
+  DepthPatch patch(state_->rig.camera, Grid<float>(camera.width(), camera.height()));
+  decode(frames, patch, counts, maps);
+  return patch;
+}
+
+void FringeDecoder::decode(const FrameSet& frames, DepthPatch& patch, DecodeCounts& counts,
+                           DecodeMaps* maps) const {
+  state_->decode(frames, patch, &counts, maps);
+}
+
+void FringeDecoder::State::decode(const FrameSet& frames, DepthPatch& patch, DecodeCounts* counts,
+                                  DecodeMaps* maps) const {
+  const State& s = *this;
   frames.validate("frame set");
   if (!(frames.sequence == s.sequence))
     throw Error("frame set: its pattern sequence \"" + frames.sequence.text() +
@@ -335,10 +362,18 @@ void FringeDecoder::decode(const FrameSet& frames, DepthPatch& patch, DecodeMaps
     std::vector<const Image*> views;
     for (const FrameImage& f : frames.frames) views.push_back(&std::get<Image>(f));
     // Rows cost what their unmasked pixels cost, so threads take chunks of rows as they finish.
+    // Each thread counts on its own and adds its counts once.
+    std::mutex adding;
     detail::forRowChunks(h, s.options.threads, kRowsPerTake, [&](const auto& take) {
-      for (int v0, v1; take(v0, v1);) s.decodeRows(views, v0, v1, t, patch, maps);
+      DecodeCounts mine;
+      for (int v0, v1; take(v0, v1);)
+        s.decodeRows(views, v0, v1, t, patch, counts ? &mine : nullptr, maps);
+      if (!counts) return;
+      const std::lock_guard lock(adding);
+      for (std::size_t i = 0; i < mine.pixels.size(); ++i) counts->pixels[i] += mine.pixels[i];
     });
   };
+  if (counts) *counts = DecodeCounts{};
   std::visit(run, frames.frames.front());
 }
 

@@ -49,6 +49,10 @@ class FringeDecoder {
   // those of `maps`) are reused when they have the right size, so a stream of frame sets decodes
   // without allocating.
   void decode(const FrameSet& frames, DepthPatch& patch, DecodeMaps* maps = nullptr) const;
+  // Either, with the pixels per status as well (the fast path counts them as it decodes).
+  DepthPatch decode(const FrameSet& frames, DecodeCounts& counts, DecodeMaps* maps = nullptr) const;
+  void decode(const FrameSet& frames, DepthPatch& patch, DecodeCounts& counts,
+              DecodeMaps* maps = nullptr) const;
 
   const RigModel& rig() const;
   const PatternSequence& sequence() const;

@@ -69,18 +69,29 @@ void expectWithinUlps(const Grid<float>& a, const Grid<float>& b, std::int64_t m
                      << " apart; the worst " << worst << " ulps";
 }
 
-// Decodes `frames` without maps (the fused kernel) and with them (the row passes) and compares;
-// returns the kernel's patch.
-// returns the kernel's patch of the last target.
+// The counts are those of the status map.
+void expectCountsOfStatusMap(const DecodeCounts& counts, const Grid<DecodeStatus>& status) {
+  DecodeCounts of_map;
+  for (std::size_t i = 0; i < status.size(); ++i) ++of_map.pixels[std::size_t(status[i])];
+  EXPECT_EQ(counts.pixels, of_map.pixels);
+}
+
+// Decodes `frames` without maps (the kernel, forced to each target this CPU runs) and with them
+// (the row passes) and compares, the pixels per status too; returns the kernel's patch of the last
+// target.
 DepthPatch expectSameDecodes(const sim::RigSpec& rig, const PatternSequence& sequence,
                              const FrameSet& frames) {
   DecodeMaps maps;
-  const DepthPatch rows = FringeDecoder(rig.model(), sequence).decode(frames, &maps);
+  DecodeCounts row_counts;
+  const DepthPatch rows = FringeDecoder(rig.model(), sequence).decode(frames, row_counts, &maps);
+  expectCountsOfStatusMap(row_counts, maps.status);
   std::optional<DepthPatch> fused;
   for (const std::string& target : runnableDecodeTargets()) {
     const FringeDecoder decoder(rig.model(), sequence, {.threads = 2, .target = target});
     EXPECT_EQ(decoder.target(), target);
-    fused = decoder.decode(frames);
+    DecodeCounts counts;
+    fused = decoder.decode(frames, counts);
+    EXPECT_EQ(counts.pixels, row_counts.pixels) << target << ": pixels per status";
     SCOPED_TRACE(target + ": " + sequence.text() + ", " + std::to_string(frames.bit_depth) +
                  "-bit, " + std::to_string(fused->width()) + " px wide");
     expectWithinUlps(fused->depth(), rows.depth(), kMaxUlps, "depth");

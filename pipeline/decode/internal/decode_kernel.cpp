@@ -16,6 +16,7 @@
 #include <limits>
 
 #include "pipeline/core/error.h"
+#include "pipeline/decode/decode_options.h"
 
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "pipeline/decode/internal/decode_kernel.cpp"
@@ -48,12 +49,39 @@ HWY_INLINE HwyFloats loadFloats(const float* p) {
   return {hn::LoadU(FloatTag(), p)};
 }
 
+// Adds the pixels of the lanes `in_row` per DecodeStatus to counts[status], by the tests and in
+// the order of FringeDecoder's last pass: each count is of a union of masks less the union before.
+// cu and z are NaN when the lanes are masked; z is the in-range depth. kWhole: every lane is in
+// the row, and in_row goes unused.
+template <bool kWhole>
+HWY_INLINE void countStatus(const KernelPlan& f, HwyMask in_row, HwyFloats a, HwyFloats b,
+                            HwyFloats peak, HwyFloats cu, HwyFloats z, std::size_t* counts) {
+  const auto lanes = [&](HwyMask m) HWY_ATTR {
+    if constexpr (kWhole)
+      return m;
+    else
+      return in_row & m;
+  };
+  const HwyMask saturated = lanes(peak >= splatFloats(f.mask.saturation));
+  const HwyMask dark = saturated | lanes(a < splatFloats(f.mask.dark));
+  const HwyMask masked = dark | lanes(b < splatFloats(f.mask.modulation));
+  const HwyMask inconsistent = masked | lanes(isNaN(cu));
+  const HwyMask invalid = inconsistent | lanes(isNaN(z));
+  const std::size_t n[5] = {countSet(saturated), countSet(dark), countSet(masked),
+                            countSet(inconsistent), countSet(invalid)};
+  counts[std::size_t(DecodeStatus::kValid)] +=
+      (kWhole ? hn::Lanes(FloatTag()) : countSet(in_row)) - n[4];
+  counts[1] += n[0];
+  for (std::size_t k = 1; k < 5; ++k) counts[k + 1] += n[k] - n[k - 1];
+}
+
 // One vector of pixels from u: every expression is the row passes' own (phase_shift.h,
 // temporal_unwrap.h, projector_triangulation.h through the *.inc files, and FringeDecoder's last
-// pass), in their order.
-template <int N, int F, typename T>
+// pass), in their order. `counts`, when not null, gets the lanes `in_row` per status (kWhole: all).
+template <int N, int F, bool kWhole, typename T>
 HWY_INLINE void decodeBlock(const KernelPlan& f, const T* const* samples, int u, const float* rx,
-                            const float* ry, float* depth, float* texture, float* confidence) {
+                            const float* ry, float* depth, float* texture, float* confidence,
+                            HwyMask in_row, std::size_t* counts) {
   const float scale = 1.0f / float(F);
   HwyFloats s[F], c[F], background, modulation, peak;
 #pragma GCC unroll 4
@@ -67,12 +95,12 @@ HWY_INLINE void decodeBlock(const KernelPlan& f, const T* const* samples, int u,
   const HwyFloats a = background * scale, b = sqrtValue(modulation * scale);
   const HwyFloats zero{}, nan = splatFloats(std::numeric_limits<float>::quiet_NaN());
   const HwyFloats unmasked = unmaskedFlag(f.mask, a, b, peak);
-  HwyFloats z = nan;
+  HwyFloats z = nan, cu = nan;
   if (anySet(zero < unmasked)) {
     HwyFloats phase[F];
 #pragma GCC unroll 4
     for (int k = 0; k < F; ++k) phase[k] = atan2Approx(s[k], c[k]);
-    const HwyFloats cu = heterodynePixel<F>(*f.plan, phase);
+    cu = heterodynePixel<F>(*f.plan, phase);
     const HwyFloats column =
         columnPixel(*f.triangulation, loadFloats(rx), loadFloats(ry), cu, f.newton_steps);
     // The last pass's depth > 0 is columnPixel's own: its depth is positive or NaN.
@@ -80,6 +108,7 @@ HWY_INLINE void decodeBlock(const KernelPlan& f, const T* const* samples, int u,
         splatFloats(-0.5f), cu, ifLessEqual(cu, splatFloats(f.extent_u - 0.5f), column, nan), nan);
     z = ifLess(zero, unmasked, in_range, nan);
   }
+  if (counts) countStatus<kWhole>(f, in_row, a, b, peak, cu, z, counts);
   hn::StoreU(z.v, FloatTag(), depth);
   hn::StoreU(a.v, FloatTag(), texture);
   hn::StoreU(b.v, FloatTag(), confidence);
@@ -87,15 +116,24 @@ HWY_INLINE void decodeBlock(const KernelPlan& f, const T* const* samples, int u,
 
 template <typename T, int N, int F>
 void rowOf(const KernelPlan& f, const T* const* samples, const float* rx, const float* ry,
-           int width, float* depth, float* texture, float* confidence) {
+           int width, float* depth, float* texture, float* confidence, std::size_t* counts) {
   const int lanes = int(hn::Lanes(FloatTag()));
+  const HwyMask all = firstLanes(lanes);
+  // Counted here, in registers, and added once.
+  std::size_t row_counts[6] = {};
+  std::size_t* const tally = counts ? row_counts : nullptr;
+  const auto add = [&] {
+    if (counts)
+      for (int k = 0; k < 6; ++k) counts[k] += row_counts[k];
+  };
   int u = 0;
   for (; u + lanes <= width; u += lanes)
-    decodeBlock<N, F>(f, samples, u, rx + u, ry + u, depth + u, texture + u, confidence + u);
-  if (u == width) return;
+    decodeBlock<N, F, true>(f, samples, u, rx + u, ry + u, depth + u, texture + u, confidence + u,
+                            all, tally);
+  if (u >= width) return add();
   // The last pixels through copies a vector long, zero beyond the row (dark, so without depth).
   constexpr int kMaxLanes = int(HWY_LANES(float));
-  const int n = width - u;
+  const int n = std::min(width - u, kMaxLanes);  // less than a vector, as GCC cannot tell
   T staged[N * F][kMaxLanes] = {};
   const T* rows[N * F];
   for (int i = 0; i < N * F; ++i) {
@@ -105,15 +143,16 @@ void rowOf(const KernelPlan& f, const T* const* samples, const float* rx, const 
   float x[kMaxLanes] = {}, y[kMaxLanes] = {}, d[kMaxLanes], t[kMaxLanes], c[kMaxLanes];
   std::copy_n(rx + u, n, x);
   std::copy_n(ry + u, n, y);
-  decodeBlock<N, F>(f, rows, 0, x, y, d, t, c);
+  decodeBlock<N, F, false>(f, rows, 0, x, y, d, t, c, firstLanes(n), tally);
   std::copy_n(d, n, depth + u);
   std::copy_n(t, n, texture + u);
   std::copy_n(c, n, confidence + u);
+  add();
 }
 
 template <typename T>
 using RowFunction = void (*)(const KernelPlan&, const T* const*, const float*, const float*, int,
-                             float*, float*, float*);
+                             float*, float*, float*, std::size_t*);
 
 template <typename T, int N>
 RowFunction<T> rowOfSteps(int frequencies) {
@@ -148,15 +187,16 @@ RowFunction<T> rowFunction(int steps, int frequencies) {
 #pragma GCC diagnostic pop
 
 void Row8(const KernelPlan& f, const std::uint8_t* const* samples, const float* rx, const float* ry,
-          int width, float* depth, float* texture, float* confidence) {
+          int width, float* depth, float* texture, float* confidence, std::size_t* counts) {
   rowFunction<std::uint8_t>(f.steps, f.frequencies)(f, samples, rx, ry, width, depth, texture,
-                                                    confidence);
+                                                    confidence, counts);
 }
 
 void Row16(const KernelPlan& f, const std::uint16_t* const* samples, const float* rx,
-           const float* ry, int width, float* depth, float* texture, float* confidence) {
+           const float* ry, int width, float* depth, float* texture, float* confidence,
+           std::size_t* counts) {
   rowFunction<std::uint16_t>(f.steps, f.frequencies)(f, samples, rx, ry, width, depth, texture,
-                                                     confidence);
+                                                     confidence, counts);
 }
 
 std::int64_t Target() {
@@ -253,16 +293,17 @@ std::string kernelTargetName(int target) {
 }
 
 void kernelRow(int target, const KernelPlan& f, const std::uint8_t* const* samples, const float* rx,
-               const float* ry, int width, float* depth, float* texture, float* confidence) {
+               const float* ry, int width, float* depth, float* texture, float* confidence,
+               std::size_t* counts) {
   (target == kBestTarget ? HWY_DYNAMIC_DISPATCH(Row8) : *HWY_DISPATCH_TABLE(Row8)[target])(
-      f, samples, rx, ry, width, depth, texture, confidence);
+      f, samples, rx, ry, width, depth, texture, confidence, counts);
 }
 
 void kernelRow(int target, const KernelPlan& f, const std::uint16_t* const* samples,
                const float* rx, const float* ry, int width, float* depth, float* texture,
-               float* confidence) {
+               float* confidence, std::size_t* counts) {
   (target == kBestTarget ? HWY_DYNAMIC_DISPATCH(Row16) : *HWY_DISPATCH_TABLE(Row16)[target])(
-      f, samples, rx, ry, width, depth, texture, confidence);
+      f, samples, rx, ry, width, depth, texture, confidence, counts);
 }
 
 }  // namespace gridscan::detail

@@ -5,6 +5,7 @@
 // (*.inc), so it gives their results. docs/decoding.md says how it works.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -45,12 +46,14 @@ std::string kernelTargetName(int target);
 
 // One camera row of `width` pixels: `samples` holds its F * N frame rows (frequency-major, step
 // order), `rx` and `ry` the row of the camera's ray table; writes depth (mm, NaN where the pixel
-// has none), texture (A) and confidence (B) for every pixel. Call only when
+// has none), texture (A) and confidence (B) for every pixel, and when `counts` is not null adds
+// the row's pixels per DecodeStatus to counts[status]. Call only when
 // kernelSupports(f.steps, f.frequencies).
 void kernelRow(int target, const KernelPlan& f, const std::uint8_t* const* samples, const float* rx,
-               const float* ry, int width, float* depth, float* texture, float* confidence);
+               const float* ry, int width, float* depth, float* texture, float* confidence,
+               std::size_t* counts);
 void kernelRow(int target, const KernelPlan& f, const std::uint16_t* const* samples,
                const float* rx, const float* ry, int width, float* depth, float* texture,
-               float* confidence);
+               float* confidence, std::size_t* counts);
 
 }  // namespace gridscan::detail

@@ -11,6 +11,8 @@
 
 #include <hwy/highway.h>
 
+#include <cstddef>
+
 HWY_BEFORE_NAMESPACE();
 namespace gridscan::detail::HWY_NAMESPACE {
 
@@ -84,8 +86,17 @@ HWY_INLINE HwyMask operator>(HwyFloats a, HwyFloats b) {
 HWY_INLINE HwyMask operator==(HwyFloats a, HwyFloats b) {
   return {hn::Eq(a.v, b.v)};
 }
+HWY_INLINE HwyMask operator>=(HwyFloats a, HwyFloats b) {
+  return {hn::Ge(a.v, b.v)};
+}
 HWY_INLINE HwyMask operator&(HwyMask a, HwyMask b) {
   return {hn::And(a.m, b.m)};
+}
+HWY_INLINE HwyMask operator|(HwyMask a, HwyMask b) {
+  return {hn::Or(a.m, b.m)};
+}
+HWY_INLINE HwyMask isNaN(HwyFloats x) {
+  return {hn::IsNaN(x.v)};
 }
 
 // The helpers of simd.h, with its NaN handling: each is its a < b ? x : y as written.
@@ -123,6 +134,13 @@ HWY_INLINE HwyFloats sqrtValue(HwyFloats x) {
 }
 HWY_INLINE bool anySet(HwyMask m) {
   return !hn::AllFalse(FloatTag(), m.m);
+}
+HWY_INLINE std::size_t countSet(HwyMask m) {
+  return hn::CountTrue(FloatTag(), m.m);
+}
+// The first n lanes.
+HWY_INLINE HwyMask firstLanes(int n) {
+  return {hn::FirstN(FloatTag(), std::size_t(n))};
 }
 
 }  // namespace gridscan::detail::HWY_NAMESPACE
