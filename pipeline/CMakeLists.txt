@@ -17,3 +17,12 @@ set(decode_flags
   -fno-trapping-math -fno-math-errno --param=vect-max-version-for-alias-checks=64 -Wno-psabi)
 file(GLOB_RECURSE decode_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/decode/*.cpp)
 set_source_files_properties(${decode_sources} PROPERTIES COMPILE_OPTIONS "${decode_flags}")
+
+# UBSan's instrumentation of the kernel's always-inline vector code, built once per Highway target,
+# takes GCC 12 minutes of the asan build; it has little to check there besides loop indices. ASan
+# still guards the kernel's loads and stores, and DecodeKernel ties its output to the row passes',
+# which keep both. A source property, so that the flag comes after gridscan_options' -fsanitize.
+if(GRIDSCAN_SANITIZE)
+  set_source_files_properties(decode/internal/decode_kernel.cpp
+                              PROPERTIES COMPILE_OPTIONS "${decode_flags};-fno-sanitize=undefined")
+endif()

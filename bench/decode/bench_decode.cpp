@@ -449,15 +449,15 @@ int run(const char* out_path) {
 #endif
 
   // ---- Each target this CPU runs, forced, from the same rounds ----
-  std::printf("%-8s %9s %9s %7s %10s %8s %10s %8s\n", "target", "ms", "floor ms", "x floor",
-              "scalar ms", "x faster", "OpenCV ms", "x faster");
+  std::printf("%-8s %9s %7s %9s %7s %10s %8s %10s %8s\n", "target", "ms", "cpu ms", "floor ms",
+              "x floor", "scalar ms", "x faster", "OpenCV ms", "x faster");
   for (std::size_t i = 0; i < targets.size(); ++i) {
     const std::string& t = targets[i];
     const Timing& time = ms[kFirstTarget + i];
     const double cv = opencv_ms.value_or(NAN);
-    std::printf("%-8s %9.2f %9.2f %7.2f %10.1f %8.1f %10.0f %8.0f\n", t.c_str(), time.wall_ms,
-                floor_ms, time.wall_ms / floor_ms, baseline_ms, baseline_ms / time.wall_ms, cv,
-                cv / time.wall_ms);
+    std::printf("%-8s %9.2f %7.2f %9.2f %7.2f %10.1f %8.1f %10.0f %8.0f\n", t.c_str(), time.wall_ms,
+                time.cpu_ms, floor_ms, time.wall_ms / floor_ms, baseline_ms,
+                baseline_ms / time.wall_ms, cv, cv / time.wall_ms);
     const std::string forced = format(
         "FringeDecoder with DecodeOptions{.threads = 1, .target = \"%s\"} (Highway target %s "
         "forced), into a reused patch, same interleaved rounds as decode_1_thread; CPU time "
@@ -478,6 +478,50 @@ int run(const char* out_path) {
                          "%.0fx, %s",
                          forced.c_str(), *opencv_ms / time.wall_ms,
                          goal(*opencv_ms >= 150 * time.wall_ms).c_str())});
+  }
+
+  // ---- Other codecs and 12-bit input, against the same floor ----
+  {
+    struct Case {
+      const char* name;
+      const char* sequence;
+      int bit_depth;
+    };
+    const Case cases[] = {
+        {"decode_het_12bit_1_thread", "het:steps=4;periods=20,22,24", 12},
+        {"decode_nt_8bit_1_thread", "nt:steps=4;periods=9,11,13", 8},
+        {"decode_gray_8bit_1_thread", "gray:steps=4;periods=16", 8},
+        {"decode_het_vh_8bit_1_thread", "het:steps=4;periods=20,22,24;orient=vh", 8}};
+    for (const Case& c : cases) {
+      sim::RigSpec case_rig;
+      case_rig.camera.bit_depth = c.bit_depth;
+      PatternSpec case_spec = PatternSequence::parse(c.sequence).spec();
+      case_spec.gamma = case_rig.projector.gamma;
+      const PatternSequence case_sequence(case_spec);
+      const sim::ViewRenderer case_view(case_rig, sim::namedScene("sphere-on-plane"), 0);
+      const FrameSet case_frames = sim::renderFrameSet(case_view, case_sequence, 1);
+      const FringeDecoder case_decoder(case_rig.model(), case_sequence, {.threads = 1});
+      DepthPatch case_patch(case_rig.model().camera);
+      const Timing time =
+          interleaved(kRounds / 4, {[&] { readOnce(frame_bytes, {}); },
+                                    [&] { case_decoder.decode(case_frames, case_patch); }})[1];
+      const bool fast = case_spec.codec == PatternCodec::kHeterodyne &&
+                        case_spec.orientation == FringeOrientation::kVertical;
+      const std::string name = c.name;
+      std::printf("%s: %.2f ms (%s)\n", name.c_str(), time.wall_ms,
+                  fast ? "the kernel" : "the row passes");
+      report.add(
+          {name, time.wall_ms, "ms", "memory floor: read the 12 8-bit frames once, 1 thread",
+           floor_ms,
+           format("\"%s\", %d frames of %d bits, sphere-on-plane view 0, 1 thread, into a reused "
+                  "patch, median of %d rounds interleaved with the floor; decoded by %s (CPU time "
+                  "%.2f ms, valid %zu). Goal: within 1.5x of heterodyne 8-bit (%.2f ms): %.2fx, %s",
+                  case_sequence.text().c_str(), case_sequence.count(), c.bit_depth, kRounds / 4,
+                  fast ? ("the kernel, target " + case_decoder.target()).c_str()
+                       : "the row passes (this codec or orientation is not in the kernel yet)",
+                  time.cpu_ms, case_patch.validCount(), ours1_ms, time.wall_ms / ours1_ms,
+                  goal(time.wall_ms <= 1.5 * ours1_ms).c_str())});
+    }
   }
 
   // ---- What the decoder yields ----
