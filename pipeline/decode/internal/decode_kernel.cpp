@@ -49,6 +49,36 @@ HWY_INLINE HwyFloats loadFloats(const float* p) {
   return {hn::LoadU(FloatTag(), p)};
 }
 
+// 8-bit frames in 4 steps, the usual case, in 32-bit integer lanes: S = I1 - I3 and C = I0 - I2
+// are differences of samples, A and B^2 sums of them and of their squares, all integers that the
+// lanes and float hold exactly (|S|, |C| <= 255, B^2 over four frequencies below 2^24), so these
+// are the float sums' values to the bit; (x * 0.25) * scale rounds as x * (0.25 * scale), 0.25
+// being a power of two. The integer adds and maxima replace a conversion of every sample to float.
+template <int F>
+HWY_INLINE void integerSums(const std::uint8_t* const* samples, int u, HwyFloats (&s)[F],
+                            HwyFloats (&c)[F], HwyFloats& a, HwyFloats& b, HwyFloats& peak) {
+  const FloatTag d;
+  const hn::RebindToSigned<FloatTag> di;
+  const hn::Rebind<std::uint8_t, FloatTag> d8;
+  auto total = hn::Zero(di), squares = hn::Zero(di), top = hn::Zero(di);
+#pragma GCC unroll 4
+  for (int k = 0; k < F; ++k) {
+    decltype(total) x[4];
+#pragma GCC unroll 4
+    for (int n = 0; n < 4; ++n) x[n] = hn::PromoteTo(di, hn::LoadU(d8, samples[k * 4 + n] + u));
+    const auto sk = hn::Sub(x[1], x[3]), ck = hn::Sub(x[0], x[2]);
+    total = hn::Add(total, hn::Add(hn::Add(x[0], x[1]), hn::Add(x[2], x[3])));
+    squares = hn::Add(squares, hn::Add(hn::Mul(sk, sk), hn::Mul(ck, ck)));
+    top = hn::Max(top, hn::Max(hn::Max(x[0], x[1]), hn::Max(x[2], x[3])));
+    s[k] = hn::ConvertTo(d, sk);
+    c[k] = hn::ConvertTo(d, ck);
+  }
+  const float quarter_scale = 0.25f * (1.0f / float(F));
+  a = HwyFloats(hn::ConvertTo(d, total)) * quarter_scale;
+  b = sqrtValue(HwyFloats(hn::ConvertTo(d, squares)) * quarter_scale);
+  peak = hn::ConvertTo(d, top);
+}
+
 // Adds the pixels of the lanes `in_row` per DecodeStatus to counts[status], by the tests and in
 // the order of FringeDecoder's last pass: each count is of a union of masks less the union before.
 // cu and z are NaN when the lanes are masked; z is the in-range depth. kWhole: every lane is in
@@ -82,17 +112,23 @@ template <int N, int F, bool kWhole, typename T>
 HWY_INLINE void decodeBlock(const KernelPlan& f, const T* const* samples, int u, const float* rx,
                             const float* ry, float* depth, float* texture, float* confidence,
                             HwyMask in_row, std::size_t* counts) {
-  const float scale = 1.0f / float(F);
-  HwyFloats s[F], c[F], background, modulation, peak;
+  HwyFloats s[F], c[F], a, b, peak;
+  if constexpr (N == 4 && sizeof(T) == 1) {
+    integerSums<F>(samples, u, s, c, a, b, peak);
+  } else {
+    const float scale = 1.0f / float(F);
+    HwyFloats background, modulation;
 #pragma GCC unroll 4
-  for (int k = 0; k < F; ++k) {
-    HwyFloats x[N], sum;
+    for (int k = 0; k < F; ++k) {
+      HwyFloats x[N], sum;
 #pragma GCC unroll 8
-    for (int n = 0; n < N; ++n) x[n] = loadSamples(samples[k * N + n] + u);
-    phaseSums<N>([&](int n) HWY_ATTR { return x[n]; }, s[k], c[k], sum, peak);
-    addModulation(s[k], c[k], sum, 1.0f / N, background, modulation);
+      for (int n = 0; n < N; ++n) x[n] = loadSamples(samples[k * N + n] + u);
+      phaseSums<N>([&](int n) HWY_ATTR { return x[n]; }, s[k], c[k], sum, peak);
+      addModulation(s[k], c[k], sum, 1.0f / N, background, modulation);
+    }
+    a = background * scale;
+    b = sqrtValue(modulation * scale);
   }
-  const HwyFloats a = background * scale, b = sqrtValue(modulation * scale);
   const HwyFloats zero{}, nan = splatFloats(std::numeric_limits<float>::quiet_NaN());
   const HwyFloats unmasked = unmaskedFlag(f.mask, a, b, peak);
   HwyFloats z = nan, cu = nan;
