@@ -1,10 +1,12 @@
-// Bench suite `decode` (issue 4): FringeDecoder on 3 frequencies x 4 steps of 1280x1024 8-bit
-// frames of the simulator's sphere-on-plane, on one core and on all, against the memory floor
+// Bench suite `decode` (issues 4 and 13): FringeDecoder on 3 frequencies x 4 steps of 1280x1024
+// 8-bit frames of the simulator's sphere-on-plane, on one core and on all, against the memory floor
 // (reading the same 12 frames once, same run), a plain scalar decoder of the same frames built
 // into the benchmark, and OpenCV contrib's structured_light (SinusoidalPattern PSP and its
-// unwrapping) on frames of the same size, timed side by side in the same run. Also: the decoded
-// acquisition ratio and depth error against the simulator's truth, which SIMD clone ran, and the
-// time of each stage of the decoder (its own row functions, called the way it calls them).
+// unwrapping) on frames of the same size, timed side by side in the same run; the same for each
+// SIMD target of the Highway kernel that this CPU runs, forced; 12-bit frames and the other codecs
+// against the same floor. Also: the decoded acquisition ratio and depth error against the
+// simulator's truth, which target the dispatch picked, and the time of each stage of the row
+// passes (their own row functions, called the way the decoder calls them).
 #include <sys/resource.h>
 
 #include <algorithm>

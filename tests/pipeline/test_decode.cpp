@@ -141,8 +141,9 @@ TEST(Decode, SaturatedPixelsAreMaskedNotMeasured) {
   DecodeMaps maps;
   const FrameSet frames = sim::renderFrameSet(view, sequence, 5);
   const DepthPatch patch = decoder.decode(frames, &maps);
-  // Without maps the fused kernel decodes on an AVX-512 CPU (its own saturation test).
-  const DepthPatch fused = decoder.decode(frames);
+  // Without maps the kernel decodes, with its own saturation test and its own counts.
+  DecodeCounts counts;
+  const DepthPatch fast = decoder.decode(frames, counts);
   std::size_t saturated = 0, clipped = 0, clipped_valid = 0;
   for (int v = 0; v < patch.height(); ++v)
     for (int u = 0; u < patch.width(); ++u) {
@@ -150,12 +151,14 @@ TEST(Decode, SaturatedPixelsAreMaskedNotMeasured) {
       for (const FrameImage& f : frames.frames) any |= std::get<Image8>(f)(u, v) == 255;
       clipped += any;
       saturated += maps.status(u, v) == DecodeStatus::kSaturated;
-      clipped_valid += any && (patch.valid(u, v) || fused.valid(u, v));
+      clipped_valid += any && (patch.valid(u, v) || fast.valid(u, v));
     }
   EXPECT_GT(clipped, 10000u);
   EXPECT_EQ(saturated, clipped);
   EXPECT_EQ(clipped_valid, 0u);
-  EXPECT_EQ(fused.validCount(), patch.validCount());
+  EXPECT_EQ(fast.validCount(), patch.validCount());
+  EXPECT_EQ(counts[DecodeStatus::kSaturated], clipped);
+  EXPECT_EQ(counts[DecodeStatus::kValid], fast.validCount());
 }
 
 TEST(Decode, TwelveBitFramesDecode) {
@@ -191,7 +194,7 @@ TEST(Decode, DecodingIntoAPatchReusesItAndGivesTheSameResult) {
 }
 
 // Threads take chunks of rows as they finish; every row decodes alone, so the patch is the same
-// for any thread count, by the fused kernel and by the row passes (with maps).
+// for any thread count, by the kernel and by the row passes (with maps).
 TEST(Decode, AnyThreadCountGivesTheSamePatch) {
   const sim::RigSpec rig;
   const sim::ViewRenderer view(rig, sim::namedScene("sphere-on-plane"), 0);

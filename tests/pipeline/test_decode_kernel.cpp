@@ -85,61 +85,61 @@ DepthPatch expectSameDecodes(const sim::RigSpec& rig, const PatternSequence& seq
   DecodeCounts row_counts;
   const DepthPatch rows = FringeDecoder(rig.model(), sequence).decode(frames, row_counts, &maps);
   expectCountsOfStatusMap(row_counts, maps.status);
-  std::optional<DepthPatch> fused;
+  std::optional<DepthPatch> fast;
   for (const std::string& target : runnableDecodeTargets()) {
     const FringeDecoder decoder(rig.model(), sequence, {.threads = 2, .target = target});
     EXPECT_EQ(decoder.target(), target);
     DecodeCounts counts;
-    fused = decoder.decode(frames, counts);
+    fast = decoder.decode(frames, counts);
     EXPECT_EQ(counts.pixels, row_counts.pixels) << target << ": pixels per status";
     SCOPED_TRACE(target + ": " + sequence.text() + ", " + std::to_string(frames.bit_depth) +
-                 "-bit, " + std::to_string(fused->width()) + " px wide");
-    expectWithinUlps(fused->depth(), rows.depth(), kMaxUlps, "depth");
+                 "-bit, " + std::to_string(fast->width()) + " px wide");
+    expectWithinUlps(fast->depth(), rows.depth(), kMaxUlps, "depth");
     // With 4 steps of 8 bits S and C are differences of samples and every sum is an integer below
     // 2^24, exact in float on every target, contracted or not.
     if (sequence.spec().steps == 4 && frames.bit_depth == 8) {
-      expectSameBits(*fused->confidence(), *rows.confidence(), "confidence");
-      expectSameBits(*fused->texture(), *rows.texture(), "texture");
+      expectSameBits(*fast->confidence(), *rows.confidence(), "confidence");
+      expectSameBits(*fast->texture(), *rows.texture(), "texture");
     } else {
       const float tolerance = sumTolerance(sequence.spec().steps, frames.bit_depth);
-      expectWithinUlps(*fused->confidence(), *rows.confidence(), kMaxSumUlps, "confidence",
+      expectWithinUlps(*fast->confidence(), *rows.confidence(), kMaxSumUlps, "confidence",
                        tolerance);
-      expectWithinUlps(*fused->texture(), *rows.texture(), kMaxSumUlps, "texture", tolerance);
+      expectWithinUlps(*fast->texture(), *rows.texture(), kMaxSumUlps, "texture", tolerance);
     }
   }
-  return std::move(*fused);
+  return std::move(*fast);
 }
 
-void expectFusedMatchesRowPasses(const sim::RigSpec& rig, const std::string& sequence_text) {
+void expectKernelMatchesRowPasses(const sim::RigSpec& rig, const std::string& sequence_text) {
   const sim::ViewRenderer view(rig, sim::namedScene("sphere-on-plane"), 0);
   const PatternSequence sequence =
       compensatedSequence(rig, PatternSequence::parse(sequence_text).spec());
-  const DepthPatch fused = expectSameDecodes(rig, sequence, sim::renderFrameSet(view, sequence, 7));
+  const DepthPatch fast = expectSameDecodes(rig, sequence, sim::renderFrameSet(view, sequence, 7));
   // The comparison is of a real decode: most of the sphere and plane are measured.
-  EXPECT_GT(fused.acquisitionRatio(), 0.4);
+  EXPECT_GT(fast.acquisitionRatio(), 0.4);
 }
 
 TEST(DecodeKernel, MatchesTheRowPassesForTheDefaultSequence) {
-  expectFusedMatchesRowPasses(sim::RigSpec{}, "het:steps=4;periods=20,22,24");
+  expectKernelMatchesRowPasses(sim::RigSpec{}, "het:steps=4;periods=20,22,24");
 }
 
 TEST(DecodeKernel, MatchesTheRowPassesForOtherStepAndFrequencyCounts) {
-  expectFusedMatchesRowPasses(sim::RigSpec{}, "het:steps=3;periods=32,33");
-  expectFusedMatchesRowPasses(sim::RigSpec{}, "het:steps=8;periods=18,20,22,24");
+  expectKernelMatchesRowPasses(sim::RigSpec{}, "het:steps=3;periods=32,33");
+  expectKernelMatchesRowPasses(sim::RigSpec{}, "het:steps=8;periods=18,20,22,24");
   // 8-bit 4-step frames take the kernel's 16-bit integer sums at every frequency count.
-  expectFusedMatchesRowPasses(sim::RigSpec{}, "het:steps=4;periods=30,31");
-  expectFusedMatchesRowPasses(sim::RigSpec{}, "het:steps=4;periods=18,20,22,24");
+  expectKernelMatchesRowPasses(sim::RigSpec{}, "het:steps=4;periods=30,31");
+  expectKernelMatchesRowPasses(sim::RigSpec{}, "het:steps=4;periods=18,20,22,24");
 }
 
 TEST(DecodeKernel, MatchesTheRowPassesForTwelveBitsAndARowThatIsNotWholeVectors) {
   // 1000 columns: 62 vectors of 16 and 8 pixels for the kernel's one-pixel tail.
-  expectFusedMatchesRowPasses(rigOfWidth(1000, 12), "het:steps=4;periods=20,22,24");
+  expectKernelMatchesRowPasses(rigOfWidth(1000, 12), "het:steps=4;periods=20,22,24");
 }
 
 TEST(DecodeKernel, MatchesTheRowPassesForEightBitsAndARowThatIsNotWholeVectors) {
   // 1016 columns: 31 blocks of the 32 pixels the 8-bit 4-step sums take, one vector of 16 and 8
   // pixels for the one-pixel tail.
-  expectFusedMatchesRowPasses(rigOfWidth(1016, 8), "het:steps=4;periods=20,22,24");
+  expectKernelMatchesRowPasses(rigOfWidth(1016, 8), "het:steps=4;periods=20,22,24");
 }
 
 // Samples over the whole 8-bit range at the most frequencies the kernel takes, a third of them 0

@@ -1,6 +1,6 @@
 // The decoder's per-pixel helpers (pipeline/decode/internal/simd.h) for one float, the form the row
-// passes use. Their AVX-512 forms are built only into the fused kernel's file; DecodeFused ties the
-// kernel's output to the row passes'.
+// passes use. The kernel runs the same templates on Highway vectors; DecodeKernel ties its output
+// to the row passes'.
 #include <gtest/gtest.h>
 
 #include <cmath>
