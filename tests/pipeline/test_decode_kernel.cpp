@@ -136,6 +136,23 @@ TEST(DecodeKernel, MatchesTheRowPassesForTwelveBitsAndARowThatIsNotWholeVectors)
   expectKernelMatchesRowPasses(rigOfWidth(1000, 12), "het:steps=4;periods=20,22,24");
 }
 
+// The simulator renders 8 and 12 bits: 16-bit frames are its 12-bit ones times 16, with the low
+// bits filled, so that the sums reach the 16-bit range.
+TEST(DecodeKernel, MatchesTheRowPassesForSixteenBits) {
+  const sim::RigSpec rig = rigOfWidth(1000, 12);
+  const sim::ViewRenderer view(rig, sim::namedScene("sphere-on-plane"), 0);
+  const PatternSequence sequence =
+      compensatedSequence(rig, PatternSequence::parse("het:steps=4;periods=20,22,24").spec());
+  FrameSet frames = sim::renderFrameSet(view, sequence, 7);
+  frames.bit_depth = 16;
+  for (FrameImage& f : frames.frames) {
+    Image16& image = std::get<Image16>(f);
+    for (std::size_t i = 0; i < image.size(); ++i)
+      image[i] = std::uint16_t(image[i] * 16 + (i * 7) % 16);
+  }
+  EXPECT_GT(expectSameDecodes(rig, sequence, frames).acquisitionRatio(), 0.4);
+}
+
 TEST(DecodeKernel, MatchesTheRowPassesForEightBitsAndARowThatIsNotWholeVectors) {
   // 1016 columns: 31 blocks of the 32 pixels the 8-bit 4-step sums take, one vector of 16 and 8
   // pixels for the one-pixel tail.
