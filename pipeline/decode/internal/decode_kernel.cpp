@@ -29,10 +29,12 @@ HWY_BEFORE_NAMESPACE();
 namespace gridscan::detail::HWY_NAMESPACE {
 
 #pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wpsabi"  // see simd.h
+// HwyFloats values (64 bytes on AVX-512) pass between always-inlined functions only, so no ABI is
+// crossed, which -Wpsabi warns of.
+#pragma GCC diagnostic ignored "-Wpsabi"
 // In this order, each using the ones before it.
-#include "pipeline/decode/internal/simd_pixel.inc"
 // clang-format off
+#include "pipeline/decode/internal/simd_pixel.inc"
 #include "pipeline/decode/internal/phase_pixel.inc"
 #include "pipeline/decode/internal/unwrap_pixel.inc"
 #include "pipeline/decode/internal/triangulation_pixel.inc"
@@ -252,15 +254,15 @@ HWY_EXPORT(Target);
 namespace {
 
 // Highway's tables hold the entry that chooses, then one function per target in the order of
-// ChosenTarget's mask, then the fallback (EMU128): a target's index is what ChosenTarget::GetIndex
-// gives for a mask of that target alone.
+// ChosenTarget's mask, then the fallback (EMU128 or SCALAR): a target's index is what
+// ChosenTarget::GetIndex gives for a mask of that target alone.
 int tableIndex(std::int64_t target) {
   const std::int64_t mask = HWY_CHOSEN_TARGET_SHIFT(target) | HWY_CHOSEN_TARGET_MASK_SCALAR;
   return int(
       hwy::Num0BitsBelowLS1Bit_Nonzero64(std::uint64_t(mask & HWY_CHOSEN_TARGET_MASK_TARGETS)));
 }
 
-// Highway's name in lower case; its portable EMU128 target is "scalar".
+// Highway's name in lower case, and "scalar" for either portable fallback (EMU128, SCALAR).
 std::string targetName(std::int64_t target) {
   if (target == HWY_EMU128) return "scalar";
   std::string name = hwy::TargetName(target);
@@ -268,9 +270,10 @@ std::string targetName(std::int64_t target) {
   return name;
 }
 
-// This build's targets, best (lowest bit) first, and those this CPU runs (EMU128 runs anywhere).
+// This build's targets, best (lowest bit) first, and those this CPU runs (a fallback runs
+// anywhere).
 std::vector<std::int64_t> targets(bool runnable_only) {
-  const std::int64_t runs = hwy::SupportedTargets() | HWY_EMU128;
+  const std::int64_t runs = hwy::SupportedTargets() | HWY_EMU128 | HWY_SCALAR;
   std::vector<std::int64_t> list;
   for (std::int64_t left = HWY_TARGETS; left != 0; left &= left - 1) {
     const std::int64_t target = left & -left;

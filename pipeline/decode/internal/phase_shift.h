@@ -33,9 +33,6 @@ constexpr float kPhaseCos[6][kMaxFusedSteps] = {
     {1.0f, 0.707106781f, 0.0f, -0.707106781f, -1.0f, -0.707106781f, 0.0f, 0.707106781f},
 };
 
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wpsabi"  // see simd.h
-
 // The masks' thresholds in DN: saturated at or above `saturation`, dark below `dark` (mean A),
 // without modulation below `modulation` (RMS B).
 struct MaskThresholds {
@@ -45,8 +42,6 @@ struct MaskThresholds {
 #if !defined(GRIDSCAN_DECODE_PIXEL_PER_TARGET)  // see decode_kernel.cpp
 #include "pipeline/decode/internal/phase_pixel.inc"
 #endif
-
-#pragma GCC diagnostic pop
 
 class PhaseShiftRow {
  public:

@@ -56,12 +56,8 @@ class ProjectorTriangulation {
 
 // The per-pixel steps of the row functions (triangulation_pixel.inc).
 
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wpsabi"        // see simd.h
 #if !defined(GRIDSCAN_DECODE_PIXEL_PER_TARGET)  // see decode_kernel.cpp
 #include "pipeline/decode/internal/triangulation_pixel.inc"
 #endif
-
-#pragma GCC diagnostic pop
 
 }  // namespace gridscan::detail

@@ -36,14 +36,9 @@ struct NumberTheoreticPlan {
   float order_tolerance = 0;
 };
 
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wpsabi"  // see simd.h
-
 #if !defined(GRIDSCAN_DECODE_PIXEL_PER_TARGET)  // see decode_kernel.cpp
 #include "pipeline/decode/internal/unwrap_pixel.inc"
 #endif
-
-#pragma GCC diagnostic pop
 
 class TemporalUnwrap {
  public:
