@@ -1,7 +1,10 @@
 // What the decoder accepts as a measurement, and why it rejects a pixel.
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
+#include <string>
 
 namespace gridscan {
 
@@ -23,6 +26,10 @@ struct DecodeOptions {
   float max_period_residual = 0.1f;
   // Threads that decode rows, taking a few at a time as they finish (0 = one per hardware thread).
   int threads = 1;
+  // The SIMD target of the decoding kernel (Highway): "" for the environment variable
+  // GRIDSCAN_DECODE_TARGET, or when that is unset the best this CPU runs; else one of
+  // decodeTargets() (fringe_decoder.h), so that one machine can test and time each.
+  std::string target{};
 };
 
 // Why a pixel has no depth (kValid when it has one).
@@ -34,6 +41,12 @@ enum class DecodeStatus : std::uint8_t {
   kInconsistent = 4,   // the frequencies (or Gray code and phase) disagree
   kOutOfRange = 5,     // the projector coordinate is outside the projector, or the depth is not
                        // in front of both camera and projector
+};
+
+// Pixels per DecodeStatus, which every decode can give (FringeDecoder::decode), fast or with maps.
+struct DecodeCounts {
+  std::array<std::size_t, 6> pixels{};  // indexed by the status' value
+  std::size_t operator[](DecodeStatus s) const { return pixels[std::size_t(s)]; }
 };
 
 }  // namespace gridscan

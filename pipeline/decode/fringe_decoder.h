@@ -12,6 +12,7 @@
 #pragma once
 
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "pipeline/core/depth_patch.h"
@@ -48,15 +49,26 @@ class FringeDecoder {
   // those of `maps`) are reused when they have the right size, so a stream of frame sets decodes
   // without allocating.
   void decode(const FrameSet& frames, DepthPatch& patch, DecodeMaps* maps = nullptr) const;
+  // Either, with the pixels per status as well (the fast path counts them as it decodes).
+  DepthPatch decode(const FrameSet& frames, DecodeCounts& counts, DecodeMaps* maps = nullptr) const;
+  void decode(const FrameSet& frames, DepthPatch& patch, DecodeCounts& counts,
+              DecodeMaps* maps = nullptr) const;
 
   const RigModel& rig() const;
   const PatternSequence& sequence() const;
   const DecodeOptions& options() const;
+  // The SIMD target that decodes without DecodeMaps ("avx2", "sse4", ...; DecodeOptions::target).
+  std::string target() const;
 
   struct State;  // defined in fringe_decoder.cpp
 
  private:
   std::unique_ptr<State> state_;
 };
+
+// The kernel's SIMD targets in this build, best first ("avx3", "avx2", "sse4", "scalar" on x86-64;
+// "neon", "scalar" on aarch64), and those of them that this CPU runs.
+std::vector<std::string> decodeTargets();
+std::vector<std::string> runnableDecodeTargets();
 
 }  // namespace gridscan
