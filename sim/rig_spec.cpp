@@ -42,7 +42,7 @@ void RigSpec::validate(std::string_view what) const {
 }
 
 RigModel RigSpec::model() const {
-  return {CameraModel::shared(camera.intrinsics), {projector.intrinsics}, camera_to_projector};
+  return {CameraModel::shared(camera.intrinsics), {projector.intrinsics}, camera_to_projector, {}};
 }
 
 bool RigSpec::sameGeometry(const RigSpec& other) const {

@@ -2,7 +2,9 @@
 // pattern, pipeline/io/frame_set_file.h, so `gridscan decode DIR --calib DIR/rig.json` reads it),
 // and beside the frames the truth (depth as .gsp, projector coordinates and the pixel states as
 // PNG, the rig as a gridscan-rig file, the rest in render.json). Everything appears at once: the
-// directory is staged beside its destination and renamed into place.
+// directory is staged beside its destination and renamed into place. With --session it renders
+// every view of a board scene as a board capture session (pipeline/io/board_session_file.h), the
+// input of `gridscan calibrate solve`, with each view's truth beside its frames.
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -11,12 +13,14 @@
 #include "clients/cli/commands.h"
 #include "pipeline/core/error.h"
 #include "pipeline/decode/frame_set.h"
+#include "pipeline/io/board_session_file.h"
 #include "pipeline/io/calibration_file.h"
 #include "pipeline/io/file_io.h"
 #include "pipeline/io/frame_set_file.h"
 #include "pipeline/io/gsp_file.h"
 #include "pipeline/io/png_image.h"
 #include "pipeline/patterns/pattern_sequence.h"
+#include "sim/board_session.h"
 #include "sim/frame_set_render.h"
 #include "sim/scene/named_scenes.h"
 #include "sim/view_renderer.h"
@@ -33,6 +37,8 @@ struct RenderOptions {
   int bits = 8;
   bool no_noise = false;
   double exposure_us = sim::CameraSpec().exposure_us;
+  bool session = false;
+  bool patterns_given = false;
 };
 
 // Projector coordinates in 16-bit PNG: value = (c + 1) * 32, so 1/32 px steps and 0 = no value.
@@ -63,16 +69,60 @@ nlohmann::ordered_json poseJson(const Pose& pose) {
           {"translation", {pose.translation.x(), pose.translation.y(), pose.translation.z()}}};
 }
 
+nlohmann::ordered_json pixelsJson(const std::vector<Eigen::Vector2d>& pixels) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (const Eigen::Vector2d& p : pixels) out.push_back({p.x(), p.y()});
+  return out;
+}
+
+// Every view of the scene, each as a board view with its truth (truth.json) beside the frames,
+// then the truth rig and the session index.
+void runSession(const RenderOptions& o, const sim::Scene& scene, const PatternSequence& sequence,
+                const sim::RigSpec& rig) {
+  const sim::Checkerboard* board = nullptr;
+  for (const sim::Object& object : scene.objects)
+    if (const auto* b = std::get_if<sim::Checkerboard>(&object.albedo)) board = board ? board : b;
+  if (!board)
+    throw Error("--session: scene \"" + scene.name +
+                "\" holds no checkerboard (use board-session)");
+  BoardSessionIndex index{{board->cols - 1, board->rows - 1, board->square_mm}, {}};
+  for (int view = 0; view < int(scene.views.size()); ++view) {
+    const sim::BoardViewRender render = forOption("--patterns", [&] {
+      return sim::BoardViewRenderer(rig, scene, view)
+          .render(sequence, o.seed + std::uint64_t(view) * 1000);
+    });
+    char name[32];
+    std::snprintf(name, sizeof name, "view_%02d", view);
+    const nlohmann::ordered_json truth = {
+        {"board_to_camera", poseJson(render.truth.board_to_camera)},
+        {"corners_camera", pixelsJson(render.truth.camera)},
+        {"corners_projector", pixelsJson(render.truth.projector)},
+        {"noise_seed", o.seed + std::uint64_t(view) * 1000}};
+    writeBoardView(o.out / name, render.frames, render.white, [&](const std::filesystem::path& d) {
+      writeFileAtomically(d / "truth.json", truth.dump(2) + "\n");
+    });
+    index.views.push_back(name);
+    std::printf("  %s: %d frames and a white frame\n", name, sequence.count());
+  }
+  saveRig(o.out / "truth_rig.json", rig.model());
+  writeBoardSessionIndex(o.out, index);
+  std::printf("gridscan sim render: board session of %zu views (%s), wrote %s\n",
+              index.views.size(), sequence.text().c_str(), o.out.c_str());
+}
+
 void runRender(const RenderOptions& o) {
   const sim::Scene scene = forOption("--scene", [&] { return sim::namedScene(o.scene); });
   const Pose camera_to_world = forOption("--view", [&] { return scene.view(o.view); });
   const PatternSequence sequence =
-      forOption("--patterns", [&] { return PatternSequence::parse(o.patterns); });
+      o.session && !o.patterns_given
+          ? sim::boardSessionSequence()
+          : forOption("--patterns", [&] { return PatternSequence::parse(o.patterns); });
   sim::RigSpec rig;
   rig.camera.bit_depth = o.bits;
   rig.camera.exposure_us = o.exposure_us;
   if (o.no_noise) rig.camera.shot_noise = false, rig.camera.read_noise_e = 0;
   forOption("--exposure-us", [&] { rig.validate("sim rig"); });
+  if (o.session) return runSession(o, scene, sequence, rig);
   const sim::ViewRenderer renderer(rig, scene, camera_to_world);
 
   FrameSet frames = sim::renderFrameSet(renderer, sequence, o.seed);
@@ -164,11 +214,12 @@ void addSimCommand(CLI::App& app) {
       ->capture_default_str();
   render->add_option("--view", options.view, "View index of the scene")->capture_default_str();
   render->add_option("--out", options.out, "Output directory")->capture_default_str();
-  render
-      ->add_option("--patterns", options.patterns,
-                   "Pattern sequence text, e.g. "
-                   "het:steps=4;periods=20,22,24 (codecs het, nt, gray)")
-      ->capture_default_str();
+  auto* patterns =
+      render->add_option("--patterns", options.patterns,
+                         "Pattern sequence text, e.g. "
+                         "het:steps=4;periods=20,22,24 (codecs het, nt, gray); with --session "
+                         "het:orient=vh;gamma=2.2");
+  patterns->capture_default_str();
   render->add_option("--seed", options.seed, "Noise seed")->capture_default_str();
   render->add_option("--bits", options.bits, "Camera bit depth")
       ->check(CLI::IsMember({8, 12}))
@@ -176,7 +227,13 @@ void addSimCommand(CLI::App& app) {
   render->add_option("--exposure-us", options.exposure_us, "Exposure time in microseconds")
       ->capture_default_str();
   render->add_flag("--no-noise", options.no_noise, "Turn off shot and read noise");
-  render->callback([] { runRender(options); });
+  render->add_flag("--session", options.session,
+                   "Render every view of a board scene as a board capture session (both fringe "
+                   "orientations and a white frame per view), e.g. --scene board-session:poses=12");
+  render->callback([patterns] {
+    options.patterns_given = patterns->count() > 0;
+    runRender(options);
+  });
 }
 
 }  // namespace gridscan::cli

@@ -9,6 +9,7 @@
 
 #include "pipeline/core/error.h"
 #include "pipeline/core/format_number.h"
+#include "sim/board_session.h"
 #include "sim/scene/views.h"
 #include "sim/sphere_on_plane.h"
 
@@ -150,6 +151,20 @@ Scene boardScene(const Options& options) {
   return scene;
 }
 
+Scene boardSessionScene(const Options& options) {
+  BoardSessionSpec spec;
+  Checkerboard& board = spec.board;
+  board.cols = options.integer("cols", board.cols, 2, 100);
+  board.rows = options.integer("rows", board.rows, 2, 100);
+  board.square_mm = options.number("square", board.square_mm, 0.1, 1000);
+  board.dark = options.number("dark", board.dark, 0, 1);
+  board.light = options.number("light", board.light, 0, 1);
+  spec.margin_mm = options.number("margin", spec.margin_mm, 0, 1000);
+  spec.distance_mm = options.number("distance", spec.distance_mm, 50, 5000);
+  spec.poses = options.integer("poses", spec.poses, 1, 1000);
+  return sim::boardSessionScene(spec);
+}
+
 SolidPiece piece(std::variant<Box, Cylinder, Sphere> shape, const Eigen::Vector3d& at) {
   SolidPiece p{shape, Pose::identity(), {}};
   p.pose.translation = at;
@@ -203,6 +218,9 @@ const std::vector<NamedScene>& namedScenes() {
       {"board",
        {"cols", "rows", "square", "margin", "distance", "tilt", "views", "arc"},
        boardScene},
+      {"board-session",
+       {"cols", "rows", "square", "dark", "light", "margin", "distance", "poses"},
+       boardSessionScene},
       {"part", {"views", "elevation"}, partScene},
   };
   return scenes;

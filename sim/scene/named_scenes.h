@@ -6,6 +6,9 @@
 //                    views=1 arc=40
 //   board            a checkerboard on a plane: cols=9 rows=7 square=15 margin=10 distance=400
 //                    tilt=0,0 views=1 arc=40
+//   board-session    a board capture session (sim/board_session.h): the board at the origin and
+//                    one view per pose; cols=9 rows=7 square=12 dark=0.3 light=0.85 margin=10
+//                    distance=400 poses=12
 //   part             a machined block on a table (world z up): steps, a chamfer, a through hole,
 //                    blind holes and a slot; views=8 elevation=45 (a full turntable)
 // views=N > 1 spreads the camera over `arc` degrees about the subject's vertical axis, or for
