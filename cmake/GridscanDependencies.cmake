@@ -18,6 +18,9 @@ foreach(module core imgproc imgcodecs calib3d)
   target_link_libraries(gridscan_opencv INTERFACE ${OPENCV_${module}_LIBRARY})
 endforeach()
 
+# Ceres: calib/'s bundle adjustment and covariance; nothing else links it.
+find_package(Ceres 2.1 REQUIRED)
+
 if(GRIDSCAN_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()

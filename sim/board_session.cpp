@@ -35,7 +35,7 @@ std::vector<Pose> boardSessionPoses(const BoardSessionSpec& spec) {
   std::vector<Pose> poses;
   for (int i = 0; i < spec.poses; ++i) {
     const double axis_angle = i * kGoldenAngle;
-    const double tilt = (12 + 18 * fraction(0.5 + i * 0.618034)) * kDegree;
+    const double tilt = (15 + 25 * fraction(0.5 + i * 0.618034)) * kDegree;
     const double roll = (fraction(i * 0.381966) - 0.5) * 20 * kDegree;
     const Eigen::Vector3d axis(std::cos(axis_angle), std::sin(axis_angle), 0);
     Pose pose;
@@ -43,7 +43,7 @@ std::vector<Pose> boardSessionPoses(const BoardSessionSpec& spec) {
         (Eigen::AngleAxisd(tilt, axis) * Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()))
             .toRotationMatrix();
     const double distance = spec.distance_mm * (0.85 + 0.3 * fraction(i * 0.7548777));
-    pose.translation = {8 * std::cos(axis_angle + 2), 6 * std::sin(axis_angle + 2), distance};
+    pose.translation = {15 * std::cos(axis_angle + 2), 10 * std::sin(axis_angle + 2), distance};
     poses.push_back(pose);
   }
   return poses;

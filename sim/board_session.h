@@ -23,7 +23,7 @@ namespace gridscan::sim {
 struct BoardSessionSpec {
   // Grey rather than black squares, as a board for structured light is printed: the fringes must
   // keep their modulation on the dark squares too, or a corner has half a neighbourhood of phase.
-  Checkerboard board{9, 7, 12, 0.3, 0.85};
+  Checkerboard board{11, 9, 10, 0.3, 0.85};
   double margin_mm = 10;
   int poses = 12;
   double distance_mm = 400;  // the middle of the depth range the poses cover (+-15 %)
@@ -33,7 +33,7 @@ struct BoardSessionSpec {
 // capture is taken once the gamma is known (pipeline/decode/projector_gamma.h).
 PatternSequence boardSessionSequence();
 
-// board_to_camera of each pose: tilts of 12..30 degrees about axes spread round the circle, a
+// board_to_camera of each pose: tilts of 15..40 degrees about axes spread round the circle, a
 // roll of up to 10 degrees, distances across the depth range and small sideways shifts;
 // deterministic. Throws gridscan::Error unless 1 <= poses <= 1000.
 std::vector<Pose> boardSessionPoses(const BoardSessionSpec& spec);

@@ -139,6 +139,7 @@ endif()
 gridscan_test_suite(test_pipeline pipeline LINK gridscan_sim gridscan_opencv
                     nlohmann_json::nlohmann_json)
 gridscan_test_suite(test_sim sim LINK gridscan_sim)
+gridscan_test_suite(test_calib calib LINK gridscan_calib gridscan_sim gridscan_opencv)
 
 if(GRIDSCAN_WITH_SIMULATOR)
   gridscan_test_suite(test_sim_devices drivers/sim SUPPORT frame_check.cpp

@@ -21,6 +21,10 @@ struct DecodeOptions {
   // kInconsistent (invalid, never a wrong depth). Heterodyne beat levels use half of it;
   // number-theoretic periods at most 0.3 projector pixels.
   float max_period_residual = 0.1f;
+  // False: a pixel whose projector coordinates decode inside the projector is kValid whatever
+  // depth the rig gives it (NaN, or behind camera or projector), and only DecodeMaps' coordinates
+  // mean anything. For calibration, where the rig is what is being measured.
+  bool require_depth = true;
   // Threads that decode rows, taking a few at a time as they finish (0 = one per hardware thread).
   int threads = 1;
 };

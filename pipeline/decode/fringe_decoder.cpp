@@ -69,6 +69,7 @@ struct RowBuffers {
 struct Thresholds {
   detail::MaskThresholds mask;
   float extent_u, extent_v;
+  bool require_depth;
 };
 
 // The last pass, in place: A from its sum over the frequencies to the mean, B to the RMS of the
@@ -85,7 +86,7 @@ GRIDSCAN_DECODE_LOOP void finishRow(const Thresholds& t, int width, float group_
     background[u] = a;
     modulation[u] = b;
     const bool in_range = cu[u] >= -0.5f && cu[u] <= t.extent_u - 0.5f && cv[u] >= -0.5f &&
-                          cv[u] <= t.extent_v - 0.5f && depth[u] > 0;
+                          cv[u] <= t.extent_v - 0.5f && (depth[u] > 0 || !t.require_depth);
     // Selects of integers, the highest priority last, so the loop has no control flow.
     std::int32_t code =
         in_range ? std::int32_t(DecodeStatus::kValid) : std::int32_t(DecodeStatus::kOutOfRange);
@@ -152,7 +153,8 @@ FringeDecoder::FringeDecoder(const RigModel& rig, const PatternSequence& sequenc
     state_->axes.push_back(std::move(a));
   }
   const AxisFrames& first = state_->axes.front();
-  state_->fused = state_->axes.size() == 1 && first.gray.empty() &&
+  // The fused kernel always tests the depth.
+  state_->fused = options.require_depth && state_->axes.size() == 1 && first.gray.empty() &&
                   first.unwrap.codec() == PatternCodec::kHeterodyne &&
                   detail::fusedHeterodyneAvailable() &&
                   detail::fusedHeterodyneSupports(steps, first.unwrap.frequencies());
@@ -319,6 +321,7 @@ void FringeDecoder::decode(const FrameSet& frames, DepthPatch& patch, DecodeMaps
   t.mask.modulation = s.options.min_modulation * full;
   t.extent_u = s.axes[0].extent;
   t.extent_v = s.axes.size() > 1 ? s.axes[1].extent : 1.0f;
+  t.require_depth = s.options.require_depth;
 
   auto run = [&](const auto& first) {
     using Image = std::decay_t<decltype(first)>;

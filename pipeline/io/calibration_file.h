@@ -2,6 +2,8 @@
 //   {"format": "gridscan-camera", "version": 1, "width": ..., "distortion": [...]}
 //   {"format": "gridscan-rig", "version": 1, "camera": {...}, "projector": {...},
 //    "camera_to_projector": {"rotation": [...], "translation": [...]}}
+//   version 2 of gridscan-rig, what `gridscan calibrate solve` writes, adds the required
+//   "uncertainty": {...} (model_json.h, docs/calibration.md); a rig without one is written as 1.
 // docs/formats.md is the specification. Loading rejects (gridscan::Error naming the file and the
 // field) anything that is not exactly such a file; saving is atomic.
 #pragma once

@@ -230,6 +230,87 @@ RigModel rigFromJson(JsonFields f) {
   return rig;
 }
 
+namespace {
+
+Json toJson(const IntrinsicsSigma& s) {
+  const Distortion& d = s.distortion;
+  return {{"fx", s.fx},
+          {"fy", s.fy},
+          {"cx", s.cx},
+          {"cy", s.cy},
+          {"distortion", {d.k1, d.k2, d.p1, d.p2, d.k3}}};
+}
+
+double sigma(JsonFields& f, std::string_view key) {
+  const double value = f.number(key);
+  if (value < 0) f.fail(key, "a standard deviation must not be negative, got " + describe(value));
+  return value;
+}
+
+std::vector<double> sigmas(JsonFields& f, std::string_view key, std::size_t count) {
+  std::vector<double> values = f.numbers(key, count);
+  for (std::size_t i = 0; i < count; ++i)
+    if (values[i] < 0)
+      f.fail(key, "a standard deviation must not be negative, element " + std::to_string(i) +
+                      " is " + describe(values[i]));
+  return values;
+}
+
+IntrinsicsSigma intrinsicsSigmaFromJson(JsonFields f) {
+  IntrinsicsSigma s;
+  s.fx = sigma(f, "fx");
+  s.fy = sigma(f, "fy");
+  s.cx = sigma(f, "cx");
+  s.cy = sigma(f, "cy");
+  const std::vector<double> d = sigmas(f, "distortion", 5);
+  s.distortion = {d[0], d[1], d[2], d[3], d[4]};
+  f.finish();
+  return s;
+}
+
+}  // namespace
+
+Json toJson(const RigUncertainty& u) {
+  const auto vector = [](const Eigen::Vector3d& v) { return Json{v.x(), v.y(), v.z()}; };
+  return {
+      {"camera", toJson(u.camera)},
+      {"projector", toJson(u.projector)},
+      {"camera_to_projector",
+       {{"rotation_rad", vector(u.rotation_rad)}, {"translation_mm", vector(u.translation_mm)}}},
+      {"baseline_mm", u.baseline_mm},
+      {"camera_rms_px", u.camera_rms_px},
+      {"projector_rms_px", u.projector_rms_px},
+      {"views", u.views},
+      {"corners", u.corners},
+      {"working_distance_mm", u.working_distance_mm},
+      {"camera_projection_px", u.camera_projection_px},
+      {"projector_projection_px", u.projector_projection_px},
+      {"depth_mm", u.depth_mm}};
+}
+
+RigUncertainty uncertaintyFromJson(JsonFields f) {
+  RigUncertainty u;
+  u.camera = intrinsicsSigmaFromJson(f.object("camera"));
+  u.projector = intrinsicsSigmaFromJson(f.object("projector"));
+  JsonFields extrinsics = f.object("camera_to_projector");
+  const std::vector<double> r = sigmas(extrinsics, "rotation_rad", 3);
+  const std::vector<double> t = sigmas(extrinsics, "translation_mm", 3);
+  extrinsics.finish();
+  u.rotation_rad = {r[0], r[1], r[2]};
+  u.translation_mm = {t[0], t[1], t[2]};
+  u.baseline_mm = sigma(f, "baseline_mm");
+  u.camera_rms_px = sigma(f, "camera_rms_px");
+  u.projector_rms_px = sigma(f, "projector_rms_px");
+  u.views = int(f.integer("views", 0, INT32_MAX));
+  u.corners = int(f.integer("corners", 0, INT32_MAX));
+  u.working_distance_mm = sigma(f, "working_distance_mm");
+  u.camera_projection_px = sigma(f, "camera_projection_px");
+  u.projector_projection_px = sigma(f, "projector_projection_px");
+  u.depth_mm = sigma(f, "depth_mm");
+  f.finish();
+  return u;
+}
+
 PatchMetadata metadataFromJson(JsonFields f) {
   PatchMetadata m;
   m.patch_id = f.unsignedInteger("patch_id");

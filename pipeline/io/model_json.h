@@ -72,6 +72,13 @@ Json toJson(const CameraIntrinsics& intrinsics);
 Json toJson(const Pose& pose);
 Json toJson(const RigModel& rig);  // throws when the rig has no camera
 Json toJson(const PatchMetadata& metadata);
+// The standard deviations of a calibration (RigUncertainty), every one a number >= 0:
+//   {"camera": {"fx", "fy", "cx", "cy", "distortion": [5]}, "projector": {...},
+//    "camera_to_projector": {"rotation_rad": [3], "translation_mm": [3]}, "baseline_mm",
+//    "camera_rms_px", "projector_rms_px", "views", "corners", "working_distance_mm",
+//    "camera_projection_px", "projector_projection_px", "depth_mm"}
+Json toJson(const RigUncertainty& uncertainty);
+RigUncertainty uncertaintyFromJson(JsonFields fields);
 
 // Each reads every field of the object and then finish()es it. Intrinsics are validated
 // (CameraIntrinsics::validate), poses must be rigid (Pose::isRigid), rigs pass RigModel::validate;

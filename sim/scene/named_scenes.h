@@ -7,7 +7,7 @@
 //   board            a checkerboard on a plane: cols=9 rows=7 square=15 margin=10 distance=400
 //                    tilt=0,0 views=1 arc=40
 //   board-session    a board capture session (sim/board_session.h): the board at the origin and
-//                    one view per pose; cols=9 rows=7 square=12 dark=0.3 light=0.85 margin=10
+//                    one view per pose; cols=11 rows=9 square=10 dark=0.3 light=0.85 margin=10
 //                    distance=400 poses=12
 //   part             a machined block on a table (world z up): steps, a chamfer, a through hole,
 //                    blind holes and a slot; views=8 elevation=45 (a full turntable)

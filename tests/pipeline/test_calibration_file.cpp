@@ -190,9 +190,9 @@ TEST_F(CalibrationFile, WrongFormatOrVersion) {
   EXPECT_CONTAINS(format, "format.json");
   EXPECT_CONTAINS(format, "gridscan-camera");
   const std::string version =
-      rigError(editedRig("version.json", [](auto& j) { j["version"] = 2; }));
+      rigError(editedRig("version.json", [](auto& j) { j["version"] = 3; }));
   EXPECT_CONTAINS(version, "version.json");
-  EXPECT_CONTAINS(version, "version 2");
+  EXPECT_CONTAINS(version, "version 3");
   const std::string none = rigError(editedRig("none.json", [](auto& j) { j.erase("format"); }));
   EXPECT_CONTAINS(none, "\"format\"");
 }
