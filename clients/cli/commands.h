@@ -5,6 +5,7 @@
 
 namespace gridscan::cli {
 
+void addCalibrateCommand(CLI::App& app);
 void addDecodeCommand(CLI::App& app);
 void addDevicesCommand(CLI::App& app);
 // Built with GRIDSCAN_WITH_SIMULATOR only.

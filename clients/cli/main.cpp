@@ -9,6 +9,7 @@
 int main(int argc, char** argv) {
   CLI::App app{"gridscan: areal 3D scanner tools"};
   app.require_subcommand(1);
+  gridscan::cli::addCalibrateCommand(app);
   gridscan::cli::addDecodeCommand(app);
   gridscan::cli::addDevicesCommand(app);
 #ifdef GRIDSCAN_WITH_SIMULATOR
