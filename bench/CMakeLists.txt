@@ -44,6 +44,10 @@ if(GRIDSCAN_BENCH_PEERS)
                         ${OPENCV_phase_unwrapping_LIBRARY})
 endif()
 
+# Suite `calib`: the rig calibration's solve against OpenCV's stereoCalibrate.
+add_executable(bench_calib calib/bench_calib.cpp ${PROJECT_SOURCE_DIR}/tests/calib/simulated_session.cpp)
+target_link_libraries(bench_calib PRIVATE gridscan_calib gridscan_sim gridscan_bench_report)
+
 # Suite `camera`: the Aravis backend streaming from gridscan-simcam against Aravis's own
 # arv-camera-test-0.8 on the same device. It starts its processes with the tests' ChildProcess.
 if(TARGET gridscan-simcam)
