@@ -39,8 +39,9 @@ std::string calibrationReport(const CalibrationResult& r,
                               const std::vector<BoardObservation>& views) {
   Text t;
   const RigUncertainty& u = *r.rig.uncertainty;
-  t.line("gridscan calibration: %d views, %d corners, %d iterations, cost %.6g -> %.6g", u.views,
-         u.corners, r.iterations, r.initial_cost, r.final_cost);
+  t.line(
+      "gridscan calibration: %d views, %d corners, %d iterations, last round's cost %.6g -> %.6g",
+      u.views, u.corners, r.iterations, r.initial_cost, r.final_cost);
   t.line("noise estimated from the residuals: camera %.4f px, projector %.4f px per coordinate",
          r.camera_sigma_px, r.projector_sigma_px);
   t.line("reprojection RMS (inliers): camera %.4f px, projector %.4f px", u.camera_rms_px,

@@ -268,7 +268,7 @@ CalibrationResult calibrateRig(const std::vector<BoardObservation>& all_views, i
     ceres::Solve(solver, problem.get(), &summary);
     if (!summary.IsSolutionUsable())
       throw Error("calibration: the bundle adjustment failed: " + summary.message);
-    if (round == 0) result.initial_cost = summary.initial_cost;
+    result.initial_cost = summary.initial_cost;
     result.final_cost = summary.final_cost;
     result.iterations += int(summary.iterations.size());
 

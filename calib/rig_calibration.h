@@ -63,7 +63,7 @@ struct CalibrationResult {
   std::vector<std::string> skipped;   // views not used, with the reason
   std::vector<Pose> board_to_camera;  // per view used
   int iterations = 0;
-  double initial_cost = 0, final_cost = 0;
+  double initial_cost = 0, final_cost = 0;  // of the last round, in its weights
   // 1-sigma radius over a grid of camera pixels (sample spacing `map_step` pixels, the first at
   // (0, 0)): the camera projection, the projector projection and the depth, all at the working
   // distance.

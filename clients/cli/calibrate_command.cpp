@@ -1,13 +1,16 @@
 // `gridscan calibrate solve FRAMES_DIR -o rig.json`: a board capture session on disk
 // (pipeline/io/board_session_file.h) to a calibrated gridscan-rig file with its uncertainty, a line
 // per solver iteration, and the text report printed and written beside the output
-// (<output>.report.txt). Capturing through the daemon is not here yet.
+// (<output>.report.txt), with the residual and depth-uncertainty images (calib/report_images.h)
+// as <output>.residuals.png and <output>.depth-sigma.png. Capturing through the daemon is not
+// here yet.
 #include <cstdio>
 #include <filesystem>
 #include <string>
 
 #include "calib/board_observation.h"
 #include "calib/calibration_report.h"
+#include "calib/report_images.h"
 #include "calib/rig_calibration.h"
 #include "clients/cli/commands.h"
 #include "pipeline/core/error.h"
@@ -63,11 +66,18 @@ void runSolve(const SolveOptions& o) {
   const calib::CalibrationResult result = calib::calibrateRig(
       views, camera_width, camera_height, projector_width, projector_height, options);
   const std::string report = calib::calibrationReport(result, views);
+  if (o.out.has_parent_path()) std::filesystem::create_directories(o.out.parent_path());
   saveRig(o.out, result.rig);
   std::filesystem::path report_path = o.out;
   report_path += ".report.txt";
   writeFileAtomically(report_path, report);
-  std::printf("\n%s\nwrote %s and %s\n", report.c_str(), o.out.c_str(), report_path.c_str());
+  std::filesystem::path residuals = o.out, uncertainty = o.out;
+  residuals += ".residuals.png";
+  uncertainty += ".depth-sigma.png";
+  calib::writeResidualImage(residuals, result, index.board.corners_x * index.board.corners_y);
+  calib::writeUncertaintyImage(uncertainty, result);
+  std::printf("\n%s\nwrote %s, %s, %s and %s\n", report.c_str(), o.out.c_str(), report_path.c_str(),
+              residuals.c_str(), uncertainty.c_str());
 }
 
 }  // namespace
