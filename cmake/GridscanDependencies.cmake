@@ -7,6 +7,12 @@ find_package(ZLIB REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+# gridscand: its config (toml11, header-only), its protocol (libzmq with the cppzmq headers) and
+# sd_notify (libsystemd).
+find_path(TOML11_INCLUDE_DIR toml.hpp REQUIRED)
+pkg_check_modules(ZMQ REQUIRED IMPORTED_TARGET libzmq)
+find_path(CPPZMQ_INCLUDE_DIR zmq.hpp REQUIRED)
+pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 
 # Debian ships OpenCV's CMake config only with libopencv-dev, which drags in contrib (a benchmark
 # peer). So the modules we use are found one by one.

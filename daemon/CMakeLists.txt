@@ -1,1 +1,2 @@
 add_subdirectory(acquisition)
+add_subdirectory(config)
