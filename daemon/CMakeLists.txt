@@ -1,2 +1,3 @@
 add_subdirectory(acquisition)
 add_subdirectory(config)
+add_subdirectory(store)

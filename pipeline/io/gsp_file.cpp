@@ -3,6 +3,7 @@
 #include <array>
 #include <cstring>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "pipeline/core/error.h"
@@ -68,11 +69,37 @@ std::vector<std::span<const std::uint8_t>> split(const GspHeader& header,
   return channels;
 }
 
+// The checked header of an open file, which is left at its first payload byte.
+GspHeader readHeader(InputFile& file, std::uint64_t& payload_bytes,
+                     std::string* text_out = nullptr) {
+  const std::string& what = file.name();
+  if (file.size() < kGspPreambleBytes)
+    throw Error(what + ": " + std::to_string(file.size()) + " bytes, too short for a .gsp file");
+  Preamble preamble;
+  file.read(preamble.data(), preamble.size());
+  const std::uint32_t length = headerLength(preamble, file.size(), what);
+  std::string text(length, '\0');
+  file.read(text.data(), text.size());
+  payload_bytes = file.size() - kGspPreambleBytes - length;
+  GspHeader header = parseHeader(preamble, text, payload_bytes, what);
+  if (text_out) *text_out = std::move(text);
+  return header;
+}
+
 }  // namespace
 
 void writePatchFile(const std::filesystem::path& path, const DepthPatch& patch,
                     const GspOptions& options) {
-  const EncodedPatch encoded = encodePatch(patch, options);
+  writeEncodedPatchFile(path, encodePatch(patch, options));
+}
+
+std::uint64_t encodedPatchFileBytes(const EncodedPatch& encoded) {
+  std::uint64_t bytes = kGspPreambleBytes + encoded.header.size();
+  for (const std::vector<std::uint8_t>& channel : encoded.channels) bytes += channel.size();
+  return bytes;
+}
+
+void writeEncodedPatchFile(const std::filesystem::path& path, const EncodedPatch& encoded) {
   Preamble preamble;
   std::memcpy(preamble.data(), kMagic, sizeof kMagic);
   writeU32(preamble.data() + 4, std::uint32_t(encoded.header.size()));
@@ -84,18 +111,29 @@ void writePatchFile(const std::filesystem::path& path, const DepthPatch& patch,
   writeFileAtomically(path, parts);
 }
 
+GspHeader readPatchFileHeader(const std::filesystem::path& path) {
+  InputFile file(path);
+  std::uint64_t payload_bytes = 0;
+  return readHeader(file, payload_bytes);
+}
+
+EncodedPatch readEncodedPatchFile(const std::filesystem::path& path) {
+  InputFile file(path);
+  std::uint64_t payload_bytes = 0;
+  EncodedPatch encoded;
+  const GspHeader header = readHeader(file, payload_bytes, &encoded.header);
+  for (const GspChannel& channel : header.channels) {
+    encoded.channels.emplace_back(channel.bytes);
+    file.read(encoded.channels.back().data(), channel.bytes);
+  }
+  return encoded;
+}
+
 DepthPatch readPatchFile(const std::filesystem::path& path) {
   InputFile file(path);
   const std::string& what = file.name();
-  if (file.size() < kGspPreambleBytes)
-    throw Error(what + ": " + std::to_string(file.size()) + " bytes, too short for a .gsp file");
-  Preamble preamble;
-  file.read(preamble.data(), preamble.size());
-  const std::uint32_t length = headerLength(preamble, file.size(), what);
-  std::string text(length, '\0');
-  file.read(text.data(), text.size());
-  const std::uint64_t payload_bytes = file.size() - kGspPreambleBytes - length;
-  const GspHeader header = parseHeader(preamble, text, payload_bytes, what);
+  std::uint64_t payload_bytes = 0;
+  const GspHeader header = readHeader(file, payload_bytes);
   std::vector<std::uint8_t> payload(payload_bytes);
   file.read(payload.data(), payload.size());
   return decodePatch(header, split(header, payload), what);

@@ -24,10 +24,25 @@ inline constexpr std::size_t kGspPreambleBytes = 12;
 void writePatchFile(const std::filesystem::path& path, const DepthPatch& patch,
                     const GspOptions& options = {});
 
+// The same for a patch already encoded (encodePatch), e.g. one that also goes on the wire.
+void writeEncodedPatchFile(const std::filesystem::path& path, const EncodedPatch& encoded);
+// The size of that file: the preamble, the header and the payloads.
+std::uint64_t encodedPatchFileBytes(const EncodedPatch& encoded);
+
 // Throws gridscan::Error naming the path and what is wrong. Reads the preamble and header first and
 // checks that the payload sizes they declare add up to exactly the rest of the file before reading
 // (or allocating for) the payloads.
 DepthPatch readPatchFile(const std::filesystem::path& path);
+
+// The header alone, checked as readPatchFile checks it (preamble, header checksum, and that the
+// channels' sizes add up to exactly the rest of the file), without reading the payloads: what a
+// store lists its files by.
+GspHeader readPatchFileHeader(const std::filesystem::path& path);
+
+// The file's header and stored payloads as they are, for sending on the wire without decoding;
+// checked as readPatchFileHeader checks it. The payloads' own checksums are the reader's to check
+// (decodePatch does).
+EncodedPatch readEncodedPatchFile(const std::filesystem::path& path);
 
 // The same from a file's bytes in memory; `what` names them in errors.
 DepthPatch readPatchBuffer(std::span<const std::uint8_t> file, std::string_view what);

@@ -1,0 +1,195 @@
+#include "daemon/store/patch_store.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cstdio>
+#include <system_error>
+#include <utility>
+
+#include "pipeline/core/error.h"
+#include "pipeline/io/file_io.h"
+#include "pipeline/io/gsp_file.h"
+
+namespace gridscan::daemon {
+namespace {
+
+constexpr int kIdDigits = 12;
+// The highest id given out, so that a restart never gives it again.
+constexpr const char* kLastIdFile = "last_id";
+
+std::string channelName(GspChannel::Name name) {
+  switch (name) {
+    case GspChannel::Name::Depth:
+      return "depth";
+    case GspChannel::Name::Confidence:
+      return "confidence";
+    case GspChannel::Name::Texture:
+      return "texture";
+  }
+  return "?";
+}
+
+StoredPatch entryOf(const GspHeader& header, std::uint64_t bytes) {
+  StoredPatch p;
+  p.id = header.metadata.patch_id;
+  p.metadata = header.metadata;
+  p.width = header.camera.width;
+  p.height = header.camera.height;
+  p.valid_count = header.valid_count;
+  for (const GspChannel& c : header.channels) p.channels.push_back(channelName(c.name));
+  p.bytes = bytes;
+  return p;
+}
+
+// The id a spool file's name gives, or nullopt for a name that is not <12 digits>.gsp.
+std::optional<std::uint64_t> idOfName(const std::string& name) {
+  if (name.size() != kIdDigits + 4 || !name.ends_with(".gsp")) return std::nullopt;
+  std::uint64_t id = 0;
+  const auto [end, ec] = std::from_chars(name.data(), name.data() + kIdDigits, id);
+  if (ec != std::errc() || end != name.data() + kIdDigits) return std::nullopt;
+  return id;
+}
+
+}  // namespace
+
+PatchStore::PatchStore(std::filesystem::path directory, StoreLimits limits)
+    : directory_(std::move(directory)), limits_(limits) {
+  std::error_code ec;
+  std::filesystem::create_directories(directory_, ec);
+  if (ec) throw Error(directory_.string() + ": cannot create the store directory: " + ec.message());
+  std::filesystem::directory_iterator it(directory_, ec);
+  if (ec) throw Error(directory_.string() + ": cannot read the store directory: " + ec.message());
+  for (const auto& entry : it) {
+    const std::string name = entry.path().filename().string();
+    // StagedFile's temporaries (.<name>.tmp-<pid>-<n>): a writer killed before its rename.
+    if (name.starts_with(".") && name.find(".tmp-") != std::string::npos) {
+      std::filesystem::remove(entry.path(), ec);
+      continue;
+    }
+    if (!name.ends_with(".gsp")) continue;
+    try {
+      const GspHeader header = readPatchFileHeader(entry.path());
+      const std::optional<std::uint64_t> id = idOfName(name);
+      if (!id || *id != header.metadata.patch_id)
+        throw Error(entry.path().string() + ": its patch_id " +
+                    std::to_string(header.metadata.patch_id) + " is not its name's");
+      patches_.push_back(entryOf(header, entry.file_size()));
+    } catch (const Error& e) {
+      problems_.emplace_back(e.what());
+    } catch (const std::filesystem::filesystem_error& e) {
+      problems_.emplace_back(entry.path().string() + ": " + e.what());
+    }
+  }
+  std::sort(patches_.begin(), patches_.end(),
+            [](const StoredPatch& a, const StoredPatch& b) { return a.id < b.id; });
+  for (const StoredPatch& p : patches_) bytes_ += p.bytes;
+  if (!patches_.empty()) next_id_ = patches_.back().id + 1;
+  // Ids are never reused, even after the newest patches were deleted: a client may hold one.
+  const std::filesystem::path last = directory_ / kLastIdFile;
+  if (std::filesystem::exists(last, ec)) {
+    const std::string text = readFile(last, 64, "a last-id file");
+    std::uint64_t id = 0;
+    const auto [end, parse_ec] = std::from_chars(text.data(), text.data() + text.size(), id);
+    if (parse_ec != std::errc() || (end != text.data() + text.size() && *end != '\n'))
+      throw Error(last.string() + ": not a patch id (" + text + ")");
+    next_id_ = std::max(next_id_, id + 1);
+  }
+}
+
+std::filesystem::path PatchStore::pathOf(std::uint64_t id) const {
+  char name[kIdDigits + 8];
+  std::snprintf(name, sizeof name, "%012llu.gsp", static_cast<unsigned long long>(id));
+  return directory_ / name;
+}
+
+AddResult PatchStore::add(DepthPatch patch, const GspOptions& options) {
+  std::lock_guard lock(mutex_);
+  const std::uint64_t id = next_id_;
+  patch.metadata().patch_id = id;
+  AddResult result;
+  result.encoded = encodePatch(patch, options);
+  const std::uint64_t bytes = encodedPatchFileBytes(result.encoded);
+  if (bytes > limits_.max_bytes)
+    throw Error("patch of scan " + std::to_string(patch.metadata().scan_id) + " view " +
+                std::to_string(patch.metadata().view) + ": " + std::to_string(bytes) +
+                " bytes, more than the store's bound of " + std::to_string(limits_.max_bytes) +
+                " (store.max_bytes)");
+  writeFileAtomically(directory_ / kLastIdFile, std::to_string(id) + "\n");
+  writeEncodedPatchFile(pathOf(id), result.encoded);
+  result.patch = entryOf(parseGspHeader(result.encoded.header, "the patch just encoded"), bytes);
+  patches_.push_back(result.patch);
+  bytes_ += bytes;
+  next_id_ = id + 1;
+  result.removed = applyRetention();
+  return result;
+}
+
+std::vector<std::uint64_t> PatchStore::applyRetention() {
+  std::vector<std::uint64_t> removed;
+  while (patches_.size() > 1 &&
+         (bytes_ > limits_.max_bytes || patches_.size() > limits_.max_patches)) {
+    removed.push_back(patches_.front().id);
+    erase(0);
+  }
+  return removed;
+}
+
+void PatchStore::erase(std::size_t index) {
+  const std::uint64_t id = patches_[index].id;
+  bytes_ -= patches_[index].bytes;
+  patches_.erase(patches_.begin() + std::ptrdiff_t(index));
+  std::error_code ec;
+  std::filesystem::remove(pathOf(id), ec);
+  syncDirectory(directory_);
+}
+
+std::vector<StoredPatch> PatchStore::list() const {
+  std::lock_guard lock(mutex_);
+  return patches_;
+}
+
+std::optional<StoredPatch> PatchStore::find(std::uint64_t id) const {
+  std::lock_guard lock(mutex_);
+  const auto it = std::lower_bound(patches_.begin(), patches_.end(), id,
+                                   [](const StoredPatch& p, std::uint64_t i) { return p.id < i; });
+  if (it == patches_.end() || it->id != id) return std::nullopt;
+  return *it;
+}
+
+// Reads outside the lock, so that a large read does not hold up the acquisition; a patch removed
+// meanwhile is then simply not found.
+std::optional<DepthPatch> PatchStore::read(std::uint64_t id) const {
+  if (!find(id)) return std::nullopt;
+  std::error_code ec;
+  if (!std::filesystem::exists(pathOf(id), ec)) return std::nullopt;
+  return readPatchFile(pathOf(id));
+}
+
+std::optional<EncodedPatch> PatchStore::readEncoded(std::uint64_t id) const {
+  if (!find(id)) return std::nullopt;
+  std::error_code ec;
+  if (!std::filesystem::exists(pathOf(id), ec)) return std::nullopt;
+  return readEncodedPatchFile(pathOf(id));
+}
+
+bool PatchStore::remove(std::uint64_t id) {
+  std::lock_guard lock(mutex_);
+  for (std::size_t i = 0; i < patches_.size(); ++i)
+    if (patches_[i].id == id) {
+      erase(i);
+      return true;
+    }
+  return false;
+}
+
+std::uint64_t PatchStore::bytes() const {
+  std::lock_guard lock(mutex_);
+  return bytes_;
+}
+
+std::size_t PatchStore::count() const {
+  std::lock_guard lock(mutex_);
+  return patches_.size();
+}
+
+}  // namespace gridscan::daemon
