@@ -24,3 +24,17 @@ function(gridscan_link_backends target)
     target_link_libraries(${target} PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,${backend}>")
   endforeach()
 endfunction()
+
+# gridscan_link_hardware_backends(<target>): every hardware backend this configuration builds,
+# for the programs that open whatever device a user names (gridscan, gridscand).
+function(gridscan_link_hardware_backends target)
+  if(GRIDSCAN_WITH_ARAVIS)
+    gridscan_link_backends(${target} gridscan_camera_aravis)
+  endif()
+  if(GRIDSCAN_WITH_V4L2)
+    gridscan_link_backends(${target} gridscan_camera_v4l2)
+  endif()
+  if(GRIDSCAN_WITH_GPIO)
+    gridscan_link_backends(${target} gridscan_projector_gpio)
+  endif()
+endfunction()

@@ -1,3 +1,5 @@
 add_subdirectory(acquisition)
 add_subdirectory(config)
 add_subdirectory(store)
+add_subdirectory(server)
+add_subdirectory(gridscand)

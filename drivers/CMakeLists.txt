@@ -1,6 +1,7 @@
 # The Camera and Projector interfaces, the frame types and the factory: no backend's library. Each
 # backend is a folder of its own below, behind an option (docs/architecture.md: adding one).
-add_library(gridscan_drivers STATIC camera.cpp camera_config.cpp factory.cpp projector.cpp)
+add_library(gridscan_drivers STATIC camera.cpp camera_config.cpp factory.cpp projector.cpp
+                                    simulation.cpp stage.cpp)
 target_link_libraries(gridscan_drivers PUBLIC gridscan_pipeline)
 
 gridscan_optional_feature(GRIDSCAN_WITH_ARAVIS

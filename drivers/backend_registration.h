@@ -15,6 +15,7 @@
 #include "drivers/device_context.h"
 #include "drivers/factory.h"
 #include "drivers/projector.h"
+#include "drivers/stage.h"
 
 namespace gridscan::drivers {
 
@@ -24,6 +25,8 @@ using CameraMaker = std::unique_ptr<Camera> (*)(std::string_view argument,
                                                 const DeviceContext& context);
 using ProjectorMaker = std::unique_ptr<Projector> (*)(std::string_view argument,
                                                       const DeviceContext& context);
+using StageMaker = std::unique_ptr<Stage> (*)(std::string_view argument,
+                                              const DeviceContext& context);
 
 // The cameras the backend finds attached now; throws gridscan::Error when it cannot look.
 using CameraLister = std::vector<CameraInfo> (*)(const DeviceContext& context);
@@ -36,6 +39,9 @@ struct CameraRegistration {
 };
 struct ProjectorRegistration {
   ProjectorRegistration(std::string_view name, ProjectorMaker make);
+};
+struct StageRegistration {
+  StageRegistration(std::string_view name, StageMaker make);
 };
 
 }  // namespace gridscan::drivers

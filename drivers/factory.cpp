@@ -72,12 +72,20 @@ ProjectorRegistration::ProjectorRegistration(std::string_view name, ProjectorMak
   add("projector", name, make);
 }
 
+StageRegistration::StageRegistration(std::string_view name, StageMaker make) {
+  add("stage", name, make);
+}
+
 std::unique_ptr<Camera> makeCamera(std::string_view uri, const DeviceContext& context) {
   return make<CameraMaker>("camera", uri, context);
 }
 
 std::unique_ptr<Projector> makeProjector(std::string_view uri, const DeviceContext& context) {
   return make<ProjectorMaker>("projector", uri, context);
+}
+
+std::unique_ptr<Stage> makeStage(std::string_view uri, const DeviceContext& context) {
+  return make<StageMaker>("stage", uri, context);
 }
 
 CameraListing listCameras(const DeviceContext& context) {
@@ -99,6 +107,10 @@ std::vector<std::string> cameraBackends() {
 
 std::vector<std::string> projectorBackends() {
   return names<ProjectorMaker>();
+}
+
+std::vector<std::string> stageBackends() {
+  return names<StageMaker>();
 }
 
 }  // namespace gridscan::drivers

@@ -17,6 +17,8 @@
 //                                           <line> is <chip>:<offset> or a line name; options:
 //                                           active-low, width=, period=, input=<line>,
 //                                           input-active-low (drivers/projector/gpio/gpio_uri.h)
+//   stages      sim                         the simulated turntable: turns the scene that the
+//                                           context's projector (a simulated one) lights
 #pragma once
 
 #include <memory>
@@ -27,6 +29,7 @@
 #include "drivers/camera.h"
 #include "drivers/device_context.h"
 #include "drivers/projector.h"
+#include "drivers/stage.h"
 
 namespace gridscan::drivers {
 
@@ -34,6 +37,7 @@ namespace gridscan::drivers {
 // argument, or the backend's own failure to open the device.
 std::unique_ptr<Camera> makeCamera(std::string_view uri, const DeviceContext& context = {});
 std::unique_ptr<Projector> makeProjector(std::string_view uri, const DeviceContext& context = {});
+std::unique_ptr<Stage> makeStage(std::string_view uri, const DeviceContext& context = {});
 
 // A camera that a backend found attached, as `gridscan devices` lists it.
 struct CameraInfo {
@@ -56,5 +60,6 @@ CameraListing listCameras(const DeviceContext& context = {});
 // The backends built into this program, by name, sorted.
 std::vector<std::string> cameraBackends();
 std::vector<std::string> projectorBackends();
+std::vector<std::string> stageBackends();
 
 }  // namespace gridscan::drivers

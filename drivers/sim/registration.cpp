@@ -1,5 +1,5 @@
-// The simulated devices' factory entries: "sim" for the in-process camera and projector on the
-// context's virtual rig, "simcam:<address>[:<port>]" for the projector of a gridscan-simcam
+// The simulated devices' factory entries: "sim" for the in-process camera, projector and stage on
+// the context's virtual rig, "simcam:<address>[:<port>]" for the projector of a gridscan-simcam
 // process.
 #include <charconv>
 #include <memory>
@@ -10,6 +10,7 @@
 #include "drivers/backend_registration.h"
 #include "drivers/sim/simulated_camera.h"
 #include "drivers/sim/simulated_projector.h"
+#include "drivers/sim/simulated_stage.h"
 #include "pipeline/core/error.h"
 #include "sim/virtual_rig/control_protocol.h"
 #include "sim/virtual_rig/remote_screen.h"
@@ -73,9 +74,22 @@ std::unique_ptr<Projector> makeSimcamProjector(std::string_view argument, const 
   }
 }
 
+std::unique_ptr<Stage> makeSimulatedStage(std::string_view argument, const DeviceContext& context) {
+  if (!argument.empty())
+    throw Error("stage 'sim:" + std::string(argument) + "': the simulated stage takes no argument");
+  auto* projector = dynamic_cast<SimulatedProjector*>(context.projector);
+  if (!projector || !context.virtual_rig)
+    throw Error(
+        "stage 'sim': it turns the in-process simulated scene, so the projector must be 'sim' "
+        "(DeviceContext::projector and virtual_rig)");
+  return std::make_unique<SimulatedStage>("sim", *projector,
+                                          context.virtual_rig->imager().scene().views);
+}
+
 const CameraRegistration kCamera{"sim", makeSimulatedCamera, listSimulatedCameras};
 const ProjectorRegistration kProjector{"sim", makeSimulatedProjector};
 const ProjectorRegistration kSimcamProjector{"simcam", makeSimcamProjector};
+const StageRegistration kStage{"sim", makeSimulatedStage};
 
 }  // namespace
 }  // namespace gridscan::drivers

@@ -38,6 +38,7 @@ class Imager {
   int height() const { return rig_.camera.intrinsics.height; }
   int viewCount() const { return int(scene_.views.size()); }
   const RigSpec& rig() const { return rig_; }
+  const Scene& scene() const { return scene_; }
 
   // Ray-casts `view` now unless it was, so that no frame waits for it (gridscan::Error for a view
   // the scene lacks). render() casts a view not prepared on first use.

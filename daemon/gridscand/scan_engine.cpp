@@ -1,0 +1,288 @@
+#include "daemon/gridscand/scan_engine.h"
+
+#include <chrono>
+#include <cstdio>
+#include <utility>
+
+#include "daemon/server/protocol.h"
+#include "pipeline/core/error.h"
+
+namespace gridscan::daemon {
+namespace {
+
+using nlohmann::json;
+using protocol::Failure;
+
+// A frame set waiting for the decoder: one, so that capture runs at most one view ahead.
+constexpr std::size_t kQueuedViews = 1;
+
+acquisition::ScanOptions scanOptions(const ScanConfig& config) {
+  acquisition::ScanOptions options;
+  options.capture.frame_timeout = std::chrono::milliseconds(config.frame_timeout_ms);
+  options.decode.threads = config.decode_threads;
+  return options;
+}
+
+json scanJson(const auto& s) {
+  return {{"id", s.id},         {"views", s.views},         {"captured", s.captured},
+          {"stored", s.stored}, {"cancelled", s.cancelled}, {"failed", s.failed}};
+}
+
+}  // namespace
+
+ScanEngine::ScanEngine(Rig& rig, PatchStore& store, StreamPublisher& stream, Notifier& notifier,
+                       const ScanConfig& config, json endpoints)
+    : rig_(rig),
+      store_(store),
+      stream_(stream),
+      notifier_(notifier),
+      config_(config),
+      endpoints_(std::move(endpoints)),
+      scanner_(*rig.projector, *rig.camera, rig.model, rig.sequence, scanOptions(config)) {
+  // Scan ids go on from the store's, so that a restart does not give a stored scan's id again.
+  for (const StoredPatch& p : store_.list())
+    next_scan_id_ = std::max(next_scan_id_, p.metadata.scan_id + 1);
+  devices_ = devicesSnapshot();
+  acquisition_ = std::thread([this] { acquisitionLoop(); });
+  decoder_ = std::thread([this] { decodeLoop(); });
+}
+
+ScanEngine::~ScanEngine() {
+  stop();
+}
+
+void ScanEngine::stop() {
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+    if (scan_) scan_->cancelled = true;
+  }
+  wake_.notify_all();
+  queue_cv_.notify_all();
+  if (acquisition_.joinable()) acquisition_.join();
+  if (decoder_.joinable()) decoder_.join();
+}
+
+json ScanEngine::devicesSnapshot() const {
+  const drivers::CameraConfig& c = rig_.camera->config();
+  json stage = nullptr;
+  if (rig_.stage) stage = {{"uri", rig_.stage->id()}, {"position_deg", rig_.stage->position()}};
+  return {{"camera",
+           {{"uri", rig_.camera->id()},
+            {"width", c.width},
+            {"height", c.height},
+            {"pixel_format", std::string(pixelFormatName(c.pixel_format))},
+            {"exposure_us", c.exposure_us},
+            {"trigger_mode", std::string(drivers::triggerModeName(c.trigger_mode))}}},
+          {"projector",
+           {{"uri", rig_.projector->id()},
+            {"width", rig_.model.projector.intrinsics.width},
+            {"height", rig_.model.projector.intrinsics.height}}},
+          {"stage", stage},
+          {"calibration", rig_.model_source},
+          {"pattern", rig_.sequence.text()},
+          {"patterns", rig_.sequence.count()}};
+}
+
+json ScanEngine::devices() const {
+  std::lock_guard lock(mutex_);
+  return devices_;
+}
+
+json ScanEngine::status() const {
+  std::lock_guard lock(mutex_);
+  return {{"state", scan_ ? "scanning" : "idle"},
+          {"scan", scan_ ? scanJson(*scan_) : json(nullptr)},
+          {"last_scan", last_scan_ ? scanJson(*last_scan_) : json(nullptr)},
+          {"scans", scans_},
+          {"errors", errors_},
+          {"last_error", last_error_},
+          {"published", stream_.sent()},
+          {"store",
+           {{"directory", store_.directory().string()},
+            {"patches", store_.count()},
+            {"bytes", store_.bytes()},
+            {"max_bytes", store_.limits().max_bytes},
+            {"max_patches", store_.limits().max_patches}}},
+          {"endpoints", endpoints_}};
+}
+
+std::uint64_t ScanEngine::startScan(const ScanRequest& request) {
+  Job job;
+  job.views = request.views.value_or(config_.views);
+  job.exposure_us = request.exposure_us.value_or(config_.exposure_us);
+  if (job.views > 1 && !rig_.stage)
+    throw Failure(protocol::code::kBadArgument,
+                  "scan: " + std::to_string(job.views) +
+                      " views need a stage, and this rig has none (devices.stage)");
+  std::uint64_t id = 0;
+  {
+    std::lock_guard lock(mutex_);
+    if (scan_)
+      throw Failure(protocol::code::kBusy,
+                    "scan: scan " + std::to_string(scan_->id) + " is running (view " +
+                        std::to_string(scan_->captured) + " of " + std::to_string(scan_->views) +
+                        "); cancel it or wait for its scan_done");
+    if (stopping_) throw Failure(protocol::code::kBusy, "scan: the daemon is stopping");
+    id = job.scan_id = next_scan_id_++;
+    scan_ = ScanState{.id = id, .views = job.views};
+    job_ = job;
+    ++scans_;
+  }
+  wake_.notify_all();
+  return id;
+}
+
+std::uint64_t ScanEngine::cancelScan() {
+  std::lock_guard lock(mutex_);
+  if (!scan_) throw Failure(protocol::code::kNotScanning, "cancel: no scan is running");
+  scan_->cancelled = true;
+  return scan_->id;
+}
+
+std::string ScanEngine::statusLine() const {
+  const std::string stored = std::to_string(store_.count()) + " patches stored";
+  if (!scan_) return "idle, " + stored;
+  return "scan " + std::to_string(scan_->id) + ": " + std::to_string(scan_->captured) + " of " +
+         std::to_string(scan_->views) + " views captured, " + stored;
+}
+
+void ScanEngine::acquisitionLoop() {
+  for (;;) {
+    std::optional<Job> job;
+    {
+      std::unique_lock lock(mutex_);
+      const auto ready = [&] { return stopping_ || job_.has_value(); };
+      if (const auto period = notifier_.watchdogPeriod())
+        wake_.wait_for(lock, *period, ready);
+      else
+        wake_.wait(lock, ready);
+      if (stopping_ && !job_) break;
+      job = std::exchange(job_, std::nullopt);
+    }
+    notifier_.watchdog();
+    if (job) runScan(*job);
+  }
+  push(endOf(0));  // scan 0: the decode thread's signal to finish
+}
+
+void ScanEngine::runScan(const Job& job) {
+  stream_.publishEvent({{"event", "scan_started"}, {"scan_id", job.scan_id}, {"views", job.views}});
+  {
+    std::lock_guard lock(mutex_);
+    notifier_.status(statusLine());
+  }
+  try {
+    drivers::CameraConfig camera = rig_.camera->config();
+    if (camera.exposure_us != job.exposure_us) {
+      camera.exposure_us = job.exposure_us;
+      rig_.camera->configure(camera);
+    }
+    for (int view = 0; view < job.views; ++view) {
+      {
+        std::lock_guard lock(mutex_);
+        if (scan_->cancelled) break;
+      }
+      if (rig_.stage) rig_.stage->moveTo(360.0 * view / job.views);
+      PatchMetadata metadata;
+      metadata.scan_id = job.scan_id;
+      metadata.view = std::uint32_t(view);
+      DecodeItem item;
+      item.scan_id = job.scan_id;
+      item.view = std::uint32_t(view);
+      item.frames = scanner_.capture(metadata);
+      if (rig_.stage) item.pose = rig_.stage->poseGuess();
+      push(std::move(item));
+      {
+        std::lock_guard lock(mutex_);
+        ++scan_->captured;
+        devices_ = devicesSnapshot();
+        notifier_.status(statusLine());
+      }
+      notifier_.watchdog();
+    }
+  } catch (const Error& e) {
+    fail(job.scan_id, std::nullopt, "device_error", e.what());
+  }
+  push(endOf(job.scan_id));
+}
+
+ScanEngine::DecodeItem ScanEngine::endOf(std::uint64_t scan_id) {
+  DecodeItem item;
+  item.scan_id = scan_id;
+  item.end = true;
+  return item;
+}
+
+void ScanEngine::push(DecodeItem item) {
+  std::unique_lock lock(mutex_);
+  // An end marker never waits: the decoder takes items in order, so it cannot overtake a view.
+  if (!item.end) queue_cv_.wait(lock, [&] { return queue_.size() < kQueuedViews; });
+  queue_.push_back(std::move(item));
+  queue_cv_.notify_all();
+}
+
+void ScanEngine::decodeLoop() {
+  for (;;) {
+    DecodeItem item;
+    {
+      std::unique_lock lock(mutex_);
+      queue_cv_.wait(lock, [&] { return !queue_.empty(); });
+      item = std::move(queue_.front());
+      queue_.pop_front();
+      queue_cv_.notify_all();
+    }
+    if (item.end && item.scan_id == 0) return;
+    if (!item.end) {
+      decodeView(item);
+      continue;
+    }
+    std::lock_guard lock(mutex_);
+    const ScanState done = *scan_;
+    stream_.publishEvent({{"event", "scan_done"},
+                          {"scan_id", done.id},
+                          {"views", done.views},
+                          {"stored", done.stored},
+                          {"cancelled", done.cancelled},
+                          {"failed", done.failed}});
+    last_scan_ = done;
+    scan_.reset();
+    notifier_.status(statusLine());
+  }
+}
+
+void ScanEngine::decodeView(DecodeItem& item) {
+  try {
+    DepthPatch patch = scanner_.decode(item.frames);
+    if (item.pose) patch.setPose(*item.pose);
+    const AddResult added = store_.add(std::move(patch));
+    stream_.publishPatch(added.encoded);
+    json event = {{"event", "view_done"},
+                  {"scan_id", item.scan_id},
+                  {"view", item.view},
+                  {"patch_id", added.patch.id},
+                  {"valid_count", added.patch.valid_count}};
+    if (!added.removed.empty()) event["removed"] = added.removed;
+    stream_.publishEvent(event);
+    std::lock_guard lock(mutex_);
+    ++scan_->stored;
+    notifier_.status(statusLine());
+  } catch (const Error& e) {
+    fail(item.scan_id, item.view, "view_error", e.what());
+  }
+}
+
+void ScanEngine::fail(std::uint64_t scan_id, std::optional<std::uint32_t> view,
+                      std::string_view code, const std::string& message) {
+  std::fprintf(stderr, "gridscand: scan %llu: %s\n", static_cast<unsigned long long>(scan_id),
+               message.c_str());
+  json event = {{"event", "error"}, {"scan_id", scan_id}, {"code", code}, {"message", message}};
+  if (view) event["view"] = *view;
+  stream_.publishEvent(event);
+  std::lock_guard lock(mutex_);
+  ++errors_;
+  last_error_ = message;
+  if (scan_ && scan_->id == scan_id) scan_->failed = true;
+}
+
+}  // namespace gridscan::daemon

@@ -1,0 +1,103 @@
+// ScanEngine: runs scans on the rig. Two threads: the acquisition loop moves the stage and
+// captures each view (the acquisition library), and hands its frame set to the decode thread
+// through a queue of one, so that the next view is captured while the last one decodes; the
+// decode thread makes the patch, stores it and publishes it. One scan at a time.
+//
+// The acquisition loop is what systemd's watchdog watches: it sends WATCHDOG=1 after each view and
+// while idle, so a capture that hangs stops the keep-alives.
+#pragma once
+
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <thread>
+
+#include "daemon/acquisition/view_scanner.h"
+#include "daemon/config/daemon_config.h"
+#include "daemon/gridscand/notifier.h"
+#include "daemon/gridscand/rig.h"
+#include "daemon/server/control_handler.h"
+#include "daemon/server/stream_publisher.h"
+#include "daemon/store/patch_store.h"
+
+namespace gridscan::daemon {
+
+class ScanEngine final : public Scanner {
+ public:
+  // All borrowed; they must outlive the engine. `endpoints` goes into status as it is.
+  ScanEngine(Rig& rig, PatchStore& store, StreamPublisher& stream, Notifier& notifier,
+             const ScanConfig& config, nlohmann::json endpoints);
+  ~ScanEngine() override;
+
+  nlohmann::json status() const override;
+  nlohmann::json devices() const override;
+  std::uint64_t startScan(const ScanRequest& request) override;
+  std::uint64_t cancelScan() override;
+
+  // Cancels a running scan, lets the view in hand be decoded and stored, and joins the threads.
+  void stop();
+
+ private:
+  struct Job {
+    std::uint64_t scan_id = 0;
+    int views = 1;
+    double exposure_us = 0;
+  };
+  struct ScanState {
+    std::uint64_t id = 0;
+    int views = 0;
+    int captured = 0;
+    int stored = 0;
+    bool cancelled = false;
+    bool failed = false;
+  };
+  // A captured view for the decode thread, or (end) the end of a scan.
+  struct DecodeItem {
+    std::uint64_t scan_id = 0;
+    std::uint32_t view = 0;
+    FrameSet frames;
+    std::optional<Pose> pose;
+    bool end = false;
+  };
+
+  void acquisitionLoop();
+  void decodeLoop();
+  void runScan(const Job& job);
+  void decodeView(DecodeItem& item);
+  void push(DecodeItem item);
+  static DecodeItem endOf(std::uint64_t scan_id);
+  void fail(std::uint64_t scan_id, std::optional<std::uint32_t> view, std::string_view code,
+            const std::string& message);
+  // With mutex_ held.
+  std::string statusLine() const;
+  nlohmann::json devicesSnapshot() const;
+
+  Rig& rig_;
+  PatchStore& store_;
+  StreamPublisher& stream_;
+  Notifier& notifier_;
+  ScanConfig config_;
+  nlohmann::json endpoints_;
+  acquisition::ViewScanner scanner_;
+
+  mutable std::mutex mutex_;
+  std::condition_variable wake_;      // the acquisition loop: a job or stop
+  std::condition_variable queue_cv_;  // the decode queue changed
+  std::optional<Job> job_;
+  std::optional<ScanState> scan_;  // from startScan until its last patch is stored
+  std::optional<ScanState> last_scan_;
+  std::deque<DecodeItem> queue_;
+  std::uint64_t next_scan_id_ = 1;
+  std::uint64_t scans_ = 0;
+  std::uint64_t errors_ = 0;
+  std::string last_error_;
+  nlohmann::json devices_;
+  bool stopping_ = false;
+  std::thread acquisition_;
+  std::thread decoder_;
+};
+
+}  // namespace gridscan::daemon
