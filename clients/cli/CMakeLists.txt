@@ -2,9 +2,10 @@
 # come with GRIDSCAN_WITH_SIMULATOR; without it the program carries no ray tracer. It links every
 # camera backend this configuration builds, so that `gridscan devices` lists what they find, and
 # every projector backend.
-add_executable(gridscan main.cpp decode_command.cpp decode_summary.cpp devices_command.cpp)
-target_link_libraries(gridscan PRIVATE gridscan_pipeline gridscan_drivers CLI11::CLI11
-                      nlohmann_json::nlohmann_json)
+add_executable(gridscan main.cpp decode_command.cpp decode_summary.cpp devices_command.cpp
+                        pull_command.cpp scan_command.cpp status_command.cpp)
+target_link_libraries(gridscan PRIVATE gridscan_pipeline gridscan_drivers gridscan_client
+                      CLI11::CLI11 nlohmann_json::nlohmann_json)
 if(GRIDSCAN_WITH_SIMULATOR)
   target_sources(gridscan PRIVATE demo_command.cpp sim_command.cpp)
   target_compile_definitions(gridscan PRIVATE GRIDSCAN_WITH_SIMULATOR)

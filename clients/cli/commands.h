@@ -7,6 +7,10 @@ namespace gridscan::cli {
 
 void addDecodeCommand(CLI::App& app);
 void addDevicesCommand(CLI::App& app);
+// gridscand's client commands.
+void addStatusCommand(CLI::App& app);
+void addScanCommand(CLI::App& app);
+void addPullCommand(CLI::App& app);
 // Built with GRIDSCAN_WITH_SIMULATOR only.
 void addDemoCommand(CLI::App& app);
 void addSimCommand(CLI::App& app);

@@ -11,6 +11,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   gridscan::cli::addDecodeCommand(app);
   gridscan::cli::addDevicesCommand(app);
+  gridscan::cli::addStatusCommand(app);
+  gridscan::cli::addScanCommand(app);
+  gridscan::cli::addPullCommand(app);
 #ifdef GRIDSCAN_WITH_SIMULATOR
   gridscan::cli::addDemoCommand(app);
   gridscan::cli::addSimCommand(app);

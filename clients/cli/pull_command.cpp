@@ -1,0 +1,67 @@
+// `gridscan pull ID | --scan ID --format gsp|ply`: stored patches from gridscand into files,
+// <out>/patch-<id>.gsp as the daemon stores them, or .ply as the grid triangulation's mesh.
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "clients/cli/commands.h"
+#include "clients/cli/daemon_endpoint.h"
+#include "clients/client/client.h"
+#include "pipeline/geometry/triangulate.h"
+#include "pipeline/io/gsp_file.h"
+#include "pipeline/io/ply_export.h"
+
+namespace gridscan::cli {
+namespace {
+
+void pull(const std::string& endpoint, std::optional<std::uint64_t> id,
+          std::optional<std::uint64_t> scan, const std::string& format,
+          const std::filesystem::path& out) {
+  if (id.has_value() == scan.has_value())
+    throw Error("pull: name one patch id, or --scan with a scan id");
+  client::Client daemon(endpoint);
+  std::vector<std::uint64_t> ids;
+  if (id) ids.push_back(*id);
+  if (scan) {
+    for (const nlohmann::json& p : daemon.list(*scan)) ids.push_back(p["id"]);
+    if (ids.empty()) throw Error("pull: scan " + std::to_string(*scan) + " has no stored patches");
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (ec) throw Error(out.string() + ": cannot create the output directory: " + ec.message());
+  for (const std::uint64_t i : ids) {
+    const DepthPatch patch = daemon.get(i);
+    const std::filesystem::path path = out / ("patch-" + std::to_string(i) + "." + format);
+    if (format == "gsp")
+      writePatchFile(path, patch);
+    else
+      writePlyMesh(path, patch, triangulate(patch));
+    std::printf("patch %llu (scan %llu, view %u): %zu points -> %s\n",
+                static_cast<unsigned long long>(i),
+                static_cast<unsigned long long>(patch.metadata().scan_id), patch.metadata().view,
+                patch.validCount(), path.c_str());
+  }
+}
+
+}  // namespace
+
+void addPullCommand(CLI::App& app) {
+  auto* command = app.add_subcommand("pull", "Fetch stored patches from gridscand into files");
+  static std::string endpoint;
+  static std::optional<std::uint64_t> id, scan;
+  static std::string format = "gsp";
+  static std::filesystem::path out = "out";
+  addEndpointOption(command, endpoint);
+  command->add_option("id", id, "A patch id");
+  command->add_option("--scan", scan, "Every stored patch of this scan");
+  command->add_option("--format", format, "gsp (as stored) or ply (the grid mesh)")
+      ->check(CLI::IsMember({"gsp", "ply"}))
+      ->capture_default_str();
+  command->add_option("--out", out, "Output directory")->capture_default_str();
+  command->callback([] { pull(endpoint, id, scan, format, out); });
+}
+
+}  // namespace gridscan::cli

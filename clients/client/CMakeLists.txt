@@ -1,0 +1,5 @@
+# The C++ client library of gridscand's protocol (docs/protocol.md).
+add_library(gridscan_client STATIC client.cpp)
+target_include_directories(gridscan_client SYSTEM PUBLIC ${CPPZMQ_INCLUDE_DIR})
+target_link_libraries(gridscan_client PUBLIC gridscan_pipeline PkgConfig::ZMQ
+                      nlohmann_json::nlohmann_json)
