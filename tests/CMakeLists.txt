@@ -21,6 +21,7 @@ function(gridscan_test_suite name folder)
   set(test_tmp ${CMAKE_CURRENT_BINARY_DIR}/tmp)
   set(test_simcam "")
   set(test_cli "")
+  set(test_daemon "")
   set(test_arv_camera_test "${ARV_CAMERA_TEST_EXECUTABLE}")
   if(NOT test_arv_camera_test)
     set(test_arv_camera_test "")
@@ -34,6 +35,9 @@ function(gridscan_test_suite name folder)
   endif()
   if(gridscan IN_LIST arg_RUNS)
     set(test_cli "$<TARGET_FILE:gridscan>")
+  endif()
+  if(gridscand IN_LIST arg_RUNS)
+    set(test_daemon "$<TARGET_FILE:gridscand>")
   endif()
   set(environment ${CMAKE_CURRENT_BINARY_DIR}/${name}_environment.cpp)
   configure_file(support/test_environment.cpp.in ${environment}.in @ONLY)
@@ -151,6 +155,10 @@ if(GRIDSCAN_WITH_SIMULATOR)
   gridscan_cli_backends(test_clients)
   gridscan_test_suite(test_acquisition daemon/acquisition LINK gridscan_acquisition
                       BACKENDS gridscan_sim_devices)
+  # gridscand on the simulated rig through real sockets: its protocol, the C++ client and the CLI,
+  # the spool across a SIGTERM, sd_notify through a NOTIFY_SOCKET the test binds.
+  gridscan_test_suite(test_gridscand daemon/gridscand LINK gridscan_client gridscan_sim
+                      SUPPORT child_process.cpp cli_run.cpp RUNS gridscand gridscan)
 endif()
 
 if(GRIDSCAN_WITH_ARAVIS)

@@ -17,12 +17,12 @@
 namespace gridscan::cli {
 namespace {
 
-void pull(const std::string& endpoint, std::optional<std::uint64_t> id,
+void pull(const DaemonOptions& options, std::optional<std::uint64_t> id,
           std::optional<std::uint64_t> scan, const std::string& format,
           const std::filesystem::path& out) {
   if (id.has_value() == scan.has_value())
     throw Error("pull: name one patch id, or --scan with a scan id");
-  client::Client daemon(endpoint);
+  client::Client daemon(options.endpoint, replyTimeout(options));
   std::vector<std::uint64_t> ids;
   if (id) ids.push_back(*id);
   if (scan) {
@@ -50,18 +50,18 @@ void pull(const std::string& endpoint, std::optional<std::uint64_t> id,
 
 void addPullCommand(CLI::App& app) {
   auto* command = app.add_subcommand("pull", "Fetch stored patches from gridscand into files");
-  static std::string endpoint;
+  static DaemonOptions daemon_options;
   static std::optional<std::uint64_t> id, scan;
   static std::string format = "gsp";
   static std::filesystem::path out = "out";
-  addEndpointOption(command, endpoint);
+  addEndpointOptions(command, daemon_options);
   command->add_option("id", id, "A patch id");
   command->add_option("--scan", scan, "Every stored patch of this scan");
   command->add_option("--format", format, "gsp (as stored) or ply (the grid mesh)")
       ->check(CLI::IsMember({"gsp", "ply"}))
       ->capture_default_str();
   command->add_option("--out", out, "Output directory")->capture_default_str();
-  command->callback([] { pull(endpoint, id, scan, format, out); });
+  command->callback([] { pull(daemon_options, id, scan, format, out); });
 }
 
 }  // namespace gridscan::cli

@@ -20,10 +20,10 @@ bool finished(const nlohmann::json& status, std::uint64_t scan_id) {
   return status["scan"].is_null() || status["scan"]["id"] != scan_id;
 }
 
-int runScan(const std::string& endpoint, std::optional<int> views,
+int runScan(const DaemonOptions& options, std::optional<int> views,
             std::optional<double> exposure_us) {
-  client::Client daemon(endpoint);
-  client::Subscriber events(client::streamEndpointFor(daemon.status(), endpoint), false);
+  client::Client daemon(options.endpoint, replyTimeout(options));
+  client::Subscriber events(client::streamEndpointFor(daemon.status(), options.endpoint), false);
   const std::uint64_t id = daemon.scan(views, exposure_us);
   std::printf("scan %llu started\n", static_cast<unsigned long long>(id));
   std::fflush(stdout);
@@ -62,14 +62,14 @@ int runScan(const std::string& endpoint, std::optional<int> views,
 
 void addScanCommand(CLI::App& app) {
   auto* command = app.add_subcommand("scan", "Run a scan through gridscand and wait for it");
-  static std::string endpoint;
+  static DaemonOptions daemon_options;
   static std::optional<int> views;
   static std::optional<double> exposure_us;
-  addEndpointOption(command, endpoint);
+  addEndpointOptions(command, daemon_options);
   command->add_option("--views", views, "Views (turntable positions); default: the daemon's");
   command->add_option("--exposure", exposure_us, "Camera exposure, us; default: the daemon's");
   command->callback([] {
-    if (const int status = runScan(endpoint, views, exposure_us); status != 0)
+    if (const int status = runScan(daemon_options, views, exposure_us); status != 0)
       throw CLI::RuntimeError(status);
   });
 }

@@ -56,12 +56,12 @@ void printStatus(const nlohmann::json& s, const nlohmann::json& devices) {
 
 void addStatusCommand(CLI::App& app) {
   auto* command = app.add_subcommand("status", "Ask gridscand what it is doing");
-  static std::string endpoint;
+  static DaemonOptions daemon_options;
   static bool as_json = false;
-  addEndpointOption(command, endpoint);
+  addEndpointOptions(command, daemon_options);
   command->add_flag("--json", as_json, "Print the protocol's status and devices replies");
   command->callback([] {
-    client::Client daemon(endpoint);
+    client::Client daemon(daemon_options.endpoint, replyTimeout(daemon_options));
     const nlohmann::json status = daemon.status();
     const nlohmann::json devices = daemon.devices();
     if (as_json)

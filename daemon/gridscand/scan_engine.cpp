@@ -140,6 +140,17 @@ std::uint64_t ScanEngine::cancelScan() {
   return scan_->id;
 }
 
+// Outside mutex_: sd_notify may block while systemd (or a test) has not read the socket, and the
+// control socket must still be answered meanwhile.
+void ScanEngine::notifyStatus() {
+  std::string line;
+  {
+    std::lock_guard lock(mutex_);
+    line = statusLine();
+  }
+  notifier_.status(line);
+}
+
 std::string ScanEngine::statusLine() const {
   const std::string stored = std::to_string(store_.count()) + " patches stored";
   if (!scan_) return "idle, " + stored;
@@ -168,10 +179,7 @@ void ScanEngine::acquisitionLoop() {
 
 void ScanEngine::runScan(const Job& job) {
   stream_.publishEvent({{"event", "scan_started"}, {"scan_id", job.scan_id}, {"views", job.views}});
-  {
-    std::lock_guard lock(mutex_);
-    notifier_.status(statusLine());
-  }
+  notifyStatus();
   try {
     drivers::CameraConfig camera = rig_.camera->config();
     if (camera.exposure_us != job.exposure_us) {
@@ -197,8 +205,8 @@ void ScanEngine::runScan(const Job& job) {
         std::lock_guard lock(mutex_);
         ++scan_->captured;
         devices_ = devicesSnapshot();
-        notifier_.status(statusLine());
       }
+      notifyStatus();
       notifier_.watchdog();
     }
   } catch (const Error& e) {
@@ -237,17 +245,20 @@ void ScanEngine::decodeLoop() {
       decodeView(item);
       continue;
     }
-    std::lock_guard lock(mutex_);
-    const ScanState done = *scan_;
+    ScanState done;
+    {
+      std::lock_guard lock(mutex_);
+      done = *scan_;
+      last_scan_ = done;
+      scan_.reset();
+    }
     stream_.publishEvent({{"event", "scan_done"},
                           {"scan_id", done.id},
                           {"views", done.views},
                           {"stored", done.stored},
                           {"cancelled", done.cancelled},
                           {"failed", done.failed}});
-    last_scan_ = done;
-    scan_.reset();
-    notifier_.status(statusLine());
+    notifyStatus();
   }
 }
 
@@ -264,9 +275,11 @@ void ScanEngine::decodeView(DecodeItem& item) {
                   {"valid_count", added.patch.valid_count}};
     if (!added.removed.empty()) event["removed"] = added.removed;
     stream_.publishEvent(event);
-    std::lock_guard lock(mutex_);
-    ++scan_->stored;
-    notifier_.status(statusLine());
+    {
+      std::lock_guard lock(mutex_);
+      ++scan_->stored;
+    }
+    notifyStatus();
   } catch (const Error& e) {
     fail(item.scan_id, item.view, "view_error", e.what());
   }

@@ -71,6 +71,7 @@ class ScanEngine final : public Scanner {
   static DecodeItem endOf(std::uint64_t scan_id);
   void fail(std::uint64_t scan_id, std::optional<std::uint32_t> view, std::string_view code,
             const std::string& message);
+  void notifyStatus();
   // With mutex_ held.
   std::string statusLine() const;
   nlohmann::json devicesSnapshot() const;

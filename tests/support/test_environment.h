@@ -13,6 +13,7 @@ std::filesystem::path tmpDir();
 // The programs under test; empty where this configuration does not build them.
 std::string simcamExecutable();
 std::string cliExecutable();
+std::string daemonExecutable();
 // Aravis's own arv-camera-test-0.8; empty when it is not installed.
 std::string arvCameraTestExecutable();
 // Aravis's own arv-fake-gv-camera-0.8; empty when it is not installed.
