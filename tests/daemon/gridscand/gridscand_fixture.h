@@ -63,8 +63,9 @@ class Daemon {
   // `extra` TOML appended) and starts gridscand on it; `watchdog_usec` > 0 sets $WATCHDOG_USEC as
   // systemd's WatchdogSec= does. Waits for READY=1 or the daemon's exit; unless `expect_ready` is
   // false, no READY=1 fails the test with the daemon's output.
+  // `tcp` adds tcp://127.0.0.1:* (a free port) to both sockets' endpoints.
   explicit Daemon(const std::filesystem::path& dir, const std::string& extra = "",
-                  long watchdog_usec = 0, bool expect_ready = true);
+                  long watchdog_usec = 0, bool expect_ready = true, bool tcp = false);
 
   ~Daemon();
   Daemon(const Daemon&) = delete;
@@ -93,7 +94,8 @@ bool waitUntilIdle(client::Client& daemon);
 std::uint64_t scanAndWait(client::Client& daemon, int views);
 
 // The test config's text for a spool in `dir` and sockets in `sockets`.
-std::string testConfig(const std::filesystem::path& dir, const std::filesystem::path& sockets);
+std::string testConfig(const std::filesystem::path& dir, const std::filesystem::path& sockets,
+                       bool tcp = false);
 
 // A patch's depth against the simulator's truth for view `view` of an N-view scan (the part
 // scene's view view * 8 / N).

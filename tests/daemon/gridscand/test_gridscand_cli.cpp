@@ -67,5 +67,26 @@ TEST(GridscanCli, StatusScanAndPullThroughTheDaemon) {
                           ": no reply within 500 ms (is gridscand running there?)\n");
 }
 
+// The loopback TCP endpoints beside the ipc ones: a port of * is resolved and reported in the
+// status, and the CLI scans and pulls over TCP, the stream found on the same transport.
+TEST(GridscanCli, ScansOverLoopbackTcp) {
+  const auto dir = freshTestDir();
+  Daemon daemon(dir, "", 0, true, true);
+  ASSERT_TRUE(daemon.ready());
+  const nlohmann::json endpoints = client::Client(daemon.control()).status()["endpoints"];
+  ASSERT_EQ(endpoints["control"].size(), 2u);
+  const std::string tcp = endpoints["control"][1];
+  EXPECT_TRUE(tcp.starts_with("tcp://127.0.0.1:")) << tcp;
+  EXPECT_NE(tcp, "tcp://127.0.0.1:*") << "the port actually bound";
+  EXPECT_EQ(client::streamEndpointFor(client::Client(tcp).status(), tcp), endpoints["stream"][1]);
+  const RunResult scan = runGridscan({"scan", "--endpoint", tcp}, dir / "scan");
+  ASSERT_EQ(scan.status, 0) << scan.out << scan.err;
+  EXPECT_CONTAINS(scan.out, "  view 0: patch 1, ");
+  const RunResult pull =
+      runGridscan({"pull", "1", "--endpoint", tcp, "--out", dir.string()}, dir / "pull");
+  ASSERT_EQ(pull.status, 0) << pull.err;
+  EXPECT_LT(compareWithTruth(readPatchFile(dir / "patch-1.gsp"), 1).rms_mm, 0.1);
+}
+
 }  // namespace
 }  // namespace gridscan::testing
