@@ -3,9 +3,9 @@
 # camera backend this configuration builds, so that `gridscan devices` lists what they find, and
 # every projector backend.
 add_executable(gridscan main.cpp calibrate_command.cpp decode_command.cpp decode_summary.cpp
-                        devices_command.cpp)
-target_link_libraries(gridscan PRIVATE gridscan_pipeline gridscan_calib gridscan_drivers CLI11::CLI11
-                      nlohmann_json::nlohmann_json)
+                        devices_command.cpp pull_command.cpp scan_command.cpp status_command.cpp)
+target_link_libraries(gridscan PRIVATE gridscan_pipeline gridscan_calib gridscan_drivers
+                      gridscan_client CLI11::CLI11 nlohmann_json::nlohmann_json)
 if(GRIDSCAN_WITH_SIMULATOR)
   target_sources(gridscan PRIVATE demo_command.cpp sim_command.cpp)
   target_compile_definitions(gridscan PRIVATE GRIDSCAN_WITH_SIMULATOR)
@@ -13,16 +13,4 @@ if(GRIDSCAN_WITH_SIMULATOR)
   gridscan_link_backends(gridscan gridscan_sim_devices)
 endif()
 
-# The hardware backends, one line each.
-if(GRIDSCAN_WITH_ARAVIS)
-  gridscan_link_backends(gridscan gridscan_camera_aravis)
-endif()
-if(GRIDSCAN_WITH_V4L2)
-  gridscan_link_backends(gridscan gridscan_camera_v4l2)
-endif()
-if(GRIDSCAN_WITH_GPIO)
-  gridscan_link_backends(gridscan gridscan_projector_gpio)
-endif()
-if(GRIDSCAN_WITH_DLPC350)
-  gridscan_link_backends(gridscan gridscan_projector_dlpc350)
-endif()
+gridscan_link_hardware_backends(gridscan)

@@ -12,6 +12,9 @@ int main(int argc, char** argv) {
   gridscan::cli::addCalibrateCommand(app);
   gridscan::cli::addDecodeCommand(app);
   gridscan::cli::addDevicesCommand(app);
+  gridscan::cli::addStatusCommand(app);
+  gridscan::cli::addScanCommand(app);
+  gridscan::cli::addPullCommand(app);
 #ifdef GRIDSCAN_WITH_SIMULATOR
   gridscan::cli::addDemoCommand(app);
   gridscan::cli::addSimCommand(app);
