@@ -22,7 +22,7 @@ std::string sceneError(const std::string& spec) {
 
 TEST(NamedScenes, UnknownScenesAndBadOptionsGiveClearErrors) {
   EXPECT_EQ(sceneError("teapot"),
-            "unknown scene \"teapot\" (valid: plane, sphere-on-plane, board, part)");
+            "unknown scene \"teapot\" (valid: plane, sphere-on-plane, board, board-session, part)");
   EXPECT_EQ(sceneError("board:colz=9"),
             "scene \"board:colz=9\": colz: unknown key (valid: cols, rows, square, margin, "
             "distance, tilt, views, arc)");
