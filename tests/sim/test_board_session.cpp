@@ -20,10 +20,13 @@ TEST(BoardSession, ViewsSeeTheWholeBoardWithItsTruth) {
     const BoardViewRenderer renderer(rig, scene, view);
     const BoardViewRender render = renderer.render(boardSessionSequence(), 5);
     ASSERT_EQ(render.truth.camera.size(), 80u);  // 10 x 8 inner corners
-    EXPECT_EQ(
+    // The scene keeps camera-to-world, the inverse of the pose, so the truth is the pose after a
+    // round trip through two inversions: equal within double rounding.
+    EXPECT_NEAR(
         render.truth.board_to_camera.translation.z(),
         boardSessionPoses(BoardSessionSpec{{11, 9, 10, 0.3, 0.85}, 10, 3, 400})[std::size_t(view)]
-            .translation.z());
+            .translation.z(),
+        1e-9);
     for (std::size_t i = 0; i < render.truth.camera.size(); ++i) {
       const Eigen::Vector2d& c = render.truth.camera[i];
       EXPECT_TRUE(c.x() > 0 && c.y() > 0 && c.x() < 159 && c.y() < 127) << "corner " << i;
