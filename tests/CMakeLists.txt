@@ -166,6 +166,28 @@ if(GRIDSCAN_WITH_SIMULATOR)
   # the spool across a SIGTERM, sd_notify through a NOTIFY_SOCKET the test binds.
   gridscan_test_suite(test_gridscand daemon/gridscand LINK gridscan_client gridscan_sim
                       SUPPORT child_process.cpp cli_run.cpp RUNS gridscand gridscan)
+
+  # The Python package (clients/python), with pytest on the system python: not installed, but
+  # imported from the source tree through PYTHONPATH. Its reader is checked against the C++ one
+  # through gsp_tool, and its client against a live gridscand on the simulated rig.
+  add_executable(gridscan-test-gsp-tool clients/python/gsp_tool.cpp)
+  target_link_libraries(gridscan-test-gsp-tool PRIVATE gridscan_sim nlohmann_json::nlohmann_json)
+  if(PYTEST_EXECUTABLE)
+    foreach(suite gsp client protocol_example install)
+      add_test(NAME clients.python.${suite}
+               COMMAND ${PYTEST_EXECUTABLE} -q -p no:cacheprovider
+                       ${CMAKE_CURRENT_SOURCE_DIR}/clients/python/test_${suite}.py)
+      set(environment "PYTHONPATH=${PROJECT_SOURCE_DIR}/clients/python"
+                      "GRIDSCAND=$<TARGET_FILE:gridscand>"
+                      "GRIDSCAN_GSP_TOOL=$<TARGET_FILE:gridscan-test-gsp-tool>"
+                      "GRIDSCAN_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp/python-${suite}"
+                      "GRIDSCAN_PROTOCOL_DOC=${PROJECT_SOURCE_DIR}/docs/protocol.md")
+      set_tests_properties(clients.python.${suite} PROPERTIES LABELS clients TIMEOUT 900
+                                                              ENVIRONMENT "${environment}")
+    endforeach()
+  else()
+    message(WARNING "pytest not found: the Python package's tests are not registered")
+  endif()
 endif()
 
 if(GRIDSCAN_WITH_ARAVIS)

@@ -1,0 +1,254 @@
+"""The client of gridscand's control and stream sockets (docs/protocol.md)."""
+
+import json
+import time
+
+import zmq
+
+from .errors import GridscanError, ProtocolError, ScanError
+from .gsp import decode_patch
+
+PROTOCOL = 1
+DEFAULT_TIMEOUT_S = 30.0
+
+
+def _loads(frame, what):
+    try:
+        value = json.loads(bytes(frame))
+    except (ValueError, UnicodeDecodeError) as e:
+        raise GridscanError(f"{what}: not JSON: {e}") from None
+    if not isinstance(value, dict):
+        raise GridscanError(f"{what}: not a JSON object")
+    return value
+
+
+class Client:
+    """One daemon's control socket (REQ), one request at a time.
+
+    A request whose reply does not come within `timeout` seconds raises GridscanError naming the
+    endpoint; the next request then uses a new socket, as a REQ socket that lost its reply cannot
+    send again. An error reply raises ProtocolError with its code and message.
+    """
+
+    def __init__(self, endpoint, timeout=DEFAULT_TIMEOUT_S, stream=None, context=None):
+        """`stream`: the stream socket's endpoint; by default the daemon's own on the same
+        transport as `endpoint` (from its status)."""
+        self.endpoint = endpoint
+        self.timeout = float(timeout)
+        self._stream = stream
+        self._context = context or zmq.Context.instance()
+        self._socket = None
+
+    def close(self):
+        if self._socket is not None:
+            self._socket.close(linger=0)
+            self._socket = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def _control(self):
+        if self._socket is None:
+            s = self._context.socket(zmq.REQ)
+            s.setsockopt(zmq.LINGER, 0)
+            try:
+                s.connect(self.endpoint)
+            except zmq.ZMQError as e:
+                s.close(linger=0)
+                raise GridscanError(f"{self.endpoint}: cannot connect: {e}") from None
+            self._socket = s
+        return self._socket
+
+    def exchange(self, frames):
+        """The raw exchange: frames (bytes) out, the reply's frames back, nothing checked."""
+        s = self._control()
+        s.send_multipart(frames)
+        if not s.poll(int(self.timeout * 1000), zmq.POLLIN):
+            self.close()
+            raise GridscanError(f"{self.endpoint}: no reply within {self.timeout:g} s (is "
+                                "gridscand running there?)")
+        return s.recv_multipart(copy=True)
+
+    def request(self, command, **fields):
+        """One request; (the reply's JSON, the frames after it). ProtocolError for an error."""
+        frames = self.exchange([json.dumps({"protocol": PROTOCOL, "command": command,
+                                            **fields}).encode()])
+        reply = _loads(frames[0], f"{self.endpoint}: reply")
+        if "error" in reply:
+            error = reply["error"] if isinstance(reply["error"], dict) else {}
+            raise ProtocolError(error.get("code", "?"), error.get("message", "?"))
+        return reply, frames[1:]
+
+    def status(self):
+        return self.request("status")[0]["status"]
+
+    def devices(self):
+        return self.request("devices")[0]["devices"]
+
+    def config(self):
+        return self.request("config")[0]["config"]
+
+    def list(self, scan_id=None):
+        """The stored patches' entries (id, scan_id, view, ...), ascending id."""
+        fields = {} if scan_id is None else {"scan_id": int(scan_id)}
+        return self.request("list", **fields)[0]["patches"]
+
+    def get(self, id, depth="f32", channels=None):
+        """A stored patch, every checksum checked. depth: "f32" or "u16" (decoded to float32 by
+        its scale and offset); channels: names to fetch ("depth" among them), None for all."""
+        fields = {"id": int(id), "depth": depth}
+        if channels is not None:
+            fields["channels"] = list(channels)
+        _, frames = self.request("get", **fields)
+        if not frames:
+            raise GridscanError(f"{self.endpoint}: patch {id}: no .gsp header frame")
+        return decode_patch(frames[0], frames[1:], f"{self.endpoint}: patch {id}")
+
+    def delete(self, id):
+        return self.request("delete", id=int(id))[0]["deleted"]
+
+    def cancel(self):
+        return self.request("cancel")[0]["scan_id"]
+
+    def start_scan(self, views=None, exposure_us=None):
+        """Starts a scan and returns its id, without following it."""
+        fields = {}
+        if views is not None:
+            fields["views"] = int(views)
+        if exposure_us is not None:
+            fields["exposure_us"] = exposure_us
+        return self.request("scan", **fields)[0]["scan_id"]
+
+    def stream_endpoint(self):
+        if self._stream is None:
+            transport = self.endpoint.split("://", 1)[0] + "://"
+            for e in self.status()["endpoints"]["stream"]:
+                if e.startswith(transport):
+                    self._stream = e
+                    break
+            else:
+                raise GridscanError(f"{self.endpoint}: the daemon has no {transport} stream "
+                                    "endpoint")
+        return self._stream
+
+    def subscribe(self):
+        """A Subscriber on the daemon's stream, patches and events."""
+        return Subscriber(self.stream_endpoint(), context=self._context)
+
+    def scan(self, views=None, exposure_us=None):
+        """Starts a scan and yields its patches, in view order, as each arrives.
+
+        It subscribes to the stream before it sends `scan`. A patch the stream did not bring (a
+        slow joiner, or a subscriber too far behind) is fetched by id from `list`, so none is
+        lost. Ends on the scan's scan_done (or, if the stream missed that too, once `status` says
+        the scan is over); raises ScanError on the scan's error event. When neither the stream
+        nor the status moves for the client's timeout, raises GridscanError.
+        """
+        with self.subscribe() as stream:
+            scan_id = self.start_scan(views, exposure_us)
+            received = {}  # view -> Patch from the stream, not yet yielded
+            yielded = set()  # views
+
+            def missed(up_to=None):
+                # The stored patches of the scan not yet yielded, before view `up_to` (or all).
+                out = []
+                for entry in self.list(scan_id):
+                    view = entry["view"]
+                    if view not in yielded and (up_to is None or view < up_to):
+                        patch = received.pop(view, None)
+                        out.append(patch if patch is not None else self.get(entry["id"]))
+                return out
+
+            quiet_since = time.monotonic()
+            while True:
+                message = stream.next(min(1.0, self.timeout))
+                if message is None:
+                    status = self.status()
+                    running = status["scan"] is not None and status["scan"].get("id") == scan_id
+                    if not running:
+                        for patch in missed():
+                            yielded.add(patch.metadata["view"])
+                            yield patch
+                        return
+                    if time.monotonic() - quiet_since > self.timeout:
+                        raise GridscanError(f"{self.endpoint}: scan {scan_id}: nothing on the "
+                                            f"stream for {self.timeout:g} s")
+                    continue
+                quiet_since = time.monotonic()
+                kind, value = message
+                if kind == "patch":
+                    if value.metadata["scan_id"] == scan_id:
+                        received[value.metadata["view"]] = value
+                    continue
+                if value.get("scan_id") != scan_id:
+                    continue
+                event = value.get("event")
+                if event == "error":
+                    raise ScanError(value)
+                if event == "view_done":
+                    view = value["view"]
+                    if view in yielded:
+                        continue
+                    if any(v not in yielded for v in range(view)):
+                        for patch in missed(view):
+                            yielded.add(patch.metadata["view"])
+                            yield patch
+                    patch = received.pop(view, None)
+                    yielded.add(view)
+                    yield patch if patch is not None else self.get(value["patch_id"])
+                elif event == "scan_done":
+                    for patch in missed():
+                        yielded.add(patch.metadata["view"])
+                        yield patch
+                    return
+
+
+class Subscriber:
+    """The stream socket (SUB): next() gives ("patch", Patch) or ("event", dict)."""
+
+    def __init__(self, endpoint, patches=True, context=None):
+        self.endpoint = endpoint
+        self._socket = (context or zmq.Context.instance()).socket(zmq.SUB)
+        self._socket.setsockopt(zmq.LINGER, 0)
+        self._socket.setsockopt(zmq.SUBSCRIBE, b"event")
+        if patches:
+            self._socket.setsockopt(zmq.SUBSCRIBE, b"patch")
+        try:
+            self._socket.connect(endpoint)
+        except zmq.ZMQError as e:
+            self._socket.close(linger=0)
+            raise GridscanError(f"{endpoint}: cannot connect: {e}") from None
+
+    def close(self):
+        self._socket.close(linger=0)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def next(self, timeout):
+        """The next message, or None when none came within `timeout` seconds."""
+        if not self._socket.poll(int(timeout * 1000), zmq.POLLIN):
+            return None
+        frames = self._socket.recv_multipart()
+        what = f"{self.endpoint}: stream message"
+        if len(frames) == 2 and frames[0] == b"event":
+            return "event", _loads(frames[1], what)
+        if len(frames) >= 2 and frames[0] == b"patch":
+            return "patch", decode_patch(frames[1], frames[2:], what)
+        raise GridscanError(f"{what}: neither an event nor a patch ({len(frames)} frames)")
+
+
+def wait_until_idle(client, timeout=120.0, interval=0.1):
+    """Asks the status until the daemon is idle; GridscanError if it is not within `timeout`."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if client.status()["state"] == "idle":
+            return
+        time.sleep(interval)
+    raise GridscanError(f"{client.endpoint}: still scanning after {timeout:g} s")
