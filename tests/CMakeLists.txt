@@ -117,6 +117,24 @@ else()
   message(WARNING "pytest not found: the layering check's own test is not registered")
 endif()
 
+# systemd/'s files, checked by systemd's own tools (label systemd).
+find_program(SYSTEMD_ANALYZE_EXECUTABLE systemd-analyze)
+if(SYSTEMD_ANALYZE_EXECUTABLE)
+  set(check ${CMAKE_CURRENT_SOURCE_DIR}/systemd/check-systemd-files)
+  add_test(NAME systemd.unit_verifies_clean
+           COMMAND ${check} verify ${PROJECT_BINARY_DIR}/systemd/gridscand.service)
+  add_test(NAME systemd.sysusers_makes_the_user
+           COMMAND ${check} sysusers ${PROJECT_SOURCE_DIR}/systemd/sysusers.conf)
+  add_test(NAME systemd.install_puts_the_files_where_the_unit_looks
+           COMMAND ${check} install ${PROJECT_BINARY_DIR}
+                   ${PROJECT_BINARY_DIR}/systemd/gridscand.service)
+  set_tests_properties(systemd.unit_verifies_clean systemd.sysusers_makes_the_user
+                       systemd.install_puts_the_files_where_the_unit_looks
+                       PROPERTIES LABELS systemd)
+else()
+  message(WARNING "systemd-analyze not found: the systemd files' tests are not registered")
+endif()
+
 gridscan_test_suite(test_drivers drivers LINK gridscan_drivers)
 gridscan_test_suite(test_daemon_config daemon/config LINK gridscan_daemon_config
                     nlohmann_json::nlohmann_json)
