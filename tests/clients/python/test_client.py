@@ -200,3 +200,17 @@ def test_a_reordered_spool_file_reads_in_both_readers(daemon, scanned, workdir):
     dump = os.path.join(workdir, "dump")
     gsp_tool_ok("dump", path, dump)
     assert_equals_dump(patch, dump)
+
+
+def test_a_scan_that_fails_raises_its_error_event(daemon):
+    # The protocol takes exposures from 1 us, the simulated camera from 10 us, so the camera
+    # refuses the scan's exposure and the scan ends with a device_error.
+    client = daemon.client()
+    errors = client.status()["errors"]
+    with pytest.raises(gridscan.ScanError) as failed:
+        for _ in client.scan(views=1, exposure_us=5):
+            pytest.fail("the scan yielded a patch")
+    assert failed.value.code == "device_error"
+    assert "exposure 5.000000 us is outside 10 .. 10000000 us" in failed.value.message
+    gridscan.wait_until_idle(client)
+    assert client.status()["errors"] == errors + 1, "the daemon counted it and serves on"
