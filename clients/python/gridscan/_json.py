@@ -40,6 +40,8 @@ def parse(text, what):
             raise GspError(f"{what}: not valid JSON: not UTF-8 ({e.reason} at byte {e.start})")
     elif "\0" in text:
         raise GspError(f"{what}: JSON text holds a NUL byte")
+    if text.startswith("\ufeff"):  # a UTF-8 byte order mark, which nlohmann skips too
+        text = text[1:]
 
     def pairs(items):
         out = {}

@@ -223,9 +223,6 @@ def _read_metadata(f):
          "view": f.integer("view", 0, 2**32 - 1),
          "timestamp_ns": f.integer("timestamp_ns", -2**63, 2**63 - 1),
          "exposure_us": f.number("exposure_us"), "pattern": f.string("pattern")}
-    for key in ("patch_id", "scan_id"):
-        if m[key] >= 2**64:
-            f.fail(key, f"expected a non-negative integer, got {m[key]}")
     f.finish()
     return m
 

@@ -216,3 +216,14 @@ def test_channels_in_another_order_read_as_the_cpp_reader_reads_them(truth, work
     dump = os.path.join(workdir, "dump")
     gsp_tool_ok("dump", path, dump)
     assert_equals_dump(patch, dump)
+
+
+def test_a_byte_order_mark_before_the_header_reads_in_both_readers(truth, workdir):
+    with open(truth["f32-raw"], "rb") as f:
+        _, text, payloads = split(f.read())
+    path = os.path.join(workdir, "bom.gsp")
+    with open(path, "wb") as f:
+        f.write(join(b"\xef\xbb\xbf" + text, payloads))
+    dump = os.path.join(workdir, "dump")
+    gsp_tool_ok("dump", path, dump)
+    assert_equals_dump(gridscan.read_gsp(path), dump)
