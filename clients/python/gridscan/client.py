@@ -10,6 +10,7 @@ from .gsp import decode_patch
 
 PROTOCOL = 1
 DEFAULT_TIMEOUT_S = 30.0
+RECEIVE_QUEUE = 32  # stream messages a Subscriber holds unread
 
 
 def _loads(frame, what):
@@ -38,11 +39,15 @@ class Client:
         self._stream = stream
         self._context = context or zmq.Context.instance()
         self._socket = None
+        self._scan_stream = None  # scan()'s subscription, kept from one scan to the next
 
     def close(self):
         if self._socket is not None:
             self._socket.close(linger=0)
             self._socket = None
+        if self._scan_stream is not None:
+            self._scan_stream.close()
+            self._scan_stream = None
 
     def __enter__(self):
         return self
@@ -141,69 +146,85 @@ class Client:
     def scan(self, views=None, exposure_us=None):
         """Starts a scan and yields its patches, in view order, as each arrives.
 
-        It subscribes to the stream before it sends `scan`. A patch the stream did not bring (a
-        slow joiner, or a subscriber too far behind) is fetched by id from `list`, so none is
-        lost. Ends on the scan's scan_done (or, if the stream missed that too, once `status` says
-        the scan is over); raises ScanError on the scan's error event. When neither the stream
-        nor the status moves for the client's timeout, raises GridscanError.
+        It subscribes to the stream before it sends `scan`, and keeps that subscription for the
+        client's later scans. A patch the stream did not bring (ZeroMQ's slow joiner, or a
+        subscriber too far behind) is fetched by id from `list`, so none is lost. Ends on the
+        scan's scan_done, or, if the stream missed that too, once `status` says the scan is
+        over. Raises ScanError on the scan's error event, or at the end when the scan failed
+        though the stream brought no error event. When neither the stream nor the status moves
+        for the client's timeout, raises GridscanError.
         """
-        with self.subscribe() as stream:
-            scan_id = self.start_scan(views, exposure_us)
-            received = {}  # view -> Patch from the stream, not yet yielded
-            yielded = set()  # views
+        if self._scan_stream is None:
+            self._scan_stream = self.subscribe()
+        stream = self._scan_stream
+        stream.drain()  # what other scans sent since this client's last one
+        scan_id = self.start_scan(views, exposure_us)
+        received = {}  # view -> Patch from the stream, not yet yielded
+        yielded = set()  # views
 
-            def missed(up_to=None):
-                # The stored patches of the scan not yet yielded, before view `up_to` (or all).
-                out = []
-                for entry in self.list(scan_id):
-                    view = entry["view"]
-                    if view not in yielded and (up_to is None or view < up_to):
-                        patch = received.pop(view, None)
-                        out.append(patch if patch is not None else self.get(entry["id"]))
-                return out
-
-            quiet_since = time.monotonic()
-            while True:
-                message = stream.next(min(1.0, self.timeout))
-                if message is None:
-                    status = self.status()
-                    running = status["scan"] is not None and status["scan"].get("id") == scan_id
-                    if not running:
-                        for patch in missed():
-                            yielded.add(patch.metadata["view"])
-                            yield patch
-                        return
-                    if time.monotonic() - quiet_since > self.timeout:
-                        raise GridscanError(f"{self.endpoint}: scan {scan_id}: nothing on the "
-                                            f"stream for {self.timeout:g} s")
-                    continue
-                quiet_since = time.monotonic()
-                kind, value = message
-                if kind == "patch":
-                    if value.metadata["scan_id"] == scan_id:
-                        received[value.metadata["view"]] = value
-                    continue
-                if value.get("scan_id") != scan_id:
-                    continue
-                event = value.get("event")
-                if event == "error":
-                    raise ScanError(value)
-                if event == "view_done":
-                    view = value["view"]
-                    if view in yielded:
-                        continue
-                    if any(v not in yielded for v in range(view)):
-                        for patch in missed(view):
-                            yielded.add(patch.metadata["view"])
-                            yield patch
+        def missed(up_to=None):
+            # The stored patches of the scan not yet yielded, before view `up_to` (or all).
+            out = []
+            for entry in self.list(scan_id):
+                view = entry["view"]
+                if view not in yielded and (up_to is None or view < up_to):
                     patch = received.pop(view, None)
-                    yielded.add(view)
-                    yield patch if patch is not None else self.get(value["patch_id"])
-                elif event == "scan_done":
+                    out.append(patch if patch is not None else self.get(entry["id"]))
+            return out
+
+        def failed():
+            # The stream missed the error event; status has the message but not the code.
+            raise ScanError({"event": "error", "scan_id": scan_id, "code": None,
+                             "message": "failed; the daemon's last error: "
+                                        f"{self.status()['last_error']}"})
+
+        quiet_since = time.monotonic()
+        while True:
+            message = stream.next(min(1.0, self.timeout))
+            if message is None:
+                status = self.status()
+                running = status["scan"] is not None and status["scan"].get("id") == scan_id
+                if not running:
                     for patch in missed():
                         yielded.add(patch.metadata["view"])
                         yield patch
+                    last = status["last_scan"]
+                    if last is not None and last.get("id") == scan_id and last.get("failed"):
+                        failed()
                     return
+                if time.monotonic() - quiet_since > self.timeout:
+                    raise GridscanError(f"{self.endpoint}: scan {scan_id}: nothing on the "
+                                        f"stream for {self.timeout:g} s")
+                continue
+            quiet_since = time.monotonic()
+            kind, value = message
+            if kind == "patch":
+                if value.metadata["scan_id"] == scan_id:
+                    received[value.metadata["view"]] = value
+                continue
+            if value.get("scan_id") != scan_id:
+                continue
+            event = value.get("event")
+            if event == "error":
+                raise ScanError(value)
+            if event == "view_done":
+                view = value["view"]
+                if view in yielded:
+                    continue
+                if any(v not in yielded for v in range(view)):
+                    for patch in missed(view):
+                        yielded.add(patch.metadata["view"])
+                        yield patch
+                patch = received.pop(view, None)
+                yielded.add(view)
+                yield patch if patch is not None else self.get(value["patch_id"])
+            elif event == "scan_done":
+                for patch in missed():
+                    yielded.add(patch.metadata["view"])
+                    yield patch
+                if value.get("failed"):
+                    failed()
+                return
 
 
 class Subscriber:
@@ -213,6 +234,9 @@ class Subscriber:
         self.endpoint = endpoint
         self._socket = (context or zmq.Context.instance()).socket(zmq.SUB)
         self._socket.setsockopt(zmq.LINGER, 0)
+        # At most this many messages wait here unread (each may be a whole patch); beyond it
+        # ZeroMQ drops live messages, which a client that must have every patch fetches by id.
+        self._socket.setsockopt(zmq.RCVHWM, RECEIVE_QUEUE)
         self._socket.setsockopt(zmq.SUBSCRIBE, b"event")
         if patches:
             self._socket.setsockopt(zmq.SUBSCRIBE, b"patch")
@@ -230,6 +254,11 @@ class Subscriber:
 
     def __exit__(self, *exc):
         self.close()
+
+    def drain(self):
+        """Drops every message waiting, unread."""
+        while self._socket.poll(0, zmq.POLLIN):
+            self._socket.recv_multipart(copy=False)
 
     def next(self, timeout):
         """The next message, or None when none came within `timeout` seconds."""

@@ -206,6 +206,9 @@ def test_a_scan_that_fails_raises_its_error_event(daemon):
     # The protocol takes exposures from 1 us, the simulated camera from 10 us, so the camera
     # refuses the scan's exposure and the scan ends with a device_error.
     client = daemon.client()
+    # A first scan, so that the client's subscription has reached the daemon when the failing
+    # scan fails: its error event comes at once, and a slow joiner would miss it.
+    assert len(list(client.scan(views=1))) == 1
     errors = client.status()["errors"]
     with pytest.raises(gridscan.ScanError) as failed:
         for _ in client.scan(views=1, exposure_us=5):
@@ -214,3 +217,12 @@ def test_a_scan_that_fails_raises_its_error_event(daemon):
     assert "exposure 5.000000 us is outside 10 .. 10000000 us" in failed.value.message
     gridscan.wait_until_idle(client)
     assert client.status()["errors"] == errors + 1, "the daemon counted it and serves on"
+
+
+def test_a_failed_scan_whose_stream_brought_nothing_still_raises(daemon):
+    client = gridscan.Client(daemon.control, stream=f"ipc://{daemon.sockets}/nobody")
+    with pytest.raises(gridscan.ScanError) as failed:
+        for _ in client.scan(views=1, exposure_us=5):
+            pytest.fail("the scan yielded a patch")
+    assert failed.value.code is None, "the status does not say the code"
+    assert "exposure 5.000000 us is outside 10 .. 10000000 us" in failed.value.message
