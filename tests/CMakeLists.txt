@@ -125,12 +125,15 @@ if(SYSTEMD_ANALYZE_EXECUTABLE)
            COMMAND ${check} verify ${PROJECT_BINARY_DIR}/systemd/gridscand.service)
   add_test(NAME systemd.sysusers_makes_the_user
            COMMAND ${check} sysusers ${PROJECT_SOURCE_DIR}/systemd/sysusers.conf)
-  add_test(NAME systemd.install_puts_the_files_where_the_unit_looks
-           COMMAND ${check} install ${PROJECT_BINARY_DIR}
-                   ${PROJECT_BINARY_DIR}/systemd/gridscand.service)
   set_tests_properties(systemd.unit_verifies_clean systemd.sysusers_makes_the_user
-                       systemd.install_puts_the_files_where_the_unit_looks
                        PROPERTIES LABELS systemd)
+  if(NOT CMAKE_CROSSCOMPILING)  # it runs the installed gridscand --check-config
+    add_test(NAME systemd.install_puts_the_files_where_the_unit_looks
+             COMMAND ${check} install ${PROJECT_BINARY_DIR}
+                     ${PROJECT_BINARY_DIR}/systemd/gridscand.service)
+    set_tests_properties(systemd.install_puts_the_files_where_the_unit_looks
+                         PROPERTIES LABELS systemd)
+  endif()
 else()
   message(WARNING "systemd-analyze not found: the systemd files' tests are not registered")
 endif()
@@ -190,7 +193,10 @@ if(GRIDSCAN_WITH_SIMULATOR)
   # through gsp_tool, and its client against a live gridscand on the simulated rig.
   add_executable(gridscan-test-gsp-tool clients/python/gsp_tool.cpp)
   target_link_libraries(gridscan-test-gsp-tool PRIVATE gridscan_sim nlohmann_json::nlohmann_json)
-  if(PYTEST_EXECUTABLE)
+  if(CMAKE_CROSSCOMPILING)
+    # pytest starts gridscand and gsp_tool itself, with no CROSSCOMPILING_EMULATOR in between.
+    message(STATUS "Cross-compiling: the Python package's tests are not registered")
+  elseif(PYTEST_EXECUTABLE)
     foreach(suite gsp client protocol_example install)
       add_test(NAME clients.python.${suite}
                COMMAND ${PYTEST_EXECUTABLE} -q -p no:cacheprovider
