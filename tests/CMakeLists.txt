@@ -117,6 +117,27 @@ else()
   message(WARNING "pytest not found: the layering check's own test is not registered")
 endif()
 
+# systemd/'s files, checked by systemd's own tools (label systemd).
+find_program(SYSTEMD_ANALYZE_EXECUTABLE systemd-analyze)
+if(SYSTEMD_ANALYZE_EXECUTABLE)
+  set(check ${CMAKE_CURRENT_SOURCE_DIR}/systemd/check-systemd-files)
+  add_test(NAME systemd.unit_verifies_clean
+           COMMAND ${check} verify ${PROJECT_BINARY_DIR}/systemd/gridscand.service)
+  add_test(NAME systemd.sysusers_makes_the_user
+           COMMAND ${check} sysusers ${PROJECT_SOURCE_DIR}/systemd/sysusers.conf)
+  set_tests_properties(systemd.unit_verifies_clean systemd.sysusers_makes_the_user
+                       PROPERTIES LABELS systemd)
+  if(NOT CMAKE_CROSSCOMPILING)  # it runs the installed gridscand --check-config
+    add_test(NAME systemd.install_puts_the_files_where_the_unit_looks
+             COMMAND ${check} install ${PROJECT_BINARY_DIR}
+                     ${PROJECT_BINARY_DIR}/systemd/gridscand.service)
+    set_tests_properties(systemd.install_puts_the_files_where_the_unit_looks
+                         PROPERTIES LABELS systemd)
+  endif()
+else()
+  message(WARNING "systemd-analyze not found: the systemd files' tests are not registered")
+endif()
+
 gridscan_test_suite(test_drivers drivers LINK gridscan_drivers)
 gridscan_test_suite(test_daemon_config daemon/config LINK gridscan_daemon_config
                     nlohmann_json::nlohmann_json)
@@ -166,6 +187,31 @@ if(GRIDSCAN_WITH_SIMULATOR)
   # the spool across a SIGTERM, sd_notify through a NOTIFY_SOCKET the test binds.
   gridscan_test_suite(test_gridscand daemon/gridscand LINK gridscan_client gridscan_sim
                       SUPPORT child_process.cpp cli_run.cpp RUNS gridscand gridscan)
+
+  # The Python package (clients/python), with pytest on the system python: not installed, but
+  # imported from the source tree through PYTHONPATH. Its reader is checked against the C++ one
+  # through gsp_tool, and its client against a live gridscand on the simulated rig.
+  add_executable(gridscan-test-gsp-tool clients/python/gsp_tool.cpp)
+  target_link_libraries(gridscan-test-gsp-tool PRIVATE gridscan_sim nlohmann_json::nlohmann_json)
+  if(CMAKE_CROSSCOMPILING)
+    # pytest starts gridscand and gsp_tool itself, with no CROSSCOMPILING_EMULATOR in between.
+    message(STATUS "Cross-compiling: the Python package's tests are not registered")
+  elseif(PYTEST_EXECUTABLE)
+    foreach(suite gsp client protocol_example install)
+      add_test(NAME clients.python.${suite}
+               COMMAND ${PYTEST_EXECUTABLE} -q -p no:cacheprovider
+                       ${CMAKE_CURRENT_SOURCE_DIR}/clients/python/test_${suite}.py)
+      set(environment "PYTHONPATH=${PROJECT_SOURCE_DIR}/clients/python"
+                      "GRIDSCAND=$<TARGET_FILE:gridscand>"
+                      "GRIDSCAN_GSP_TOOL=$<TARGET_FILE:gridscan-test-gsp-tool>"
+                      "GRIDSCAN_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp/python-${suite}"
+                      "GRIDSCAN_PROTOCOL_DOC=${PROJECT_SOURCE_DIR}/docs/protocol.md")
+      set_tests_properties(clients.python.${suite} PROPERTIES LABELS clients TIMEOUT 900
+                                                              ENVIRONMENT "${environment}")
+    endforeach()
+  else()
+    message(WARNING "pytest not found: the Python package's tests are not registered")
+  endif()
 endif()
 
 if(GRIDSCAN_WITH_ARAVIS)
