@@ -10,6 +10,9 @@ option(GRIDSCAN_WERROR "Treat compiler warnings as errors" OFF)
 option(GRIDSCAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GRIDSCAN_BUILD_TESTS "Build the tests" ON)
 option(GRIDSCAN_BENCH_PEERS "Build the benchmark peers (needs PCL, Open3D, OpenCV contrib)" OFF)
+# A cross build's subset (the arm64 preset): the layers that need no device and no daemon library.
+option(GRIDSCAN_PIPELINE_ONLY
+       "Build only pipeline/, the simulator library and their tests (the arm64 cross build)" OFF)
 
 # A compiler cache where there is one: the presets build the same sources several times. Paths
 # under the source tree are hashed relative to it, and so is the build directory of a build with
@@ -44,6 +47,12 @@ enable_testing()
 add_subdirectory(pipeline)
 if(embree_FOUND)
   add_subdirectory(sim)
+endif()
+if(GRIDSCAN_PIPELINE_ONLY)
+  if(GRIDSCAN_BUILD_TESTS)
+    add_subdirectory(tests)
+  endif()
+  return()
 endif()
 add_subdirectory(calib)
 add_subdirectory(drivers)

@@ -23,10 +23,11 @@ demo: deps
 	build/release/bin/gridscan demo --out out
 
 # The layering check first; then every test, every label, under ASan+UBSan, in release, and in
-# release without the optional parts (the simulated devices and the hardware backends).
+# release without the optional parts (the simulated devices and the hardware backends); last the
+# decoder's SIMD target tests of the aarch64 cross build, under qemu-aarch64 (arm64).
 test: deps
 	scripts/check-layers
-	set -e; for preset in asan release minimal; do \
+	set -e; for preset in asan release minimal arm64; do \
 	  cmake --preset $$preset; \
 	  cmake --build --preset $$preset; \
 	  ctest --preset $$preset; \

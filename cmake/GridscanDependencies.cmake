@@ -5,29 +5,41 @@ find_package(Threads REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(ZLIB REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
-find_package(CLI11 REQUIRED)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 # Highway: the decoder's SIMD kernel, one source for every target (pipeline/decode).
 find_package(hwy 1.0 REQUIRED)
-# gridscand: its config (toml11, header-only), its protocol (libzmq with the cppzmq headers) and
-# sd_notify (libsystemd).
-find_path(TOML11_INCLUDE_DIR toml.hpp REQUIRED)
-pkg_check_modules(ZMQ REQUIRED IMPORTED_TARGET libzmq)
-find_path(CPPZMQ_INCLUDE_DIR zmq.hpp REQUIRED)
-pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
-
 # Debian ships OpenCV's CMake config only with libopencv-dev, which drags in contrib (a benchmark
 # peer). So the modules we use are found one by one.
-find_path(OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
-add_library(gridscan_opencv INTERFACE)
-target_include_directories(gridscan_opencv SYSTEM INTERFACE ${OPENCV_INCLUDE_DIR})
-foreach(module core imgproc imgcodecs calib3d)
-  find_library(OPENCV_${module}_LIBRARY opencv_${module} REQUIRED)
-  target_link_libraries(gridscan_opencv INTERFACE ${OPENCV_${module}_LIBRARY})
-endforeach()
+function(gridscan_find_opencv)
+  find_path(OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
+  add_library(gridscan_opencv INTERFACE)
+  target_include_directories(gridscan_opencv SYSTEM INTERFACE ${OPENCV_INCLUDE_DIR})
+  foreach(module ${ARGN})
+    find_library(OPENCV_${module}_LIBRARY opencv_${module} REQUIRED)
+    target_link_libraries(gridscan_opencv INTERFACE ${OPENCV_${module}_LIBRARY})
+  endforeach()
+endfunction()
 
-# Ceres: calib/'s bundle adjustment and covariance; nothing else links it.
-find_package(Ceres 2.1 REQUIRED)
+# The pipeline-only build (GRIDSCAN_PIPELINE_ONLY: the arm64 cross build) builds no layer above
+# pipeline/ and sim/ and needs none of their libraries; of OpenCV it links core alone. Debian's
+# arm64 libopencv-imgcodecs needs libgdal32, which cannot be installed beside the amd64 one (it is
+# not Multi-Arch: same), so the PNG codec (pipeline/io/png_image.cpp) is compiled but cannot be
+# linked there; the tests that build links (tests/CMakeLists.txt) use no PNG.
+if(GRIDSCAN_PIPELINE_ONLY)
+  gridscan_find_opencv(core)
+else()
+  find_package(CLI11 REQUIRED)
+  gridscan_find_opencv(core imgproc imgcodecs calib3d)
+  # gridscand: its config (toml11, header-only), its protocol (libzmq with the cppzmq headers) and
+  # sd_notify (libsystemd).
+  find_path(TOML11_INCLUDE_DIR toml.hpp REQUIRED)
+  pkg_check_modules(ZMQ REQUIRED IMPORTED_TARGET libzmq)
+  find_path(CPPZMQ_INCLUDE_DIR zmq.hpp REQUIRED)
+  pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
+
+  # Ceres: calib/'s bundle adjustment and covariance; nothing else links it.
+  find_package(Ceres 2.1 REQUIRED)
+endif()
 
 if(GRIDSCAN_BUILD_TESTS)
   find_package(GTest REQUIRED)

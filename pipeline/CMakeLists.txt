@@ -26,3 +26,12 @@ if(GRIDSCAN_SANITIZE)
   set_source_files_properties(decode/internal/decode_kernel.cpp
                               PROPERTIES COMPILE_OPTIONS "${decode_flags};-fno-sanitize=undefined")
 endif()
+
+# Highway builds by default no target below the compiler's baseline. On aarch64 the baseline is
+# NEON, so without this the kernel would have no scalar fallback there, which
+# DecodeOptions::target and the tests force; on x86-64 the baseline (SSE2) is below every target
+# and the fallback is built anyway.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64)$")
+  set_property(SOURCE decode/internal/decode_kernel.cpp APPEND
+               PROPERTY COMPILE_DEFINITIONS HWY_COMPILE_ALL_ATTAINABLE)
+endif()

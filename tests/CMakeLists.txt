@@ -4,7 +4,8 @@ include(GoogleTest)
 
 # gridscan_test_suite(<name> <folder> [OWN_NETWORK] [IN_VM] [LINK <target>...]
 #                     [SUPPORT <tests/support source>...] [BACKENDS <backend>...]
-#                     [RUNS <program target>...])
+#                     [RUNS <program target>...] [SOURCES <glob>])
+# SOURCES: which of the folder's sources, a glob (*.cpp unless told).
 # RUNS: the programs the tests start (gridscan, gridscan-simcam); they are built first, and
 # test_environment.h finds them. That file's source is generated per test program, the one source
 # that holds the build's paths.
@@ -14,8 +15,11 @@ include(GoogleTest)
 # IN_VM: the tests run inside a VM (tests/vm/vm-run), not here, so ctest does not list them; a vm
 # test runs the program.
 function(gridscan_test_suite name folder)
-  cmake_parse_arguments(arg "OWN_NETWORK;IN_VM" "" "LINK;SUPPORT;BACKENDS;RUNS" ${ARGN})
-  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  cmake_parse_arguments(arg "OWN_NETWORK;IN_VM" "SOURCES" "LINK;SUPPORT;BACKENDS;RUNS" ${ARGN})
+  if(NOT arg_SOURCES)
+    set(arg_SOURCES *.cpp)
+  endif()
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/${arg_SOURCES})
   list(TRANSFORM arg_SUPPORT PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/support/)
 
   set(test_tmp ${CMAKE_CURRENT_BINARY_DIR}/tmp)
@@ -59,6 +63,18 @@ function(gridscan_test_suite name folder)
     gtest_discover_tests(${name} PROPERTIES LABELS ${folder} DISCOVERY_TIMEOUT 60)
   endif()
 endfunction()
+
+# The pipeline-only build (the arm64 cross build, whose tests run under qemu-aarch64, 10 to 50 times
+# slower than the host): the decoder's tests alone, which are what differs between architectures.
+# None of them reads or writes PNG, which that build cannot link (cmake/GridscanDependencies.cmake).
+if(GRIDSCAN_PIPELINE_ONLY)
+  if(NOT TARGET gridscan_sim)
+    message(FATAL_ERROR "GRIDSCAN_PIPELINE_ONLY: the decoder's tests render on the simulator, and "
+                        "Embree 3 for the target (libembree-dev:arm64) was not found")
+  endif()
+  gridscan_test_suite(test_pipeline_decode pipeline SOURCES test_decode*.cpp LINK gridscan_sim)
+  return()
+endif()
 
 # Tests against real kernel drivers in a QEMU VM (tests/vm/vm-run): the release preset runs them.
 option(GRIDSCAN_VM_TESTS "Run the tests that boot a QEMU VM on Debian's kernel (label vm)" OFF)
