@@ -1,6 +1,8 @@
 #include "sim/scaled_sensor.h"
 
+#include <charconv>
 #include <string>
+#include <utility>
 
 #include "pipeline/core/error.h"
 
@@ -23,6 +25,17 @@ RigSpec withSensor(RigSpec rig, int width, int height) {
   out.cy = (intrinsics.cy + 0.5) * sy - 0.5;
   rig.camera.intrinsics = out;
   return rig;
+}
+
+RigSpec withSensor(RigSpec rig, std::string_view size) {
+  if (size.empty()) return rig;
+  int width = 0, height = 0;
+  const char* begin = size.data();
+  const char* end = begin + size.size();
+  auto [x, e1] = std::from_chars(begin, end, width);
+  if (e1 != std::errc() || x == end || *x != 'x' || std::from_chars(x + 1, end, height).ptr != end)
+    throw Error("sensor '" + std::string(size) + "' is not WIDTHxHEIGHT");
+  return withSensor(std::move(rig), width, height);
 }
 
 }  // namespace gridscan::sim

@@ -7,7 +7,6 @@
 
 #include <CLI/CLI.hpp>
 #include <cerrno>
-#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -44,20 +43,15 @@ struct Options {
   bool verbose = false;
 };
 
-sim::RigSpec makeRig(const std::string& sensor) {
-  if (sensor.empty()) return {};
-  int width = 0, height = 0;
-  const char* begin = sensor.data();
-  const char* end = begin + sensor.size();
-  auto [x, e1] = std::from_chars(begin, end, width);
-  if (e1 != std::errc() || x == end || *x != 'x' || std::from_chars(x + 1, end, height).ptr != end)
-    throw Error("--sensor '" + sensor + "' is not WIDTHxHEIGHT");
-  return sim::withSensor(sim::RigSpec{}, width, height);
-}
-
 int run(const Options& o, const sigset_t& signals) {
   const std::string address = interfaceAddress(o.interface);
-  sim::VirtualRig rig(makeRig(o.sensor), sim::namedScene(o.scene));
+  sim::RigSpec spec;
+  try {
+    spec = sim::withSensor(spec, o.sensor);
+  } catch (const Error& e) {
+    throw Error(std::string("--sensor: ") + e.what());
+  }
+  sim::VirtualRig rig(spec, sim::namedScene(o.scene));
   rig.load(PatternSequence::parse(o.sequence));
   rig.imager().prepare(0);  // cast before serving, so the first frame is on time
   rig.dropPulses({o.drop_pulses.begin(), o.drop_pulses.end()});
