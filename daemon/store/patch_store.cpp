@@ -17,18 +17,6 @@ constexpr int kIdDigits = 12;
 // The highest id given out, so that a restart never gives it again.
 constexpr const char* kLastIdFile = "last_id";
 
-std::string channelName(GspChannel::Name name) {
-  switch (name) {
-    case GspChannel::Name::Depth:
-      return "depth";
-    case GspChannel::Name::Confidence:
-      return "confidence";
-    case GspChannel::Name::Texture:
-      return "texture";
-  }
-  return "?";
-}
-
 StoredPatch entryOf(const GspHeader& header, std::uint64_t bytes) {
   StoredPatch p;
   p.id = header.metadata.patch_id;
@@ -36,7 +24,7 @@ StoredPatch entryOf(const GspHeader& header, std::uint64_t bytes) {
   p.width = header.camera.width;
   p.height = header.camera.height;
   p.valid_count = header.valid_count;
-  for (const GspChannel& c : header.channels) p.channels.push_back(channelName(c.name));
+  for (const GspChannel& c : header.channels) p.channels.push_back(gspChannelName(c.name));
   p.bytes = bytes;
   return p;
 }

@@ -34,9 +34,13 @@ constexpr std::array<const char*, 3> kNames = {"depth", "confidence", "texture"}
 constexpr std::array<const char*, 2> kDtypes = {"f32", "u16"};
 constexpr std::array<const char*, 2> kEncodings = {"raw", "zstd"};
 
-const char* nameText(Name name) {
+}  // namespace
+
+const char* gspChannelName(GspChannel::Name name) {
   return kNames[std::size_t(name)];
 }
+
+namespace {
 
 // The enumerator whose text is the string field `key`.
 template <typename Enum, std::size_t N>
@@ -83,7 +87,7 @@ Json encodeChannel(EncodedPatch& out, Name name, Dtype dtype, const void* data,
     const std::size_t size =
         ZSTD_compress(stored.data(), stored.size(), data, raw_bytes, options.zstd_level);
     if (ZSTD_isError(size))
-      throw Error(std::string("gsp encode: zstd failed on channel ") + nameText(name) + ": " +
+      throw Error(std::string("gsp encode: zstd failed on channel ") + gspChannelName(name) + ": " +
                   ZSTD_getErrorName(size));
     zstd = size < raw_bytes;
     stored.resize(zstd ? size : 0);
@@ -92,7 +96,7 @@ Json encodeChannel(EncodedPatch& out, Name name, Dtype dtype, const void* data,
     const auto* bytes = static_cast<const std::uint8_t*>(data);
     stored.assign(bytes, bytes + raw_bytes);
   }
-  Json entry = {{"name", nameText(name)},
+  Json entry = {{"name", gspChannelName(name)},
                 {"dtype", kDtypes[std::size_t(dtype)]},
                 {"encoding", kEncodings[std::size_t(zstd ? Encoding::Zstd : Encoding::Raw)]},
                 {"bytes", stored.size()},
@@ -206,7 +210,8 @@ GspHeader parseGspHeader(std::string_view text, std::string_view what_view) {
     GspChannel channel;
     channel.name = oneOf<Name>(c, "name", kNames);
     if (std::exchange(seen[int(channel.name)], true))
-      c.fail("name", std::string("channel \"") + nameText(channel.name) + "\" is listed twice");
+      c.fail("name",
+             std::string("channel \"") + gspChannelName(channel.name) + "\" is listed twice");
     channel.dtype = oneOf<Dtype>(c, "dtype", kDtypes);
     if (channel.dtype == Dtype::U16 && channel.name != Name::Depth)
       c.fail("dtype", "only the depth channel may be u16");
@@ -253,7 +258,7 @@ namespace {
 // content size is raw_bytes. Nothing is allocated.
 void checkStored(const GspChannel& channel, std::span<const std::uint8_t> stored,
                  const std::string& what) {
-  const std::string name = what + ": channel \"" + nameText(channel.name) + "\": ";
+  const std::string name = what + ": channel \"" + gspChannelName(channel.name) + "\": ";
   if (stored.size() != channel.bytes)
     throw Error(name + "the header says " + std::to_string(channel.bytes) + " bytes but " +
                 std::to_string(stored.size()) + " were given");
@@ -281,7 +286,7 @@ Grid<T> decodeChannel(const GspChannel& channel, std::span<const std::uint8_t> s
     const std::size_t size =
         ZSTD_decompress(grid.data(), grid.bytes(), stored.data(), stored.size());
     if (ZSTD_isError(size) || size != grid.bytes())
-      throw Error(what + ": channel \"" + nameText(channel.name) + "\": zstd decompression " +
+      throw Error(what + ": channel \"" + gspChannelName(channel.name) + "\": zstd decompression " +
                   (ZSTD_isError(size) ? std::string("failed: ") + ZSTD_getErrorName(size)
                                       : "gave " + std::to_string(size) + " bytes, not " +
                                             std::to_string(grid.bytes())));

@@ -50,6 +50,9 @@ struct GspChannel {
   double offset = 0;
 };
 
+// The channel's name as the header spells it: "depth", "confidence", "texture".
+const char* gspChannelName(GspChannel::Name name);
+
 // A parsed and validated header.
 struct GspHeader {
   CameraIntrinsics camera;  // validated; its width and height are the patch's
