@@ -23,6 +23,11 @@ acquisition::ScanOptions scanOptions(const ScanConfig& config) {
   return options;
 }
 
+double millisecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+
 json scanJson(const auto& s) {
   return {{"id", s.id},         {"views", s.views},         {"captured", s.captured},
           {"stored", s.stored}, {"cancelled", s.cancelled}, {"failed", s.failed}};
@@ -191,6 +196,7 @@ void ScanEngine::runScan(const Job& job) {
         std::lock_guard lock(mutex_);
         if (scan_->cancelled) break;
       }
+      const auto start = std::chrono::steady_clock::now();
       if (rig_.stage) rig_.stage->moveTo(360.0 * view / job.views);
       PatchMetadata metadata;
       metadata.scan_id = job.scan_id;
@@ -200,6 +206,7 @@ void ScanEngine::runScan(const Job& job) {
       item.view = std::uint32_t(view);
       item.frames = scanner_.capture(metadata);
       if (rig_.stage) item.pose = rig_.stage->poseGuess();
+      item.capture_ms = millisecondsSince(start);
       push(std::move(item));
       {
         std::lock_guard lock(mutex_);
@@ -264,7 +271,9 @@ void ScanEngine::decodeLoop() {
 
 void ScanEngine::decodeView(DecodeItem& item) {
   try {
+    const auto start = std::chrono::steady_clock::now();
     DepthPatch patch = scanner_.decode(item.frames);
+    const double decode_ms = millisecondsSince(start);
     if (item.pose) patch.setPose(*item.pose);
     const AddResult added = store_.add(std::move(patch));
     stream_.publishPatch(added.encoded);
@@ -272,7 +281,9 @@ void ScanEngine::decodeView(DecodeItem& item) {
                   {"scan_id", item.scan_id},
                   {"view", item.view},
                   {"patch_id", added.patch.id},
-                  {"valid_count", added.patch.valid_count}};
+                  {"valid_count", added.patch.valid_count},
+                  {"capture_ms", item.capture_ms},
+                  {"decode_ms", decode_ms}};
     if (!added.removed.empty()) event["removed"] = added.removed;
     stream_.publishEvent(event);
     {

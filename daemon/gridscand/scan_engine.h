@@ -60,6 +60,7 @@ class ScanEngine final : public Scanner {
     std::uint32_t view = 0;
     FrameSet frames;
     std::optional<Pose> pose;
+    double capture_ms = 0;  // the stage's move and the view's frames, for view_done
     bool end = false;
   };
 
