@@ -2,12 +2,14 @@
 # come with GRIDSCAN_WITH_SIMULATOR; without it the program carries no ray tracer. It links every
 # camera backend this configuration builds, so that `gridscan devices` lists what they find, and
 # every projector backend.
-add_executable(gridscan main.cpp calibrate_command.cpp decode_command.cpp decode_summary.cpp
-                        devices_command.cpp pull_command.cpp scan_command.cpp status_command.cpp)
+add_executable(
+  gridscan main.cpp calibrate_command.cpp decode_command.cpp decode_summary.cpp devices_command.cpp
+           file_commands.cpp patch_export.cpp pull_command.cpp scan_command.cpp
+           status_command.cpp watch_command.cpp)
 target_link_libraries(gridscan PRIVATE gridscan_pipeline gridscan_calib gridscan_drivers
                       gridscan_client CLI11::CLI11 nlohmann_json::nlohmann_json)
 if(GRIDSCAN_WITH_SIMULATOR)
-  target_sources(gridscan PRIVATE demo_command.cpp sim_command.cpp)
+  target_sources(gridscan PRIVATE demo_command.cpp depth_error.cpp sim_command.cpp)
   target_compile_definitions(gridscan PRIVATE GRIDSCAN_WITH_SIMULATOR)
   target_link_libraries(gridscan PRIVATE gridscan_acquisition gridscan_sim)
   gridscan_link_backends(gridscan gridscan_sim_devices)

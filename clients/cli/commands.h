@@ -8,10 +8,13 @@ namespace gridscan::cli {
 void addCalibrateCommand(CLI::App& app);
 void addDecodeCommand(CLI::App& app);
 void addDevicesCommand(CLI::App& app);
+// info and export, on .gsp files.
+void addFileCommands(CLI::App& app);
 // gridscand's client commands.
 void addStatusCommand(CLI::App& app);
 void addScanCommand(CLI::App& app);
 void addPullCommand(CLI::App& app);
+void addWatchCommand(CLI::App& app);
 // Built with GRIDSCAN_WITH_SIMULATOR only.
 void addDemoCommand(CLI::App& app);
 void addSimCommand(CLI::App& app);

@@ -15,6 +15,7 @@
 
 #include "clients/cli/commands.h"
 #include "clients/cli/decode_summary.h"
+#include "clients/cli/depth_error.h"
 #include "daemon/acquisition/view_scanner.h"
 #include "drivers/factory.h"
 #include "pipeline/core/error.h"
@@ -34,39 +35,6 @@ namespace {
 constexpr int kView = 0;
 // The flat frames' noise seeds; the camera seeds each frame with its frame id, from 1.
 constexpr std::uint64_t kFlatNoiseSeed = 1001;
-
-struct DepthError {
-  std::size_t both = 0;          // valid in the decode and the truth
-  std::size_t decoded_only = 0;  // valid in the decode, not in the truth
-  std::size_t truth_only = 0;    // valid in the truth, not decoded
-  double rms_um = 0;             // over `both`
-  double p99_um = 0;             // 99th percentile of |decoded - truth|
-  double max_um = 0;
-};
-
-DepthError depthError(const Grid<float>& decoded, const Grid<float>& truth) {
-  DepthError e;
-  std::vector<double> errors;
-  double sum2 = 0;
-  for (std::size_t i = 0; i < decoded.size(); ++i) {
-    const bool d = !std::isnan(decoded[i]), t = !std::isnan(truth[i]);
-    if (d && t) {
-      const double error = 1e3 * std::abs(double(decoded[i]) - double(truth[i]));
-      errors.push_back(error);
-      sum2 += error * error;
-    }
-    e.decoded_only += d && !t;
-    e.truth_only += t && !d;
-  }
-  e.both = errors.size();
-  if (errors.empty()) return e;
-  e.rms_um = std::sqrt(sum2 / double(errors.size()));
-  const std::size_t at = std::min(errors.size() - 1, std::size_t(0.99 * double(errors.size())));
-  std::nth_element(errors.begin(), errors.begin() + std::ptrdiff_t(at), errors.end());
-  e.p99_um = errors[at];
-  e.max_um = *std::max_element(errors.begin() + std::ptrdiff_t(at), errors.end());
-  return e;
-}
 
 void runDemo(const std::filesystem::path& out_dir) {
   // The default rig: 1280x1024 8-bit camera, 912x1140 projector, gamma 2.2.

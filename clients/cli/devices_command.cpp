@@ -1,6 +1,7 @@
 // `gridscan devices`: the cameras every backend built into this program finds attached, as a table
 // or as JSON (docs/cli.md gives the shape), and the projector backends by name. A backend that
 // fails to look is reported on stderr and in the exit status, without hiding what the others found.
+// With --daemon it asks a running gridscand instead which devices it has open.
 #include <algorithm>
 #include <cstdio>
 #include <memory>
@@ -9,8 +10,11 @@
 #include <vector>
 
 #include "clients/cli/commands.h"
+#include "clients/cli/daemon_endpoint.h"
+#include "clients/client/client.h"
 #include "drivers/device_context.h"
 #include "drivers/factory.h"
+#include "pipeline/core/error.h"
 #ifdef GRIDSCAN_WITH_SIMULATOR
 #include "sim/rig_spec.h"
 #include "sim/scene/named_scenes.h"
@@ -23,6 +27,8 @@ namespace {
 struct DevicesOptions {
   bool json = false;
   bool sim = false;
+  bool daemon = false;
+  DaemonOptions endpoint;
 };
 
 std::string joined(const std::vector<std::string>& items, const char* separator) {
@@ -75,7 +81,41 @@ void printTable(const drivers::CameraListing& listing) {
               joined(drivers::projectorBackends(), ", ").c_str());
 }
 
+// The devices reply of gridscand (docs/protocol.md), in words.
+void printDaemonDevices(const nlohmann::json& d, const std::string& endpoint) {
+  const nlohmann::json& c = d["camera"];
+  std::printf("gridscand at %s has open:\n", endpoint.c_str());
+  std::printf("  camera       %s: %dx%d %s, exposure %g us, trigger %s\n",
+              c["uri"].get<std::string>().c_str(), c["width"].get<int>(), c["height"].get<int>(),
+              c["pixel_format"].get<std::string>().c_str(), c["exposure_us"].get<double>(),
+              c["trigger_mode"].get<std::string>().c_str());
+  const nlohmann::json& p = d["projector"];
+  std::printf("  projector    %s: %dx%d\n", p["uri"].get<std::string>().c_str(),
+              p["width"].get<int>(), p["height"].get<int>());
+  if (d["stage"].is_null())
+    std::printf("  stage        none (a scan is one view)\n");
+  else
+    std::printf("  stage        %s at %g deg\n", d["stage"]["uri"].get<std::string>().c_str(),
+                d["stage"]["position_deg"].get<double>());
+  std::printf("  calibration  %s\n", d["calibration"].get<std::string>().c_str());
+  std::printf("  pattern      %s (%d frames a view)\n", d["pattern"].get<std::string>().c_str(),
+              d["patterns"].get<int>());
+}
+
 int runDevices(const DevicesOptions& o) {
+  if (o.daemon && o.sim)
+    throw Error(
+        "devices: --sim lists this program's own simulated camera, not the daemon's: "
+        "leave it out with --daemon");
+  if (o.daemon) {
+    client::Client daemon(o.endpoint.endpoint, replyTimeout(o.endpoint));
+    const nlohmann::json devices = daemon.devices();
+    if (o.json)
+      std::printf("%s\n", devices.dump(2).c_str());
+    else
+      printDaemonDevices(devices, o.endpoint.endpoint);
+    return 0;
+  }
   drivers::DeviceContext context;
 #ifdef GRIDSCAN_WITH_SIMULATOR
   // The in-process camera is attached only to a virtual rig; the scene does not matter for
@@ -107,6 +147,9 @@ void addDevicesCommand(CLI::App& app) {
   devices->add_flag("--sim", options.sim,
                     "Also list the in-process simulated camera, on the default rig");
 #endif
+  devices->add_flag("--daemon", options.daemon,
+                    "Ask a running gridscand which devices it has open, instead of listing");
+  addEndpointOptions(devices, options.endpoint);
   // A listing with problems is still printed in full; the exit status says it is partial.
   devices->callback([] {
     const int status = runDevices(options);

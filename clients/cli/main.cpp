@@ -12,9 +12,11 @@ int main(int argc, char** argv) {
   gridscan::cli::addCalibrateCommand(app);
   gridscan::cli::addDecodeCommand(app);
   gridscan::cli::addDevicesCommand(app);
+  gridscan::cli::addFileCommands(app);
   gridscan::cli::addStatusCommand(app);
   gridscan::cli::addScanCommand(app);
   gridscan::cli::addPullCommand(app);
+  gridscan::cli::addWatchCommand(app);
 #ifdef GRIDSCAN_WITH_SIMULATOR
   gridscan::cli::addDemoCommand(app);
   gridscan::cli::addSimCommand(app);

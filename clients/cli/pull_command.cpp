@@ -1,5 +1,6 @@
-// `gridscan pull ID | --scan ID --format gsp|ply`: stored patches from gridscand into files,
-// <out>/patch-<id>.gsp as the daemon stores them, or .ply as the grid triangulation's mesh.
+// `gridscan pull ID | --scan ID --format gsp|ply|pcd|png`: stored patches from gridscand into
+// files <out>/patch-<id>.<format>: .gsp as the daemon stores them, .ply the grid triangulation's
+// mesh, .pcd the organized cloud, .png the 16-bit depth (with its .camera.json).
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -9,10 +10,8 @@
 
 #include "clients/cli/commands.h"
 #include "clients/cli/daemon_endpoint.h"
+#include "clients/cli/patch_export.h"
 #include "clients/client/client.h"
-#include "pipeline/geometry/triangulate.h"
-#include "pipeline/io/gsp_file.h"
-#include "pipeline/io/ply_export.h"
 
 namespace gridscan::cli {
 namespace {
@@ -35,10 +34,7 @@ void pull(const DaemonOptions& options, std::optional<std::uint64_t> id,
   for (const std::uint64_t i : ids) {
     const DepthPatch patch = daemon.get(i);
     const std::filesystem::path path = out / ("patch-" + std::to_string(i) + "." + format);
-    if (format == "gsp")
-      writePatchFile(path, patch);
-    else
-      writePlyMesh(path, patch, triangulate(patch));
+    writePatchAs(path, patch, format);
     std::printf("patch %llu (scan %llu, view %u): %zu points -> %s\n",
                 static_cast<unsigned long long>(i),
                 static_cast<unsigned long long>(patch.metadata().scan_id), patch.metadata().view,
@@ -57,8 +53,11 @@ void addPullCommand(CLI::App& app) {
   addEndpointOptions(command, daemon_options);
   command->add_option("id", id, "A patch id");
   command->add_option("--scan", scan, "Every stored patch of this scan");
-  command->add_option("--format", format, "gsp (as stored) or ply (the grid mesh)")
-      ->check(CLI::IsMember({"gsp", "ply"}))
+  command
+      ->add_option("--format", format,
+                   "gsp (as stored), ply (the grid mesh), pcd (organized cloud) or png (16-bit "
+                   "depth and its .camera.json)")
+      ->check(CLI::IsMember(patchFormats()))
       ->capture_default_str();
   command->add_option("--out", out, "Output directory")->capture_default_str();
   command->callback([] { pull(daemon_options, id, scan, format, out); });

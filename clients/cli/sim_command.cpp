@@ -9,8 +9,10 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "clients/cli/commands.h"
+#include "clients/cli/depth_error.h"
 #include "pipeline/core/error.h"
 #include "pipeline/decode/frame_set.h"
 #include "pipeline/io/board_session_file.h"
@@ -22,6 +24,7 @@
 #include "pipeline/patterns/pattern_sequence.h"
 #include "sim/board_session.h"
 #include "sim/frame_set_render.h"
+#include "sim/scaled_sensor.h"
 #include "sim/scene/named_scenes.h"
 #include "sim/view_renderer.h"
 
@@ -200,6 +203,42 @@ void runRender(const RenderOptions& o) {
               truth.depth.depth().size(), o.out.c_str());
 }
 
+// The true rig of a gridscan-simcam with this sensor, as the calibration a daemon decodes with.
+void runRig(const std::string& sensor, const std::filesystem::path& out) {
+  const sim::RigSpec rig = forOption("--sensor", [&] { return sim::withSensor({}, sensor); });
+  saveRig(out, rig.model());
+  std::printf("gridscan sim rig: the simulated rig with a %dx%d camera, wrote %s\n",
+              rig.camera.intrinsics.width, rig.camera.intrinsics.height, out.c_str());
+}
+
+// Each patch against the truth of its view (its metadata's) of `scene`, on the default rig with
+// the patch's sensor size: one line per patch, and exit 1 when a patch does not fit the scene.
+void runCheck(const std::string& scene_spec, const std::vector<std::filesystem::path>& patches) {
+  const sim::Scene scene = forOption("--scene", [&] { return sim::namedScene(scene_spec); });
+  std::printf("gridscan sim check: %zu patches against the truth of scene %s (%zu views)\n",
+              patches.size(), scene_spec.c_str(), scene.views.size());
+  std::printf("  %-4s %9s %7s %9s %8s %8s %8s %8s  %s\n", "view", "points", "e", "truth e",
+              "missed", "RMS um", "p99 um", "max um", "wrong");
+  for (const std::filesystem::path& path : patches) {
+    const DepthPatch patch = readPatchFile(path);
+    const int view = int(patch.metadata().view);
+    if (view >= int(scene.views.size()))
+      throw Error(path.string() + ": view " + std::to_string(view) + " is not one of scene " +
+                  scene_spec + "'s " + std::to_string(scene.views.size()) + " views");
+    const sim::RigSpec rig = sim::withSensor({}, patch.width(), patch.height());
+    const sim::ViewRenderer renderer(rig, scene, view);
+    const DepthPatch& truth = renderer.truth().depth;
+    const DepthError e = depthError(patch.depth(), truth.depth());
+    const double pixels = double(patch.depth().size());
+    std::printf("  %-4d %9zu %7.3f %9.3f %8zu %8.1f %8.1f %8.1f  %zu\n", view, patch.validCount(),
+                double(patch.validCount()) / pixels, double(truth.validCount()) / pixels,
+                e.truth_only, e.rms_um, e.p99_um, e.max_um, e.decoded_only);
+  }
+  std::printf(
+      "  (e: valid points over pixels; missed: valid in the truth, not decoded; wrong: decoded "
+      "where the truth has no surface)\n");
+}
+
 }  // namespace
 
 void addSimCommand(CLI::App& app) {
@@ -234,6 +273,23 @@ void addSimCommand(CLI::App& app) {
     options.patterns_given = patterns->count() > 0;
     runRender(options);
   });
+
+  auto* rig = sim->add_subcommand(
+      "rig", "Write the simulated rig's true model (a gridscan-simcam's, at a sensor size)");
+  static std::string rig_sensor;
+  static std::filesystem::path rig_out = "rig.json";
+  rig->add_option("--sensor", rig_sensor, "Sensor WIDTHxHEIGHT (default: the rig's 1280x1024)");
+  rig->add_option("-o,--out", rig_out, "The gridscan-rig file to write")->capture_default_str();
+  rig->callback([] { runRig(rig_sensor, rig_out); });
+
+  auto* check = sim->add_subcommand(
+      "check", "Compare patches of a simulated scene with the truth of their views");
+  static std::string check_scene = "part";
+  static std::vector<std::filesystem::path> check_patches;
+  check->add_option("--scene", check_scene, "The scene the patches were scanned from")
+      ->capture_default_str();
+  check->add_option("patches", check_patches, "The .gsp files")->required();
+  check->callback([] { runCheck(check_scene, check_patches); });
 }
 
 }  // namespace gridscan::cli
