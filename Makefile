@@ -16,11 +16,13 @@ release: deps
 	cmake --preset release
 	cmake --build --preset release
 
-# Builds the one program it runs, and runs the main job on the embedded default rig.
+# Builds the three programs it runs, then a real 8-view scan through gridscand: gridscan-simcam
+# as a GigE Vision camera on loopback, the daemon reaching it through Aravis, the CLI pulling each
+# view into out/ (scripts/demo; docs/cli.md "make demo").
 demo: deps
 	cmake --preset release
-	cmake --build --preset release --target gridscan
-	build/release/bin/gridscan demo --out out
+	cmake --build --preset release --target gridscan gridscand gridscan-simcam
+	scripts/demo --out out
 
 # The layering check first; then every test, every label, under ASan+UBSan, in release, and in
 # release without the optional parts (the simulated devices and the hardware backends).

@@ -18,7 +18,9 @@
 //                                           active-low, width=, period=, input=<line>,
 //                                           input-active-low (drivers/projector/gpio/gpio_uri.h)
 //   stages      sim                         the simulated turntable: turns the scene that the
-//                                           context's projector (a simulated one) lights
+//                                           context's projector (sim, or simcam: a
+//                                           gridscan-simcam's) lights; its pose guesses are the
+//                                           views of the context's virtual rig
 #pragma once
 
 #include <memory>

@@ -241,4 +241,13 @@ if(TARGET gridscan-simcam)
                       SUPPORT cli_run.cpp child_process.cpp simcam_process.cpp
                       RUNS gridscan gridscan-simcam)
   gridscan_cli_backends(test_clients_gige)
+  # `make demo`'s script end to end (gridscan-simcam, gridscand through Aravis, the CLI), at a
+  # small sensor, its summary checked against the simulator's truth.
+  add_test(NAME scripts.demo_scans_8_views_through_gridscand
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/demo_test.sh
+                   ${CMAKE_CURRENT_SOURCE_DIR}/support/run-in-own-network
+                   ${PROJECT_SOURCE_DIR}/scripts/demo $<TARGET_FILE_DIR:gridscan>
+                   ${CMAKE_CURRENT_BINARY_DIR}/tmp/demo)
+  set_tests_properties(scripts.demo_scans_8_views_through_gridscand PROPERTIES LABELS scripts
+                       TIMEOUT 600)
 endif()

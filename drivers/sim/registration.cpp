@@ -80,7 +80,8 @@ std::unique_ptr<Stage> makeSimulatedStage(std::string_view argument, const Devic
   auto* projector = dynamic_cast<SimulatedProjector*>(context.projector);
   if (!projector || !context.virtual_rig)
     throw Error(
-        "stage 'sim': it turns the in-process simulated scene, so the projector must be 'sim' "
+        "stage 'sim': it turns the simulated scene, so the projector must be 'sim' or "
+        "'simcam:<address>', and the views' poses come from the virtual rig "
         "(DeviceContext::projector and virtual_rig)");
   return std::make_unique<SimulatedStage>("sim", *projector,
                                           context.virtual_rig->imager().scene().views);

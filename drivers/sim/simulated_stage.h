@@ -2,7 +2,8 @@
 // views stand for the turntable's positions, every 360 / V degrees for a scene of V views (the
 // `part` scene's 8 views are a full turn), so position k * 360 / V shows view k; another angle is
 // one the simulation has no view for, an error. Its pose guess is the view's own camera pose,
-// the simulator's truth.
+// the simulator's truth. The projector may light a gridscan-simcam (a RemoteScreen): the view then
+// travels with each show and run request, and `views` must be the poses of the simcam's scene.
 #pragma once
 
 #include <optional>

@@ -49,7 +49,8 @@ TEST(SimulatedStage, NeedsTheSimulatedProjectorAndTheSimulationAScene) {
   const Simulation simulation = makeSimulation({.scene = "plane"});
   DeviceContext context{simulation.rig.get()};
   EXPECT_EQ(errorOf([&] { makeStage("sim", context); }),
-            "stage 'sim': it turns the in-process simulated scene, so the projector must be 'sim' "
+            "stage 'sim': it turns the simulated scene, so the projector must be 'sim' or "
+            "'simcam:<address>', and the views' poses come from the virtual rig "
             "(DeviceContext::projector and virtual_rig)");
   EXPECT_EQ(errorOf([&] { makeStage("sim:fast", context); }),
             "stage 'sim:fast': the simulated stage takes no argument");
