@@ -53,7 +53,10 @@ int run(const Options& o, const sigset_t& signals) {
   }
   sim::VirtualRig rig(spec, sim::namedScene(o.scene));
   rig.load(PatternSequence::parse(o.sequence));
-  rig.imager().prepare(0);  // cast before serving, so the first frame is on time
+  // Every view is cast before serving, so that neither the first frame nor a turn of the stage
+  // waits for a cast: a show on a new view replies only once the view is cast, and a projector
+  // waits for the reply (3 tries of 300 ms), which a 1280x1024 cast on a busy machine outlasts.
+  for (int view = 0; view < rig.imager().viewCount(); ++view) rig.imager().prepare(view);
   rig.dropPulses({o.drop_pulses.begin(), o.drop_pulses.end()});
   SimcamDevice device({address, o.serial, o.trigger_rate_hz, o.gvsp_lost_ratio}, rig);
   // The fake camera looks for a trigger once per 1/rate: two pulses within one look would merge.
