@@ -140,7 +140,7 @@ endif()
 
 gridscan_test_suite(test_drivers drivers LINK gridscan_drivers)
 gridscan_test_suite(test_daemon_config daemon/config LINK gridscan_daemon_config
-                    nlohmann_json::nlohmann_json)
+                    nlohmann_json::nlohmann_json PkgConfig::ZMQ)
 gridscan_test_suite(test_patch_store daemon/store LINK gridscan_patch_store)
 
 # A program built without an optional part carries none of its library: a rig's gridscan without

@@ -1,5 +1,6 @@
 #include "daemon/config/daemon_config.h"
 
+#include <zmq.h>
 #include <algorithm>
 #include <cstdlib>
 #include <functional>
@@ -95,11 +96,59 @@ std::vector<std::string> readStrings(const toml::value& v, const std::string& wh
   return out;
 }
 
-std::vector<std::string> readEndpoints(const toml::value& v, const std::string& what) {
+// The schema reads the CURVE keys before the endpoints, so `curve` already says whether this file
+// configured them.
+std::vector<std::string> readEndpoints(const toml::value& v, const std::string& what, bool curve) {
   std::vector<std::string> endpoints = readStrings(v, what);
   for (std::size_t i = 0; i < endpoints.size(); ++i)
-    checkEndpoint(endpoints[i], what + "[" + std::to_string(i) + "]");
+    checkEndpoint(endpoints[i], what + "[" + std::to_string(i) + "]", curve);
   return endpoints;
+}
+
+constexpr std::uint64_t kMaxKeyFileBytes = 1 << 20;
+constexpr std::size_t kZ85KeyLength = 40;  // a 32-byte CURVE key in Z85
+
+// A key file's keys: one Z85 key a line; blank lines and lines starting with # are skipped.
+// `path_value` is the key's value, `what` names the key. An empty path: no file, no keys.
+std::vector<std::string> readKeyFile(const toml::value& path_value, const std::string& what,
+                                     std::filesystem::path& path) {
+  path = readString(path_value, what);
+  if (path.empty()) return {};
+  if (!path.is_absolute()) throw Error(what + ": '" + path.string() + "' must be an absolute path");
+  std::string text;
+  try {
+    text = readFile(path, kMaxKeyFileBytes, "a CURVE key file");
+  } catch (const Error& e) {
+    throw Error(what + ": " + e.what());
+  }
+  std::vector<std::string> keys;
+  std::istringstream lines(text);
+  int number = 0;
+  for (std::string line; std::getline(lines, line);) {
+    ++number;
+    const std::size_t first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    const std::string key = line.substr(first, line.find_last_not_of(" \t\r") + 1 - first);
+    std::uint8_t decoded[32];
+    if (key.size() != kZ85KeyLength || !zmq_z85_decode(decoded, key.c_str()))
+      throw Error(what + ": " + path.string() + ":" + std::to_string(number) +
+                  ": not a CURVE key (40 characters of Z85, as zmq_curve_keypair makes)");
+    keys.push_back(key);
+  }
+  if (keys.empty()) throw Error(what + ": " + path.string() + ": holds no key");
+  return keys;
+}
+
+void readSecretKey(const toml::value& v, const std::string& what, CurveConfig& curve) {
+  const std::vector<std::string> keys = readKeyFile(v, what, curve.secret_key_file);
+  curve.secret_key.clear();
+  if (keys.empty()) return;
+  if (keys.size() != 1)
+    throw Error(what + ": " + curve.secret_key_file.string() + ": holds " +
+                std::to_string(keys.size()) + " keys; a secret key file holds one");
+  if (!zmq_has("curve"))
+    throw Error(what + ": this libzmq was built without CURVE, so it cannot serve it");
+  curve.secret_key = keys.front();
 }
 
 constexpr std::int64_t kGiB = std::int64_t(1) << 30;
@@ -157,10 +206,20 @@ const std::vector<Key>& schema() {
        [](const V& v, const S& w, C& c) {
          c.store.max_patches = std::uint64_t(readInteger(v, w, 1, 10000000));
        }},
+      {"server", "curve_secret_key",
+       [](const V& v, const S& w, C& c) { readSecretKey(v, w, c.server.curve); }},
+      {"server", "curve_client_keys",
+       [](const V& v, const S& w, C& c) {
+         c.server.curve.client_keys = readKeyFile(v, w, c.server.curve.client_keys_file);
+       }},
       {"server", "control",
-       [](const V& v, const S& w, C& c) { c.server.control = readEndpoints(v, w); }},
+       [](const V& v, const S& w, C& c) {
+         c.server.control = readEndpoints(v, w, c.server.curve.enabled());
+       }},
       {"server", "stream",
-       [](const V& v, const S& w, C& c) { c.server.stream = readEndpoints(v, w); }},
+       [](const V& v, const S& w, C& c) {
+         c.server.stream = readEndpoints(v, w, c.server.curve.enabled());
+       }},
       {"server", "runtime_directory",
        [](const V& v, const S& w, C& c) { c.server.runtime_directory = readString(v, w); }},
       {"server", "max_request_bytes",
@@ -236,6 +295,14 @@ void apply(const toml::value& root, std::string_view source, DaemonConfig& confi
     if (!table.contains(std::string(k.name))) continue;
     const toml::value& v = table.at(std::string(k.name));
     k.read(v, where(v, source) + ": " + std::string(k.table) + "." + std::string(k.name), config);
+  }
+  // Either CURVE key alone would serve nothing or admit nobody.
+  const CurveConfig& curve = config.server.curve;
+  if (curve.secret_key.empty() != curve.client_keys.empty()) {
+    const char* set = curve.secret_key.empty() ? "curve_client_keys" : "curve_secret_key";
+    const char* unset = curve.secret_key.empty() ? "curve_secret_key" : "curve_client_keys";
+    throw Error(where(root.at("server").at(set), source) + ": server." + set + ": needs server." +
+                unset + " as well (CURVE needs the server's secret key and the clients' keys)");
   }
 }
 
@@ -331,7 +398,9 @@ std::string configJson(const DaemonConfig& c) {
        {{"control", c.server.control},
         {"stream", c.server.stream},
         {"runtime_directory", c.server.runtime_directory.string()},
-        {"max_request_bytes", c.server.max_request_bytes}}},
+        {"max_request_bytes", c.server.max_request_bytes},
+        {"curve_secret_key", c.server.curve.secret_key_file.string()},
+        {"curve_client_keys", c.server.curve.client_keys_file.string()}}},
   };
   return j.dump();
 }

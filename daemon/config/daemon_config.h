@@ -41,11 +41,21 @@ struct StoreConfig {
   std::uint64_t max_patches = 0;
 };
 
+// ZeroMQ CURVE on the tcp:// endpoints: both files are read and checked at load.
+struct CurveConfig {
+  std::filesystem::path secret_key_file;  // empty: no CURVE
+  std::string secret_key;                 // the server's, Z85 (40 characters)
+  std::filesystem::path client_keys_file;
+  std::vector<std::string> client_keys;  // the admitted clients' public keys, Z85
+  bool enabled() const { return !secret_key.empty(); }
+};
+
 struct ServerConfig {
   std::vector<std::string> control;  // resolved endpoints, never empty
   std::vector<std::string> stream;
   std::filesystem::path runtime_directory;  // resolved: never empty
   std::uint64_t max_request_bytes = 0;
+  CurveConfig curve;
 };
 
 struct DaemonConfig {

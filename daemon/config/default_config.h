@@ -37,6 +37,8 @@ control = []
 stream = []
 runtime_directory = ""
 max_request_bytes = 65536
+curve_secret_key = ""
+curve_client_keys = ""
 )toml";
 
 }  // namespace gridscan::daemon

@@ -6,7 +6,7 @@
 
 namespace gridscan::daemon {
 
-void checkEndpoint(std::string_view endpoint, const std::string& what) {
+void checkEndpoint(std::string_view endpoint, const std::string& what, bool curve) {
   const std::string named = what + ": '" + std::string(endpoint) + "': ";
   if (endpoint.starts_with("ipc://")) {
     if (endpoint.size() == 6) throw Error(named + "an ipc:// endpoint needs a path");
@@ -27,10 +27,11 @@ void checkEndpoint(std::string_view endpoint, const std::string& what) {
   const bool loopback =
       host == "localhost" || host == "[::1]" ||
       (host.starts_with("127.") && host.find_first_not_of("0123456789.") == std::string_view::npos);
-  if (!loopback)
+  if (!loopback && !curve)
     throw Error(named + "'" + std::string(host) +
-                "' is not a loopback address; serving another interface needs ZeroMQ CURVE keys, "
-                "which this gridscand does not serve yet (use 127.0.0.1, [::1] or ipc://)");
+                "' is not a loopback address; serving another interface needs ZeroMQ CURVE keys: "
+                "set server.curve_secret_key and server.curve_client_keys (docs/config.md), or "
+                "use 127.0.0.1, [::1] or ipc://");
 }
 
 }  // namespace gridscan::daemon

@@ -19,6 +19,7 @@
 #include "daemon/gridscand/scan_engine.h"
 #include "daemon/server/control_handler.h"
 #include "daemon/server/control_server.h"
+#include "daemon/server/curve_authenticator.h"
 #include "daemon/server/stream_publisher.h"
 #include "daemon/store/patch_store.h"
 #include "pipeline/core/error.h"
@@ -55,19 +56,30 @@ int serve(const DaemonConfig& config) {
     std::fprintf(stderr, "gridscand: store: left alone, not listed: %s\n", problem.c_str());
   Rig rig = openRig(config);
   zmq::context_t context;
-  StreamPublisher stream(context, config.server.stream);
-  ControlServer control(context, config.server.control, config.server.max_request_bytes);
+  // The ZAP handler is bound before any CURVE socket, so that no handshake goes unchecked.
+  std::optional<CurveAuthenticator> curve;
+  if (config.server.curve.enabled())
+    curve.emplace(context, config.server.curve.client_keys,
+                  std::vector<std::string>{"control", "stream"});
+  const std::string& secret_key = config.server.curve.secret_key;
+  StreamPublisher stream(context, config.server.stream, secret_key);
+  ControlServer control(context, config.server.control, config.server.max_request_bytes,
+                        secret_key);
   const nlohmann::json endpoints = {{"control", control.endpoints()},
                                     {"stream", stream.endpoints()}};
   ScanEngine engine(rig, store, stream, notifier, config.scan, endpoints);
   const ControlHandler handler(engine, store, configJson(config), config.server.max_request_bytes);
   std::fprintf(stderr,
                "gridscand: config %s; camera %s, projector %s, stage %s; store %s (%zu patches)\n"
-               "gridscand: control on %s\ngridscand: stream on %s\n",
+               "gridscand: control on %s\ngridscand: stream on %s%s\n",
                config.source.c_str(), rig.camera->id().c_str(), rig.projector->id().c_str(),
                rig.stage ? rig.stage->id().c_str() : "none", store.directory().c_str(),
                store.count(), joined(control.endpoints()).c_str(),
-               joined(stream.endpoints()).c_str());
+               joined(stream.endpoints()).c_str(),
+               curve ? ("\ngridscand: CURVE on tcp:// for " +
+                        std::to_string(config.server.curve.client_keys.size()) + " client keys")
+                           .c_str()
+                     : "");
   notifier.ready("idle, " + std::to_string(store.count()) + " patches stored");
   control.serve(handler, stop_fd);
   notifier.stopping();

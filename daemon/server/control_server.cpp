@@ -6,12 +6,12 @@
 namespace gridscan::daemon {
 
 ControlServer::ControlServer(zmq::context_t& context, const std::vector<std::string>& endpoints,
-                             std::size_t max_request_bytes)
+                             std::size_t max_request_bytes, const std::string& curve_secret_key)
     : socket_(context, zmq::socket_type::rep) {
   socket_.set(zmq::sockopt::maxmsgsize,
               std::int64_t(max_request_bytes + protocol::kHardRequestSlack));
   socket_.set(zmq::sockopt::linger, 0);
-  endpoints_ = bindAll(socket_, endpoints, "control");
+  endpoints_ = bindAll(socket_, endpoints, "control", curve_secret_key);
 }
 
 void ControlServer::serve(const ControlHandler& handler, int stop_fd) {
@@ -21,12 +21,7 @@ void ControlServer::serve(const ControlHandler& handler, int stop_fd) {
     zmq::poll(items, 2, std::chrono::milliseconds(-1));
     if (items[1].revents & ZMQ_POLLIN) return;
     if (!(items[0].revents & ZMQ_POLLIN)) continue;
-    std::vector<std::string> request;
-    zmq::message_t frame;
-    do {
-      if (!socket_.recv(frame, zmq::recv_flags::dontwait)) break;
-      request.emplace_back(frame.to_string());
-    } while (frame.more());
+    const std::vector<std::string> request = receiveWaiting(socket_);
     if (request.empty()) continue;
     const Reply reply = handler.handle(request);
     socket_.send(zmq::buffer(reply.json),

@@ -15,8 +15,9 @@ namespace gridscan::daemon {
 class ControlServer {
  public:
   // Binds the endpoints (gridscan::Error naming one that fails).
+  // `curve_secret_key`: socket_binding.h.
   ControlServer(zmq::context_t& context, const std::vector<std::string>& endpoints,
-                std::size_t max_request_bytes);
+                std::size_t max_request_bytes, const std::string& curve_secret_key = "");
 
   // Serves requests through `handler` until `stop_fd` (a signalfd, an eventfd) is readable.
   void serve(const ControlHandler& handler, int stop_fd);

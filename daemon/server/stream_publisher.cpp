@@ -5,11 +5,12 @@
 
 namespace gridscan::daemon {
 
-StreamPublisher::StreamPublisher(zmq::context_t& context, const std::vector<std::string>& endpoints)
+StreamPublisher::StreamPublisher(zmq::context_t& context, const std::vector<std::string>& endpoints,
+                                 const std::string& curve_secret_key)
     : socket_(context, zmq::socket_type::pub) {
   socket_.set(zmq::sockopt::sndhwm, kHighWaterMark);
   socket_.set(zmq::sockopt::linger, 0);
-  endpoints_ = bindAll(socket_, endpoints, "stream");
+  endpoints_ = bindAll(socket_, endpoints, "stream", curve_secret_key);
 }
 
 void StreamPublisher::publishPatch(const EncodedPatch& patch) {

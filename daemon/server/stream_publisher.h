@@ -20,8 +20,10 @@ class StreamPublisher {
   // Messages queued per subscriber before it loses live ones.
   static constexpr int kHighWaterMark = 16;
 
-  // Binds the endpoints (gridscan::Error naming one that fails).
-  StreamPublisher(zmq::context_t& context, const std::vector<std::string>& endpoints);
+  // Binds the endpoints (gridscan::Error naming one that fails); `curve_secret_key`:
+  // socket_binding.h.
+  StreamPublisher(zmq::context_t& context, const std::vector<std::string>& endpoints,
+                  const std::string& curve_secret_key = "");
 
   void publishPatch(const EncodedPatch& patch);
   // `event` gets "protocol" added.

@@ -3,6 +3,7 @@
 // naming the file, the line and the key.
 #include <gtest/gtest.h>
 
+#include <zmq.h>
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -89,20 +90,95 @@ TEST(DaemonConfig, BadInputNamesTheFileTheLineAndTheKey) {
             "rig.toml:3: not valid TOML: toml::parse_key: an invalid key appeared.");
 }
 
-TEST(DaemonConfig, OnlyLoopbackAndIpcEndpointsAreServed) {
-  EXPECT_EQ(errorOf([] { checkEndpoint("tcp://127.0.0.1:5560", "e"); }), "no error");
-  EXPECT_EQ(errorOf([] { checkEndpoint("tcp://[::1]:*", "e"); }), "no error");
-  EXPECT_EQ(errorOf([] { checkEndpoint("ipc:///run/gridscan/control", "e"); }), "no error");
+TEST(DaemonConfig, WithoutCurveKeysOnlyLoopbackAndIpcEndpointsAreServed) {
+  EXPECT_EQ(errorOf([] { checkEndpoint("tcp://127.0.0.1:5560", "e", false); }), "no error");
+  EXPECT_EQ(errorOf([] { checkEndpoint("tcp://[::1]:*", "e", false); }), "no error");
+  EXPECT_EQ(errorOf([] { checkEndpoint("ipc:///run/gridscan/control", "e", false); }), "no error");
   EXPECT_EQ(errorOf([] { parseConfig("[server]\nstream = [\"tcp://0.0.0.0:5561\"]\n", "r"); }),
             "r:2: server.stream[0]: 'tcp://0.0.0.0:5561': '0.0.0.0' is not a loopback address; "
-            "serving another interface needs ZeroMQ CURVE keys, which this gridscand does not "
-            "serve yet (use 127.0.0.1, [::1] or ipc://)");
-  EXPECT_EQ(errorOf([] { checkEndpoint("tcp://192.168.1.2:5560", "e"); }).substr(0, 40),
+            "serving another interface needs ZeroMQ CURVE keys: set server.curve_secret_key and "
+            "server.curve_client_keys (docs/config.md), or use 127.0.0.1, [::1] or ipc://");
+  EXPECT_EQ(errorOf([] { checkEndpoint("tcp://192.168.1.2:5560", "e", false); }).substr(0, 40),
             "e: 'tcp://192.168.1.2:5560': '192.168.1.");
-  EXPECT_EQ(errorOf([] { checkEndpoint("tcp://127.0.0.1", "e"); }),
+  EXPECT_EQ(errorOf([] { checkEndpoint("tcp://192.168.1.2:5560", "e", true); }), "no error");
+  EXPECT_EQ(errorOf([] { checkEndpoint("tcp://127.0.0.1", "e", true); }),
             "e: 'tcp://127.0.0.1': needs a port (tcp://127.0.0.1:<port>, or * for any free one)");
-  EXPECT_EQ(errorOf([] { checkEndpoint("inproc://x", "e"); }),
+  EXPECT_EQ(errorOf([] { checkEndpoint("inproc://x", "e", true); }),
             "e: 'inproc://x': not a tcp:// or ipc:// endpoint");
+}
+
+// A key pair as zmq_curve_keypair makes it, Z85.
+std::pair<std::string, std::string> keyPair() {
+  char public_key[41], secret_key[41];
+  if (zmq_curve_keypair(public_key, secret_key) != 0) throw std::runtime_error("no CURVE");
+  return {public_key, secret_key};
+}
+
+TEST(DaemonConfig, CurveKeysAreReadFromTheirFilesAndAdmitAnotherInterface) {
+  const auto dir = gridscan::testing::freshTestDir();
+  const auto [server_public, server_secret] = keyPair();
+  const auto [alice, alice_secret] = keyPair();
+  const auto [bob, bob_secret] = keyPair();
+  std::ofstream(dir / "server.key") << server_secret << "\n";
+  std::ofstream(dir / "clients.keys") << "# the rig's clients\n"
+                                      << alice << "\n\n  " << bob << "\n";
+  const DaemonConfig c =
+      parseConfig("[server]\ncurve_secret_key = \"" + (dir / "server.key").string() +
+                      "\"\ncurve_client_keys = \"" + (dir / "clients.keys").string() +
+                      "\"\ncontrol = [\"tcp://0.0.0.0:5560\"]\n",
+                  "r");
+  EXPECT_TRUE(c.server.curve.enabled());
+  EXPECT_EQ(c.server.curve.secret_key, server_secret);
+  EXPECT_EQ(c.server.curve.client_keys, (std::vector<std::string>{alice, bob}));
+  EXPECT_EQ(c.server.control, std::vector<std::string>{"tcp://0.0.0.0:5560"});
+  const nlohmann::json j = nlohmann::json::parse(configJson(c));
+  EXPECT_EQ(j["server"]["curve_secret_key"], (dir / "server.key").string());  // the path only
+  EXPECT_EQ(configJson(c).find(server_secret), std::string::npos);
+  EXPECT_FALSE(defaultConfig().server.curve.enabled());
+}
+
+TEST(DaemonConfig, ABadCurveKeyFileIsAnErrorNamingTheKeyAndTheFileLine) {
+  const auto dir = gridscan::testing::freshTestDir();
+  const auto [server_public, server_secret] = keyPair();
+  const auto [alice, alice_secret] = keyPair();
+  std::ofstream(dir / "server.key") << server_secret << "\n";
+  std::ofstream(dir / "two.key") << server_secret << "\n" << alice_secret << "\n";
+  std::ofstream(dir / "clients.keys") << alice << "\n";
+  std::ofstream(dir / "bad.keys") << alice << "\n" << alice.substr(0, 39) << "\n";
+  std::ofstream(dir / "notz85.keys") << std::string(40, '"') << "\n";
+  std::ofstream(dir / "empty.keys") << "# nobody\n";
+  const std::string secret = (dir / "server.key").string(),
+                    clients = (dir / "clients.keys").string();
+  const auto error = [](const std::string& secret_key, const std::string& client_keys) {
+    return errorOf([&] {
+      parseConfig("[server]\ncurve_secret_key = \"" + secret_key + "\"\ncurve_client_keys = \"" +
+                      client_keys + "\"\n",
+                  "r");
+    });
+  };
+  EXPECT_EQ(error(secret, clients), "no error");
+  EXPECT_EQ(error(secret, (dir / "bad.keys").string()),
+            "r:3: server.curve_client_keys: " + (dir / "bad.keys").string() +
+                ":2: not a CURVE key (40 characters of Z85, as zmq_curve_keypair makes)");
+  EXPECT_EQ(error(secret, (dir / "notz85.keys").string()),
+            "r:3: server.curve_client_keys: " + (dir / "notz85.keys").string() +
+                ":1: not a CURVE key (40 characters of Z85, as zmq_curve_keypair makes)");
+  EXPECT_EQ(error(secret, (dir / "empty.keys").string()),
+            "r:3: server.curve_client_keys: " + (dir / "empty.keys").string() + ": holds no key");
+  EXPECT_EQ(error((dir / "two.key").string(), clients),
+            "r:2: server.curve_secret_key: " + (dir / "two.key").string() +
+                ": holds 2 keys; a secret key file holds one");
+  EXPECT_EQ(error("server.key", clients),
+            "r:2: server.curve_secret_key: 'server.key' must be an absolute path");
+  EXPECT_TRUE(error((dir / "missing.key").string(), clients)
+                  .starts_with("r:2: server.curve_secret_key: " + (dir / "missing.key").string()))
+      << error((dir / "missing.key").string(), clients);
+  EXPECT_EQ(error(secret, ""),
+            "r:2: server.curve_secret_key: needs server.curve_client_keys as well (CURVE needs "
+            "the server's secret key and the clients' keys)");
+  EXPECT_EQ(error("", clients),
+            "r:3: server.curve_client_keys: needs server.curve_secret_key as well (CURVE needs "
+            "the server's secret key and the clients' keys)");
 }
 
 TEST(DaemonConfig, AFileIsReadFromDiskAndAMissingOneIsNamed) {
