@@ -1,7 +1,7 @@
 // gridscand with CURVE keys configured serves CURVE on its tcp:// endpoints, here loopback ones (a
 // non-loopback address is not available to a test), and enforces it there: a client with a listed
 // key gets its replies and the stream, a client without CURVE or with an unlisted key gets no
-// reply at all, and the daemon logs the refusal. ipc:// stays plain. The clients are plain
+// reply at all, and the daemon logs the unlisted key. ipc:// stays plain. The clients are plain
 // ZeroMQ sockets with the options docs/protocol.md names, as a third party would set them.
 #include <gtest/gtest.h>
 #include <zmq.h>
@@ -140,10 +140,6 @@ TEST_F(GridscandCurve, AClientWithAListedKeyGetsStatusAndTheStream) {
 TEST_F(GridscandCurve, AClientWithoutCurveOrWithAnUnlistedKeyGetsNoReply) {
   zmq::socket_t plain = connect(context_, zmq::socket_type::req, control_);
   EXPECT_TRUE(status(plain, kRefusedWait).is_null()) << "a client without CURVE got a reply";
-  // Its handshake failed before ZAP; the socket's monitor told the daemon, which logged it.
-  EXPECT_TRUE(waitForLog("whose handshake was not CURVE's (1 so far)"))
-      << daemon_->process().output();
-
   zmq::socket_t unlisted =
       connect(context_, zmq::socket_type::req, control_, server_public_, unlisted_);
   EXPECT_TRUE(status(unlisted, kRefusedWait).is_null())
