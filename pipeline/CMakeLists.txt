@@ -18,13 +18,15 @@ set(decode_flags
 file(GLOB_RECURSE decode_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/decode/*.cpp)
 set_source_files_properties(${decode_sources} PROPERTIES COMPILE_OPTIONS "${decode_flags}")
 
-# UBSan's instrumentation of the kernel's always-inline vector code, built once per Highway target,
-# takes GCC 12 minutes of the asan build; it has little to check there besides loop indices. ASan
-# still guards the kernel's loads and stores, and DecodeKernel ties its output to the row passes',
-# which keep both. A source property, so that the flag comes after gridscan_options' -fsanitize.
+# The sanitizers' instrumentation of the kernel's always-inline vector code, built once per Highway
+# target, is out of GCC 12's reach: with ASan alone the file had not compiled after 39 minutes of
+# CPU (144 s in release), and UBSan takes minutes more. So the asan build compiles the kernel
+# without either: ASan does not check the kernel's own loads and stores, only the rest of the
+# decoder's use of the same buffers, and DecodeKernel ties the kernel's output to the row passes',
+# which are sanitized. A source property, so that the flag comes after gridscan_options' -fsanitize.
 if(GRIDSCAN_SANITIZE)
   set_source_files_properties(decode/internal/decode_kernel.cpp
-                              PROPERTIES COMPILE_OPTIONS "${decode_flags};-fno-sanitize=undefined")
+                              PROPERTIES COMPILE_OPTIONS "${decode_flags};-fno-sanitize=all")
 endif()
 
 # Highway builds by default no target below the compiler's baseline. On aarch64 the baseline is
