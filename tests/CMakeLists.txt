@@ -79,7 +79,7 @@ endif()
 # Tests against real kernel drivers in a QEMU VM (tests/vm/vm-run): the release preset runs them.
 option(GRIDSCAN_VM_TESTS "Run the tests that boot a QEMU VM on Debian's kernel (label vm)" OFF)
 if(GRIDSCAN_VM_TESTS)
-  foreach(tool qemu-system-x86_64 busybox cpio depmod v4l2-ctl)
+  foreach(tool qemu-system-x86_64 busybox cpio depmod v4l2-ctl debootstrap mkfs.ext4)
     string(MAKE_C_IDENTIFIER "VM_TOOL_${tool}" variable)
     find_program(${variable} ${tool})
     if(NOT ${variable})
@@ -152,6 +152,15 @@ if(SYSTEMD_ANALYZE_EXECUTABLE)
   endif()
 else()
   message(WARNING "systemd-analyze not found: the systemd files' tests are not registered")
+endif()
+if(GRIDSCAN_VM_TESTS)
+  # The installed unit under a real systemd: Debian booted in the VM harness with gridscand
+  # installed, started, scanned, hung and stopped there (docs/systemd.md, "Tests"). The first run
+  # builds the Debian root (debootstrap, as root); later runs take it from the VM cache.
+  add_test(NAME vm.systemd_unit
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/systemd/vm/run ${PROJECT_BINARY_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/vm/systemd)
+  set_tests_properties(vm.systemd_unit PROPERTIES LABELS vm TIMEOUT 1800)
 endif()
 
 gridscan_test_suite(test_drivers drivers LINK gridscan_drivers)
