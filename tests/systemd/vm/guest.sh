@@ -92,11 +92,16 @@ systemctl restart "$unit"
 pid=$(prop MainPID)
 as_service() { nsenter -t "$pid" -m setpriv --reuid=gridscan --regid=gridscan --init-groups "$@"; }
 ok=yes details=""
+# ProtectSystem=strict makes /usr, /etc and /var/lib read-only (EROFS, not only the EACCES of
+# their owners); ProtectHome=yes leaves /home and /root inaccessible.
 for dir in /usr /etc /var/lib /home /root; do
   if err=$(as_service sh -c "echo x >$dir/gridscan-probe" 2>&1); then
     ok=no details="$details $dir: written;"
   else
-    case "$err" in *"Read-only file system"* | *"Permission denied"*) ;; *) ok=no ;; esac
+    case "$dir:$err" in
+      /home:*"Permission denied"* | /root:*"Permission denied"* | *"Read-only file system"*) ;;
+      *) ok=no ;;
+    esac
     details="$details $dir: ${err##*: };"
   fi
 done
@@ -150,7 +155,8 @@ line=$(journal | grep -m1 "^gridscand: /var/lib/elsewhere: ")
 mv "$config.orig" "$config"
 systemctl reset-failed "$unit"
 ok=no
-[ $rc != 0 ] && [ -n "$line" ] && [ ! -e /var/lib/elsewhere ] && ok=yes
+# Read-only, not only owned by root: the hardening refuses it.
+case "$line" in *"Read-only file system"*) [ $rc != 0 ] && [ ! -e /var/lib/elsewhere ] && ok=yes ;; esac
 verdict hardening_store $ok "store.directory /var/lib/elsewhere: systemctl start exit $rc; the journal: \"$line\""
 
 exit $failed

@@ -17,4 +17,5 @@ until [ -b /dev/vda ] && [ -b /dev/vdb ]; do
 done
 mkdir -p /newroot
 mount -t ext4 /dev/vda /newroot
-tar -x -f /dev/vdb -C /newroot
+# -m: the folders keep the root's times, so /usr stays older than /etc/.updated (build-debian-root).
+tar -x -m -f /dev/vdb -C /newroot
