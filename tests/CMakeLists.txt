@@ -194,7 +194,8 @@ gridscan_test_suite(test_calib calib LINK gridscan_calib gridscan_sim gridscan_o
 if(GRIDSCAN_WITH_SIMULATOR)
   gridscan_test_suite(test_sim_devices drivers/sim SUPPORT frame_check.cpp
                       BACKENDS gridscan_sim_devices)
-  gridscan_test_suite(test_clients clients LINK nlohmann_json::nlohmann_json SUPPORT cli_run.cpp
+  gridscan_test_suite(test_clients clients LINK gridscan_client gridscan_protocol_server
+                      nlohmann_json::nlohmann_json SUPPORT cli_run.cpp
                       RUNS gridscan)
   gridscan_cli_backends(test_clients)
   gridscan_test_suite(test_acquisition daemon/acquisition LINK gridscan_acquisition
