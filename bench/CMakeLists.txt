@@ -48,21 +48,42 @@ endif()
 add_executable(bench_calib calib/bench_calib.cpp ${PROJECT_SOURCE_DIR}/tests/calib/simulated_session.cpp)
 target_link_libraries(bench_calib PRIVATE gridscan_calib gridscan_sim gridscan_bench_report)
 
-# Suite `camera`: the Aravis backend streaming from gridscan-simcam against Aravis's own
-# arv-camera-test-0.8 on the same device. It starts its processes with the tests' ChildProcess.
+# What the suites that stream from a gridscan-simcam share (bench/camera/simcam_stream.h: the simcam
+# under its address's lock, the Aravis backend free-running from it), and a gridscand set up as
+# `make demo` sets it up (bench/daemon/daemon_process.h). They start processes with the tests'
+# ChildProcess.
 if(TARGET gridscan-simcam)
-  add_executable(bench_camera camera/bench_camera.cpp
-                              ${PROJECT_SOURCE_DIR}/tests/support/child_process.cpp)
-  target_link_libraries(bench_camera PRIVATE gridscan_drivers gridscan_bench_report
-                        PkgConfig::ARAVIS)
+  add_library(gridscan_bench_simcam STATIC camera/simcam_stream.cpp daemon/daemon_process.cpp
+                                           ${PROJECT_SOURCE_DIR}/tests/support/child_process.cpp)
+  target_link_libraries(gridscan_bench_simcam PUBLIC gridscan_drivers gridscan_client gridscan_sim
+                        gridscan_bench_report PkgConfig::ARAVIS)
+  target_compile_definitions(gridscan_bench_simcam PUBLIC
+                             GRIDSCAN_BENCH_SIMCAM="$<TARGET_FILE:gridscan-simcam>"
+                             GRIDSCAN_BENCH_GRIDSCAND="$<TARGET_FILE:gridscand>")
+
+  # Suite `camera`: the Aravis backend streaming from gridscan-simcam against Aravis's own
+  # arv-camera-test-0.8 on the same device.
+  add_executable(bench_camera camera/bench_camera.cpp)
+  target_link_libraries(bench_camera PRIVATE gridscan_bench_simcam)
   gridscan_link_backends(bench_camera gridscan_camera_aravis)
   if(NOT ARV_CAMERA_TEST_EXECUTABLE)
     set(ARV_CAMERA_TEST_EXECUTABLE "")
   endif()
   target_compile_definitions(bench_camera PRIVATE
-                             GRIDSCAN_BENCH_SIMCAM="$<TARGET_FILE:gridscan-simcam>"
                              GRIDSCAN_BENCH_ARV_CAMERA_TEST="${ARV_CAMERA_TEST_EXECUTABLE}")
   add_dependencies(bench_camera gridscan-simcam)
+
+  # Suite `stream`: the daemon's StreamPublisher against a plain ZeroMQ PUB/SUB in one process,
+  # then a real gridscand with 8 subscribers (processes of bench_stream itself).
+  add_executable(bench_stream stream/bench_stream.cpp)
+  target_link_libraries(bench_stream PRIVATE gridscan_bench_simcam gridscan_protocol_server)
+  add_dependencies(bench_stream gridscan-simcam gridscand)
+
+  # Suite `scan`: views/s of gridscand from a gridscan-simcam against the camera alone.
+  add_executable(bench_scan scan/bench_scan.cpp)
+  target_link_libraries(bench_scan PRIVATE gridscan_bench_simcam)
+  gridscan_link_backends(bench_scan gridscan_camera_aravis)
+  add_dependencies(bench_scan gridscan-simcam gridscand)
 else()
-  message(STATUS "gridscan-simcam is not built: no bench suite camera")
+  message(STATUS "gridscan-simcam is not built: no bench suites camera, stream and scan")
 endif()

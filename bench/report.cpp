@@ -2,7 +2,9 @@
 
 #include <sys/utsname.h>
 
+#include <cstdarg>
 #include <cstdio>
+#include <exception>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -22,6 +24,42 @@ std::string machineDescription() {
   uname(&un);
   return cpu + ", " + std::to_string(std::thread::hardware_concurrency()) + " cores, Linux " +
          un.release;
+}
+
+std::string format(const char* fmt, ...) {
+  char buffer[4096];
+  va_list args;
+  va_start(args, fmt);
+  std::vsnprintf(buffer, sizeof buffer, fmt, args);
+  va_end(args);
+  return buffer;
+}
+
+std::string listed(const std::vector<double>& values, const char* fmt) {
+  std::string s;
+  for (double v : values) {
+    char one[64];
+    std::snprintf(one, sizeof one, fmt, v);
+    s += (s.empty() ? "" : " ") + std::string(one);
+  }
+  return s;
+}
+
+std::string goal(bool met) {
+  return met ? "met" : "NOT met";
+}
+
+int suiteMain(int argc, char** argv, const char* name, int (*run)(const char* out_path)) {
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: %s OUT.json\n", name);
+    return 2;
+  }
+  try {
+    return run(argv[1]);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", name, e.what());
+    return 1;
+  }
 }
 
 void Report::write(const std::filesystem::path& path) const {

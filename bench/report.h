@@ -35,4 +35,17 @@ class Report {
 // CPU model, core count and kernel, for the report's "machine" field.
 std::string machineDescription();
 
+// snprintf into a string (up to 4095 characters); checked by -Wformat like printf.
+__attribute__((format(printf, 1, 2))) std::string format(const char* fmt, ...);
+
+// The values, each printed with `fmt`, separated by spaces (the runs behind a result, for notes).
+std::string listed(const std::vector<double>& values, const char* fmt = "%.3f");
+
+// A goal's verdict for a result's notes: "met" or "NOT met".
+std::string goal(bool met);
+
+// A suite's main: `<name> OUT.json` runs `run` with the path; a wrong command line exits 2, and
+// any exception is one line on stderr naming the suite, and exit 1 (never a report of zeros).
+int suiteMain(int argc, char** argv, const char* name, int (*run)(const char* out_path));
+
 }  // namespace gridscan::bench

@@ -9,137 +9,30 @@
 // plus system time, from opening the device to closing it, over its frames (getrusage: our own
 // process for the backend, the reaped child for arv-camera-test). The simcam's own CPU is read from
 // /proc/<pid>/stat around each run. Client and simcam share the machine's cores.
-#include <arv.h>
-#include <fcntl.h>
-#include <sys/file.h>
 #include <sys/resource.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "bench/camera/simcam_stream.h"
 #include "bench/report.h"
-#include "drivers/camera.h"
-#include "drivers/camera/aravis/glib_handles.h"
-#include "drivers/factory.h"
-#include "pipeline/core/error.h"
 #include "tests/support/child_process.h"
 
 namespace gridscan::bench {
 namespace {
 
-using Clock = std::chrono::steady_clock;
 using testing::ChildProcess;
 
-constexpr const char* kAddress = "127.0.0.1";
+constexpr const char* kAddress = kSimcamAddress;
 constexpr const char* kPeer = "arv-camera-test-0.8";
 constexpr int kSeconds = 8;  // streaming time of one run
 constexpr int kRounds = 2;   // runs of each client at each rate, taking turns
-
-// Every GigE test and bench on this machine takes this lock before it serves a device on the
-// address (tests/support/simcam_process.h): two devices cannot share it.
-class AddressLock {
- public:
-  AddressLock() {
-    const std::string path = std::string("/tmp/gridscan-gige-") + kAddress + ".lock";
-    fd_ = open(path.c_str(), O_RDONLY | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0 || flock(fd_, LOCK_EX) != 0) throw std::runtime_error("cannot lock " + path);
-  }
-  ~AddressLock() { close(fd_); }
-  AddressLock(const AddressLock&) = delete;
-  AddressLock& operator=(const AddressLock&) = delete;
-
- private:
-  int fd_ = -1;
-};
-
-double cpuSeconds(int who) {
-  rusage usage{};
-  getrusage(who, &usage);
-  auto seconds = [](const timeval& t) { return double(t.tv_sec) + double(t.tv_usec) * 1e-6; };
-  return seconds(usage.ru_utime) + seconds(usage.ru_stime);
-}
-
-// User plus system time of a running process, from /proc/<pid>/stat (fields 14 and 15).
-double processCpuSeconds(pid_t pid) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
-  std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::istringstream fields(stat.substr(stat.rfind(')') + 2));  // after "pid (comm) "
-  std::string field;
-  double ticks = 0;
-  for (int i = 3; fields >> field && i <= 15; ++i)
-    if (i >= 14) ticks += std::stod(field);
-  return ticks / double(sysconf(_SC_CLK_TCK));
-}
-
-struct Run {
-  double seconds = 0;  // streaming time
-  double frames = 0;
-  double cpu_s = 0;
-  double simcam_cpu_s = 0;
-  double broken = 0;  // frames lost, incomplete or timed out
-};
-
-Run& operator+=(Run& a, const Run& b) {
-  a.seconds += b.seconds, a.frames += b.frames, a.cpu_s += b.cpu_s;
-  a.simcam_cpu_s += b.simcam_cpu_s, a.broken += b.broken;
-  return a;
-}
-
-// Free-running full-sensor Mono8 at `rate_hz`, as either client then finds the device: the backend
-// sets all but the rate itself, arv-camera-test only the rate.
-void prepareDevice(const drivers::SensorSize& sensor, double rate_hz) {
-  drivers::GErrorSink err;
-  drivers::GObjectPtr<ArvCamera> camera(arv_camera_new(kAddress, err.out()));
-  err.check(kAddress, "opening");
-  arv_camera_clear_triggers(camera.get(), err.out());
-  err.check(kAddress, "clearing triggers");
-  arv_camera_set_pixel_format_from_string(camera.get(), "Mono8", err.out());
-  err.check(kAddress, "setting Mono8");
-  arv_camera_set_region(camera.get(), 0, 0, sensor.width, sensor.height, err.out());
-  err.check(kAddress, "setting the region");
-  arv_camera_set_frame_rate(camera.get(), rate_hz, err.out());
-  err.check(kAddress, "setting the frame rate");
-}
-
-Run runBackend(pid_t simcam) {
-  Run run;
-  const double cpu0 = cpuSeconds(RUSAGE_SELF), simcam0 = processCpuSeconds(simcam);
-  {
-    const auto camera = drivers::makeCamera(std::string("aravis:") + kAddress);
-    drivers::CameraConfig config = camera->config();
-    config.trigger_mode = drivers::TriggerMode::FreeRun;
-    config.pixel_format = PixelFormat::Mono8;
-    camera->configure(config);
-    camera->start();
-    const auto start = Clock::now(), end = start + std::chrono::seconds(kSeconds);
-    while (Clock::now() < end) {
-      try {
-        if (camera->grab(std::chrono::milliseconds(1000)))
-          ++run.frames;
-        else
-          ++run.broken;
-      } catch (const Error&) {
-        ++run.broken;  // a broken frame; the camera stays started
-      }
-    }
-    run.seconds = std::chrono::duration<double>(Clock::now() - start).count();
-    camera->stop();
-    run.broken += double(camera->stats().lost);
-  }
-  run.cpu_s = cpuSeconds(RUSAGE_SELF) - cpu0;
-  run.simcam_cpu_s = processCpuSeconds(simcam) - simcam0;
-  return run;
-}
 
 // A counter of arv-camera-test's closing summary ("n_completed_buffers    = 188").
 double counter(const std::string& output, const std::string& name) {
@@ -171,15 +64,6 @@ Run runPeer(const std::string& program, double rate_hz, pid_t simcam, const std:
   return run;
 }
 
-void waitUntilServing(ChildProcess& simcam) {
-  const auto deadline = Clock::now() + std::chrono::seconds(60);
-  while (simcam.output().find("gridscan-simcam: serving") == std::string::npos) {
-    if (!simcam.running() || Clock::now() > deadline)
-      throw std::runtime_error("gridscan-simcam did not come up:\n" + simcam.output());
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-}
-
 int run(const char* out_path) {
   const std::string simcam_program = GRIDSCAN_BENCH_SIMCAM;
   const std::string peer_program = GRIDSCAN_BENCH_ARV_CAMERA_TEST;
@@ -190,9 +74,8 @@ int run(const char* out_path) {
   std::filesystem::create_directories(logs);
 
   const AddressLock lock;
-  ChildProcess simcam(simcam_program, {"--interface", kAddress, "--serial", "BENCH"},
-                      (logs / "simcam.log").string());
-  waitUntilServing(simcam);
+  const auto simcam =
+      startSimcam(simcam_program, {"--serial", "BENCH"}, (logs / "simcam.log").string());
   const drivers::SensorSize sensor{1280, 1024};  // the simcam's default rig
 
   Report report("camera");
@@ -200,9 +83,9 @@ int run(const char* out_path) {
     Run ours, peer;
     for (int round = 0; round < kRounds; ++round) {
       prepareDevice(sensor, rate_hz);
-      ours += runBackend(simcam.pid());
+      ours += runBackend(simcam->pid(), kSeconds);
       prepareDevice(sensor, rate_hz);
-      peer += runPeer(peer_program, rate_hz, simcam.pid(),
+      peer += runPeer(peer_program, rate_hz, simcam->pid(),
                       (logs / ("arv-camera-test-" + std::to_string(int(rate_hz)) + "-" +
                                std::to_string(round) + ".log"))
                           .string());
@@ -239,14 +122,5 @@ int run(const char* out_path) {
 }  // namespace gridscan::bench
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::fprintf(stderr, "usage: bench_camera OUT.json\n");
-    return 2;
-  }
-  try {
-    return gridscan::bench::run(argv[1]);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "bench_camera: %s\n", e.what());
-    return 1;
-  }
+  return gridscan::bench::suiteMain(argc, argv, "bench_camera", gridscan::bench::run);
 }

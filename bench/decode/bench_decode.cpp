@@ -13,7 +13,6 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <cstdarg>
 #include <cstdio>
 #include <cstring>
 #include <functional>
@@ -47,20 +46,6 @@ constexpr int kRounds = 41;       // ours and the floors: a few ms each, interle
 constexpr int kBaselineReps = 7;  // the scalar baseline: ~100 ms each
 constexpr int kPeerReps = 5;      // OpenCV: ~1 s each
 constexpr double kPi = 3.14159265358979323846;
-
-// snprintf into a string; checked by -Wformat like printf.
-__attribute__((format(printf, 1, 2))) std::string format(const char* fmt, ...) {
-  char buffer[4096];
-  va_list args;
-  va_start(args, fmt);
-  std::vsnprintf(buffer, sizeof buffer, fmt, args);
-  va_end(args);
-  return buffer;
-}
-
-std::string goal(bool met) {
-  return met ? "met" : "NOT met";
-}
 
 // Issue 13's time goal for a patch on one core, by target (0: none).
 double goalMs(const std::string& target) {

@@ -1,0 +1,166 @@
+// Bench suite `scan` (issue 16): views per second end to end, gridscand scanning a
+// gridscan-simcam at 1280x1024 with 12 patterns a view (as `make demo` runs them), against the rate
+// the camera alone sustains from the same simcam in the same run: the Aravis backend free-running
+// with no decode (suite `camera`'s client, bench/camera/simcam_stream.h), its frames per second
+// over the 12 patterns of a view. The two take turns, twice: the camera alone, then a daemon
+// started for one scan of 12 views and stopped (a GigE Vision camera has one controller at a
+// time). A scan is timed from its request until its scan_done event; each view_done brings the
+// daemon's own capture and decode times.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <variant>
+#include <vector>
+
+#include "bench/camera/simcam_stream.h"
+#include "bench/daemon/daemon_process.h"
+#include "bench/report.h"
+#include "clients/client/client.h"
+
+namespace gridscan::bench {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+constexpr int kRounds = 3;
+constexpr int kViews = 12;
+constexpr int kCameraSeconds = 8;
+constexpr double kGoal = 0.9;  // of the camera-alone rate
+const drivers::SensorSize kSensor{1280, 1024};
+
+struct Scan {
+  double seconds = 0;
+  int stored = 0;
+  std::string error;  // the daemon's error events, when a view or the scan failed
+  int patterns = 0;   // frames a view, from the daemon's devices
+  std::vector<double> capture_ms, decode_ms;
+};
+
+// One scan of kViews views, followed on the stream's events (no patches).
+Scan scanOnce(DaemonProcess& daemon) {
+  Scan scan;
+  scan.patterns = daemon.control().devices()["patterns"];
+  client::Subscriber events(daemon.streamEndpoint(), /*patches=*/false);
+  // The subscription travels to the daemon after connect (ZeroMQ's slow joiner); scan_started is
+  // the first event it sends, so missing it would show.
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  const auto start = Clock::now();
+  const std::uint64_t id = daemon.control().scan(kViews);
+  bool started = false;
+  for (;;) {
+    const auto message = events.next(std::chrono::seconds(60));
+    if (!message)
+      throw std::runtime_error("gridscand sent no event for 60 s during scan " +
+                               std::to_string(id) + ":\n" + daemon.process().output());
+    const nlohmann::json& event = std::get<nlohmann::json>(*message);
+    const std::string kind = event.value("event", "");
+    if (kind == "scan_started") started = true;
+    if (kind == "view_done") {
+      scan.capture_ms.push_back(event["capture_ms"]);
+      scan.decode_ms.push_back(event["decode_ms"]);
+    }
+    if (kind == "error") scan.error += (scan.error.empty() ? "" : "; ") + event.dump();
+    if (kind == "scan_done" && event["scan_id"] == id) {
+      scan.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+      scan.stored = event["stored"];
+      if (!started || scan.capture_ms.size() != std::size_t(scan.stored))
+        throw std::runtime_error("scan " + std::to_string(id) + ": the events subscriber missed " +
+                                 "events (scan_started seen: " + (started ? "yes" : "no") + ", " +
+                                 std::to_string(scan.capture_ms.size()) + " view_done for " +
+                                 std::to_string(scan.stored) + " stored)");
+      return scan;
+    }
+  }
+}
+
+double mean(const std::vector<double>& v) {
+  double sum = 0;
+  for (double x : v) sum += x;
+  return sum / double(v.size());
+}
+
+int run(const char* out_path) {
+  const std::filesystem::path logs = std::filesystem::path(out_path).parent_path() / "scan-logs";
+  std::filesystem::remove_all(logs);
+  std::filesystem::create_directories(logs);
+  const std::string scene = "part:views=" + std::to_string(kViews);
+
+  const AddressLock lock;
+  const auto simcam = startSimcam(GRIDSCAN_BENCH_SIMCAM, {"--serial", "BENCH", "--scene", scene},
+                                  (logs / "simcam.log").string());
+  Run camera;
+  std::vector<double> camera_fps, scan_rate, capture_ms, decode_ms;
+  double stored = 0, scan_seconds = 0;
+  int patterns = 0;
+  std::string failures;
+  for (int round = 0; round < kRounds; ++round) {
+    prepareDevice(kSensor, 1000);  // as fast as the simcam makes frames
+    const Run alone = runBackend(simcam->pid(), kCameraSeconds);
+    if (alone.frames == 0) throw std::runtime_error("the camera alone delivered no frame");
+    camera += alone;
+    camera_fps.push_back(alone.frames / alone.seconds);
+
+    DaemonProcess daemon(GRIDSCAN_BENCH_GRIDSCAND, logs / ("daemon-" + std::to_string(round)),
+                         {.scene = scene});
+    const Scan scan = scanOnce(daemon);
+    daemon.stop();
+    patterns = scan.patterns;
+    scan_rate.push_back(scan.stored / scan.seconds);
+    stored += scan.stored, scan_seconds += scan.seconds;
+    if (!scan.error.empty())
+      failures += format("; scan %d stored %d of %d views: %s", round + 1, scan.stored, kViews,
+                         scan.error.c_str());
+    capture_ms.insert(capture_ms.end(), scan.capture_ms.begin(), scan.capture_ms.end());
+    decode_ms.insert(decode_ms.end(), scan.decode_ms.begin(), scan.decode_ms.end());
+  }
+
+  const double fps = camera.frames / camera.seconds;
+  const double alone_views = fps / patterns;
+  const double views = stored / scan_seconds;
+  const double per_view_ms = 1e3 / views;
+  Report report("scan");
+  const std::string setting = format(
+      "gridscan-simcam at 1280x1024 Mono8 serving %s on 127.0.0.1; a loaded %u-core box that "
+      "simcam, daemon and bench share",
+      scene.c_str(), std::thread::hardware_concurrency());
+  report.add(
+      {"views per second end to end", views, "views/s", "camera alone: frames/s / patterns",
+       alone_views,
+       format("gridscand (Aravis camera triggered by software for each pattern, the simcam's "
+              "projector, the sim stage) scanning %d views of %d patterns, from the scan request "
+              "to scan_done; views stored over time in %d scans (each: %s views/s); the peer: "
+              "the Aravis "
+              "backend free-running from the same simcam with no decode, %.1f frames/s over "
+              "%d s runs taking turns with the scans, / %d. Higher is better, a ratio above 1 "
+              "favours the peer. Goal: at least %.0f%% of the camera alone, every scan whole: "
+              "%.0f%%, %s%s; %s",
+              kViews, patterns, kRounds, listed(scan_rate).c_str(), fps, kCameraSeconds, patterns,
+              100 * kGoal, 100 * views / alone_views,
+              views >= kGoal * alone_views && failures.empty() ? "met" : "NOT met",
+              failures.c_str(), setting.c_str())});
+  report.add({"camera alone", fps, "frames/s", "", std::nullopt,
+              format("the Aravis backend free-running (1000 Hz asked: all the simcam makes), "
+                     "each frame copied out and nothing else; runs: %s frames/s; "
+                     "%.0f frames lost, broken or timed out; the simcam used %.0f%% of a core",
+                     listed(camera_fps, "%.1f").c_str(), camera.broken,
+                     100 * camera.simcam_cpu_s / camera.seconds)});
+  report.add({"time a view end to end", per_view_ms, "ms", "camera alone: patterns / (frames/s)",
+              1e3 / alone_views,
+              format("the daemon's own times, mean over the %zu views: capture %.0f ms (the "
+                     "stage's move and the %d frames, host-stepped: show, trigger, grab each), "
+                     "decode %.0f ms (overlapped with the next view's capture)",
+                     capture_ms.size(), mean(capture_ms), patterns, mean(decode_ms))});
+  report.write(out_path);
+  return 0;
+}
+
+}  // namespace
+}  // namespace gridscan::bench
+
+int main(int argc, char** argv) {
+  return gridscan::bench::suiteMain(argc, argv, "bench_scan", gridscan::bench::run);
+}
