@@ -70,7 +70,7 @@ constexpr double kThroughputGoal = 0.8;  // of the plain ZeroMQ transfer
 constexpr int kSubscribers = 8;
 constexpr int kScanViews = 16;
 constexpr int kScanRounds = 2;
-constexpr double kRateGoal = 0.95;  // "unchanged": within the runs' spread on this machine
+constexpr double kRateGoal = 0.95;  // "unchanged", read as within 5%
 constexpr auto kReceiveTimeout = std::chrono::seconds(10);
 
 // ---- In-process: a publisher and one subscriber over loopback TCP ----
