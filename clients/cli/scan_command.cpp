@@ -1,6 +1,6 @@
-// `gridscan scan --views N`: one scan through gridscand. It follows the scan on the stream's events
-// (a line per view), falls back to asking the status should an event be lost (the stream drops
-// what a slow reader misses), and ends with the stored patches' ids.
+// `gridscan scan --views N [--record]`: one scan through gridscand. It follows the scan on the
+// stream's events (a line per view), falls back to asking the status should an event be lost (the
+// stream drops what a slow reader misses), and ends with the stored patches' ids.
 #include <cstdio>
 #include <optional>
 #include <string>
@@ -20,11 +20,10 @@ bool finished(const nlohmann::json& status, std::uint64_t scan_id) {
   return status["scan"].is_null() || status["scan"]["id"] != scan_id;
 }
 
-int runScan(const DaemonOptions& options, std::optional<int> views,
-            std::optional<double> exposure_us) {
+int runScan(const DaemonOptions& options, const client::ScanOptions& scan) {
   client::Client daemon(options.endpoint, replyTimeout(options));
   client::Subscriber events(client::streamEndpointFor(daemon.status(), options.endpoint), false);
-  const std::uint64_t id = daemon.scan(views, exposure_us);
+  const std::uint64_t id = daemon.scan(scan);
   std::printf("scan %llu started\n", static_cast<unsigned long long>(id));
   std::fflush(stdout);
   bool failed = false;
@@ -64,13 +63,15 @@ int runScan(const DaemonOptions& options, std::optional<int> views,
 void addScanCommand(CLI::App& app) {
   auto* command = app.add_subcommand("scan", "Run a scan through gridscand and wait for it");
   static DaemonOptions daemon_options;
-  static std::optional<int> views;
-  static std::optional<double> exposure_us;
+  static client::ScanOptions scan;
   addEndpointOptions(command, daemon_options);
-  command->add_option("--views", views, "Views (turntable positions); default: the daemon's");
-  command->add_option("--exposure", exposure_us, "Camera exposure, us; default: the daemon's");
+  command->add_option("--views", scan.views, "Views (turntable positions); default: the daemon's");
+  command->add_option("--exposure", scan.exposure_us, "Camera exposure, us; default: the daemon's");
+  command->add_flag("--record", scan.record,
+                    "Keep each view's frame set in the daemon's store too (gridscan pull --frames "
+                    "fetches it)");
   command->callback([] {
-    if (const int status = runScan(daemon_options, views, exposure_us); status != 0)
+    if (const int status = runScan(daemon_options, scan); status != 0)
       throw CLI::RuntimeError(status);
   });
 }

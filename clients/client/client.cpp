@@ -1,9 +1,11 @@
 #include "clients/client/client.h"
 
+#include <map>
 #include <span>
 #include <utility>
 
 #include "daemon/server/protocol.h"
+#include "pipeline/io/frame_set_file.h"
 #include "pipeline/io/gsp_format.h"
 
 namespace gridscan::client {
@@ -99,9 +101,14 @@ json Client::devices() {
 }
 
 std::uint64_t Client::scan(std::optional<int> views, std::optional<double> exposure_us) {
+  return scan(ScanOptions{.views = views, .exposure_us = exposure_us});
+}
+
+std::uint64_t Client::scan(const ScanOptions& options) {
   json r = {{"command", "scan"}};
-  if (views) r["views"] = *views;
-  if (exposure_us) r["exposure_us"] = *exposure_us;
+  if (options.views) r["views"] = *options.views;
+  if (options.exposure_us) r["exposure_us"] = *options.exposure_us;
+  if (options.record) r["record"] = true;
   return request(r)["scan_id"];
 }
 
@@ -120,6 +127,32 @@ DepthPatch Client::get(std::uint64_t id, const GetOptions& options) {
   if (!options.channels.empty()) r["channels"] = options.channels;
   request(r);
   return decodeFrames(last_frames_, 1, endpoint_ + ": patch " + std::to_string(id));
+}
+
+FrameSet Client::getFrames(std::uint64_t id) {
+  const json reply = request({{"command", "get_frames"}, {"id", id}});
+  const std::string what = endpoint_ + " get_frames " + std::to_string(id);
+  const json& names = reply["files"];
+  if (!names.is_array() || names.size() + 1 != last_frames_.size())
+    throw Error(what + ": the reply lists " + std::to_string(names.size()) + " files and has " +
+                std::to_string(last_frames_.size() - 1) + " frames after its JSON");
+  std::map<std::string, const std::string*> files;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (!names[i].is_string()) throw Error(what + ": file " + names[i].dump() + " is no name");
+    files.emplace(names[i].get<std::string>(), &last_frames_[i + 1]);
+  }
+  return readFrameSet(
+      FrameSetFiles{what,
+                    [&](const std::string& name, std::uint64_t max_bytes,
+                        std::string_view kind) -> std::optional<std::string> {
+                      const auto it = files.find(name);
+                      if (it == files.end()) return std::nullopt;
+                      if (it->second->size() > max_bytes)
+                        throw Error(what + "/" + name + ": " + std::to_string(it->second->size()) +
+                                    " bytes, more than the " + std::to_string(max_bytes) + " " +
+                                    std::string(kind) + " may have");
+                      return *it->second;
+                    }});
 }
 
 void Client::remove(std::uint64_t id) {

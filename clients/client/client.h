@@ -15,6 +15,7 @@
 
 #include "pipeline/core/depth_patch.h"
 #include "pipeline/core/error.h"
+#include "pipeline/decode/frame_set.h"
 
 namespace gridscan::client {
 
@@ -32,6 +33,13 @@ class ProtocolError : public Error {
 struct GetOptions {
   bool u16 = false;                   // depth in the compact 16-bit encoding
   std::vector<std::string> channels;  // empty: every stored channel
+};
+
+// A scan as `scan` asks for it (docs/protocol.md); unset fields take the daemon's config.
+struct ScanOptions {
+  std::optional<int> views = std::nullopt;
+  std::optional<double> exposure_us = std::nullopt;
+  bool record = false;  // the daemon keeps each view's frame set with its patch
 };
 
 class Client {
@@ -52,11 +60,15 @@ class Client {
   // The new scan's id.
   std::uint64_t scan(std::optional<int> views = std::nullopt,
                      std::optional<double> exposure_us = std::nullopt);
+  std::uint64_t scan(const ScanOptions& options);
   std::uint64_t cancel();
   // The stored patches (list's entries), of one scan or all.
   std::vector<nlohmann::json> list(std::optional<std::uint64_t> scan_id = std::nullopt);
   // A stored patch, every checksum checked.
   DepthPatch get(std::uint64_t id, const GetOptions& options = {});
+  // The frame set a recorded patch was decoded from, every file checked as readFrameSet checks a
+  // directory (pipeline/io/frame_set_file.h); ProtocolError not_found for a patch without one.
+  FrameSet getFrames(std::uint64_t id);
   void remove(std::uint64_t id);
 
   const std::string& endpoint() const { return endpoint_; }

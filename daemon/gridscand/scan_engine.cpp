@@ -116,6 +116,7 @@ std::uint64_t ScanEngine::startScan(const ScanRequest& request) {
   Job job;
   job.views = request.views.value_or(config_.views);
   job.exposure_us = request.exposure_us.value_or(config_.exposure_us);
+  job.record = request.record;
   if (job.views > 1 && !rig_.stage)
     throw Failure(protocol::code::kBadArgument,
                   "scan: " + std::to_string(job.views) +
@@ -204,6 +205,7 @@ void ScanEngine::runScan(const Job& job) {
       DecodeItem item;
       item.scan_id = job.scan_id;
       item.view = std::uint32_t(view);
+      item.record = job.record;
       item.frames = scanner_.capture(metadata);
       if (rig_.stage) item.pose = rig_.stage->poseGuess();
       item.capture_ms = millisecondsSince(start);
@@ -275,7 +277,9 @@ void ScanEngine::decodeView(DecodeItem& item) {
     DepthPatch patch = scanner_.decode(item.frames);
     const double decode_ms = millisecondsSince(start);
     if (item.pose) patch.setPose(*item.pose);
-    const AddResult added = store_.add(std::move(patch));
+    const AddResult added =
+        store_.add(std::move(patch), {},
+                   item.record ? std::optional<FrameSet>(std::move(item.frames)) : std::nullopt);
     stream_.publishPatch(added.encoded);
     json event = {{"event", "view_done"},
                   {"scan_id", item.scan_id},

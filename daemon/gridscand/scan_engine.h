@@ -45,6 +45,7 @@ class ScanEngine final : public Scanner {
     std::uint64_t scan_id = 0;
     int views = 1;
     double exposure_us = 0;
+    bool record = false;
   };
   struct ScanState {
     std::uint64_t id = 0;
@@ -61,6 +62,7 @@ class ScanEngine final : public Scanner {
     FrameSet frames;
     std::optional<Pose> pose;
     double capture_ms = 0;  // the stage's move and the view's frames, for view_done
+    bool record = false;    // the frame set is stored with the patch
     bool end = false;
   };
 

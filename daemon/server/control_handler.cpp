@@ -14,8 +14,8 @@ using nlohmann::json;
 using protocol::Failure;
 namespace code = protocol::code;
 
-const std::vector<std::string> kCommands = {"status", "devices", "scan",   "cancel", "list",
-                                            "get",    "delete",  "config", "record"};
+const std::vector<std::string> kCommands = {"status", "devices",    "scan",   "cancel", "list",
+                                            "get",    "get_frames", "delete", "config"};
 const std::vector<std::string> kChannels = {"depth", "confidence", "texture"};
 
 std::string joined(const std::vector<std::string>& names) {
@@ -75,6 +75,15 @@ std::optional<double> numberField(const json& request, const std::string& comman
   return v.get<double>();
 }
 
+std::optional<bool> boolField(const json& request, const std::string& command, const char* field) {
+  if (!request.contains(field)) return std::nullopt;
+  const json& v = request[field];
+  if (!v.is_boolean())
+    throw Failure(code::kBadArgument,
+                  command + ": '" + field + "' must be true or false, not " + v.dump());
+  return v.get<bool>();
+}
+
 struct GetOptions {
   bool u16 = false;
   std::vector<std::string> channels;  // empty: as stored
@@ -125,7 +134,9 @@ json patchJson(const StoredPatch& p) {
           {"height", p.height},
           {"valid_count", p.valid_count},
           {"channels", p.channels},
-          {"bytes", p.bytes}};
+          {"bytes", p.bytes},
+          {"frame_set", p.frame_set},
+          {"frame_set_bytes", p.frame_set_bytes}};
 }
 
 ControlHandler::ControlHandler(Scanner& scanner, PatchStore& store, std::string config_json,
@@ -194,10 +205,11 @@ json ControlHandler::run(const json& request, Reply& reply) const {
     return {{"config", json::parse(config_json_)}};
   }
   if (command == "scan") {
-    checkFields(request, command, {"views", "exposure_us"});
+    checkFields(request, command, {"views", "exposure_us", "record"});
     ScanRequest scan;
     if (auto views = integerField(request, command, "views", 1, 360)) scan.views = int(*views);
     scan.exposure_us = numberField(request, command, "exposure_us", 1, 10e6);
+    scan.record = boolField(request, command, "record").value_or(false);
     return {{"scan_id", scanner_.startScan(scan)}};
   }
   if (command == "cancel") {
@@ -247,9 +259,27 @@ json ControlHandler::run(const json& request, Reply& reply) const {
       reply.frames.emplace_back(c.begin(), c.end());
     return {{"patch", patchJson(*entry)}};
   }
-  if (command == "record")
-    throw Failure(code::kNotImplemented,
-                  "record: keeping the raw frame sets is not implemented by this gridscand yet");
+  if (command == "get_frames") {
+    checkFields(request, command, {"id"});
+    const std::uint64_t id = idField(request, command, "id");
+    const std::optional<StoredPatch> entry = store_.find(id);
+    if (!entry)
+      throw Failure(code::kNotFound,
+                    "get_frames: no patch " + std::to_string(id) + " in the store");
+    std::optional<std::vector<StoredFile>> files = store_.readFrameSetFiles(id);
+    if (!files && store_.find(id))
+      throw Failure(code::kNotFound, "get_frames: patch " + std::to_string(id) +
+                                         " has no frame set (its scan did not record)");
+    if (!files)
+      throw Failure(code::kNotFound,
+                    "get_frames: no patch " + std::to_string(id) + " in the store");
+    json names = json::array();
+    for (StoredFile& f : *files) {
+      names.push_back(f.name);
+      reply.frames.push_back(std::move(f.bytes));
+    }
+    return {{"patch", patchJson(*entry)}, {"files", names}};
+  }
   throw Failure(code::kUnknownCommand,
                 "unknown command '" + command + "' (the commands are: " + joined(kCommands) + ")");
 }

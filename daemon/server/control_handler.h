@@ -17,6 +17,7 @@ namespace gridscan::daemon {
 struct ScanRequest {
   std::optional<int> views;
   std::optional<double> exposure_us;
+  bool record = false;  // keep each view's frame set in the store with its patch
 };
 
 // What runs scans, as the control socket sees it. Calls come from the server's thread.
@@ -31,7 +32,8 @@ class Scanner {
   virtual std::uint64_t cancelScan() = 0;
 };
 
-// A reply: the JSON frame, then for `get` the .gsp header and payload frames.
+// A reply: the JSON frame, then for `get` the .gsp header and payload frames, for `get_frames`
+// the frame set's files.
 struct Reply {
   std::string json;
   std::vector<std::string> frames;

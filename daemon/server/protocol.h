@@ -21,7 +21,6 @@ inline constexpr std::string_view kBadArgument = "bad_argument";  // a field mis
 inline constexpr std::string_view kNotFound = "not_found";        // no patch of that id
 inline constexpr std::string_view kBusy = "busy";                 // a scan is running
 inline constexpr std::string_view kNotScanning = "not_scanning";  // cancel with no scan
-inline constexpr std::string_view kNotImplemented = "not_implemented";
 inline constexpr std::string_view kInternal = "internal";  // the daemon failed (it keeps serving)
 }  // namespace code
 

@@ -3,17 +3,20 @@
 #include <algorithm>
 #include <charconv>
 #include <cstdio>
+#include <string_view>
 #include <system_error>
 #include <utility>
 
 #include "pipeline/core/error.h"
 #include "pipeline/io/file_io.h"
+#include "pipeline/io/frame_set_file.h"
 #include "pipeline/io/gsp_file.h"
 
 namespace gridscan::daemon {
 namespace {
 
 constexpr int kIdDigits = 12;
+constexpr std::string_view kFramesSuffix = ".frames";
 // The highest id given out, so that a restart never gives it again.
 constexpr const char* kLastIdFile = "last_id";
 
@@ -29,13 +32,21 @@ StoredPatch entryOf(const GspHeader& header, std::uint64_t bytes) {
   return p;
 }
 
-// The id a spool file's name gives, or nullopt for a name that is not <12 digits>.gsp.
-std::optional<std::uint64_t> idOfName(const std::string& name) {
-  if (name.size() != kIdDigits + 4 || !name.ends_with(".gsp")) return std::nullopt;
+// The id a spool entry's name gives, or nullopt for a name that is not <12 digits><suffix>.
+std::optional<std::uint64_t> idOfName(const std::string& name, std::string_view suffix = ".gsp") {
+  if (name.size() != kIdDigits + suffix.size() || !name.ends_with(suffix)) return std::nullopt;
   std::uint64_t id = 0;
   const auto [end, ec] = std::from_chars(name.data(), name.data() + kIdDigits, id);
   if (ec != std::errc() || end != name.data() + kIdDigits) return std::nullopt;
   return id;
+}
+
+// The sizes of the regular files in `dir` (a frame set has no subdirectories).
+std::uint64_t directoryBytes(const std::filesystem::path& dir) {
+  std::uint64_t bytes = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir))
+    if (entry.is_regular_file()) bytes += entry.file_size();
+  return bytes;
 }
 
 }  // namespace
@@ -47,11 +58,17 @@ PatchStore::PatchStore(std::filesystem::path directory, StoreLimits limits)
   if (ec) throw Error(directory_.string() + ": cannot create the store directory: " + ec.message());
   std::filesystem::directory_iterator it(directory_, ec);
   if (ec) throw Error(directory_.string() + ": cannot read the store directory: " + ec.message());
+  std::vector<std::pair<std::uint64_t, std::filesystem::path>> frame_sets;
   for (const auto& entry : it) {
     const std::string name = entry.path().filename().string();
-    // StagedFile's temporaries (.<name>.tmp-<pid>-<n>): a writer killed before its rename.
+    // StagedFile's temporaries and writeFrameSet's staging directories (.<name>.tmp-<pid>-<n>): a
+    // writer killed before its rename.
     if (name.starts_with(".") && name.find(".tmp-") != std::string::npos) {
-      std::filesystem::remove(entry.path(), ec);
+      std::filesystem::remove_all(entry.path(), ec);
+      continue;
+    }
+    if (const auto id = idOfName(name, kFramesSuffix); id && entry.is_directory(ec)) {
+      frame_sets.emplace_back(*id, entry.path());
       continue;
     }
     if (!name.ends_with(".gsp")) continue;
@@ -70,7 +87,26 @@ PatchStore::PatchStore(std::filesystem::path directory, StoreLimits limits)
   }
   std::sort(patches_.begin(), patches_.end(),
             [](const StoredPatch& a, const StoredPatch& b) { return a.id < b.id; });
-  for (const StoredPatch& p : patches_) bytes_ += p.bytes;
+  for (const auto& [id, path] : frame_sets) {
+    const auto it =
+        std::lower_bound(patches_.begin(), patches_.end(), id,
+                         [](const StoredPatch& p, std::uint64_t i) { return p.id < i; });
+    if (it != patches_.end() && it->id == id) {
+      try {
+        it->frame_set_bytes = directoryBytes(path);
+        it->frame_set = true;
+      } catch (const std::filesystem::filesystem_error& e) {
+        problems_.emplace_back(path.string() + ": " + e.what());
+      }
+    } else if (!std::filesystem::exists(pathOf(id), ec)) {
+      // Written by an add killed before its .gsp, or left by a delete killed after it: never
+      // listed, or no longer.
+      std::filesystem::remove_all(path, ec);
+      syncDirectory(directory_);
+    }
+    // Else its .gsp could not be listed: both are left as they are, the .gsp named in problems().
+  }
+  for (const StoredPatch& p : patches_) bytes_ += p.bytes + p.frame_set_bytes;
   if (!patches_.empty()) next_id_ = patches_.back().id + 1;
   // Ids are never reused, even after the newest patches were deleted: a client may hold one.
   const std::filesystem::path last = directory_ / kLastIdFile;
@@ -90,24 +126,53 @@ std::filesystem::path PatchStore::pathOf(std::uint64_t id) const {
   return directory_ / name;
 }
 
-AddResult PatchStore::add(DepthPatch patch, const GspOptions& options) {
-  std::lock_guard lock(mutex_);
-  const std::uint64_t id = next_id_;
+std::filesystem::path PatchStore::framesPathOf(std::uint64_t id) const {
+  return pathOf(id).replace_extension(kFramesSuffix);
+}
+
+AddResult PatchStore::add(DepthPatch patch, const GspOptions& options,
+                          std::optional<FrameSet> frames) {
+  std::uint64_t id = 0;
+  {
+    std::lock_guard lock(mutex_);
+    id = next_id_++;
+    writeFileAtomically(directory_ / kLastIdFile, std::to_string(id) + "\n");
+  }
+  const std::string what = "patch of scan " + std::to_string(patch.metadata().scan_id) + " view " +
+                           std::to_string(patch.metadata().view);
+  const auto checkBound = [&](std::uint64_t bytes, const char* of) {
+    if (bytes > limits_.max_bytes)
+      throw Error(what + ": " + std::to_string(bytes) + " bytes" + of +
+                  ", more than the store's bound of " + std::to_string(limits_.max_bytes) +
+                  " (store.max_bytes)");
+  };
   patch.metadata().patch_id = id;
   AddResult result;
   result.encoded = encodePatch(patch, options);
   const std::uint64_t bytes = encodedPatchFileBytes(result.encoded);
-  if (bytes > limits_.max_bytes)
-    throw Error("patch of scan " + std::to_string(patch.metadata().scan_id) + " view " +
-                std::to_string(patch.metadata().view) + ": " + std::to_string(bytes) +
-                " bytes, more than the store's bound of " + std::to_string(limits_.max_bytes) +
-                " (store.max_bytes)");
-  writeFileAtomically(directory_ / kLastIdFile, std::to_string(id) + "\n");
-  writeEncodedPatchFile(pathOf(id), result.encoded);
+  checkBound(bytes, "");
+  std::uint64_t frame_bytes = 0;
+  std::error_code ec;
+  try {
+    if (frames) {
+      frames->metadata.patch_id = id;
+      writeFrameSet(framesPathOf(id), *frames);
+      frame_bytes = directoryBytes(framesPathOf(id));
+      checkBound(bytes + frame_bytes, " with its frame set");
+    }
+    writeEncodedPatchFile(pathOf(id), result.encoded);
+  } catch (...) {
+    std::filesystem::remove_all(framesPathOf(id), ec);
+    throw;
+  }
   result.patch = entryOf(parseGspHeader(result.encoded.header, "the patch just encoded"), bytes);
-  patches_.push_back(result.patch);
-  bytes_ += bytes;
-  next_id_ = id + 1;
+  result.patch.frame_set = frames.has_value();
+  result.patch.frame_set_bytes = frame_bytes;
+  std::lock_guard lock(mutex_);
+  patches_.insert(std::upper_bound(patches_.begin(), patches_.end(), id,
+                                   [](std::uint64_t i, const StoredPatch& p) { return i < p.id; }),
+                  result.patch);
+  bytes_ += bytes + frame_bytes;
   result.removed = applyRetention();
   return result;
 }
@@ -123,12 +188,17 @@ std::vector<std::uint64_t> PatchStore::applyRetention() {
 }
 
 void PatchStore::erase(std::size_t index) {
-  const std::uint64_t id = patches_[index].id;
-  bytes_ -= patches_[index].bytes;
+  const StoredPatch patch = patches_[index];
+  bytes_ -= patch.bytes + patch.frame_set_bytes;
   patches_.erase(patches_.begin() + std::ptrdiff_t(index));
   std::error_code ec;
-  std::filesystem::remove(pathOf(id), ec);
+  // The .gsp first: a delete cut short leaves a frame set without it, which a restart removes.
+  std::filesystem::remove(pathOf(patch.id), ec);
   syncDirectory(directory_);
+  if (patch.frame_set) {
+    std::filesystem::remove_all(framesPathOf(patch.id), ec);
+    syncDirectory(directory_);
+  }
 }
 
 std::vector<StoredPatch> PatchStore::list() const {
@@ -158,6 +228,28 @@ std::optional<EncodedPatch> PatchStore::readEncoded(std::uint64_t id) const {
   std::error_code ec;
   if (!std::filesystem::exists(pathOf(id), ec)) return std::nullopt;
   return readEncodedPatchFile(pathOf(id));
+}
+
+std::optional<std::vector<StoredFile>> PatchStore::readFrameSetFiles(std::uint64_t id) const {
+  const std::optional<StoredPatch> entry = find(id);
+  if (!entry || !entry->frame_set) return std::nullopt;
+  const std::filesystem::path dir = framesPathOf(id);
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) return std::nullopt;
+  std::vector<StoredFile> files;
+  // Outside the lock, as read(): a patch deleted meanwhile is then not found.
+  try {
+    for (const auto& file : std::filesystem::directory_iterator(dir))
+      if (file.is_regular_file())
+        files.push_back({file.path().filename().string(), readFile(file.path())});
+  } catch (const std::exception& e) {
+    if (!find(id)) return std::nullopt;
+    throw Error(dir.string() + ": cannot read the frame set: " + e.what());
+  }
+  std::sort(files.begin(), files.end(), [](const StoredFile& a, const StoredFile& b) {
+    return std::pair(a.name != "frames.json", a.name) < std::pair(b.name != "frames.json", b.name);
+  });
+  return files;
 }
 
 bool PatchStore::remove(std::uint64_t id) {

@@ -4,6 +4,12 @@
 // restart lists every patch that was stored. The store is bounded in bytes and in count: adding a
 // patch first removes the oldest (lowest id) until the new one fits both bounds.
 //
+// A recorded patch also keeps the frame set it was decoded from, beside it as the frame-set
+// directory <id, 12 digits>.frames (pipeline/io/frame_set_file.h). The directory is written whole
+// before the .gsp, and removed after it, so the .gsp is what commits both: a directory without its
+// .gsp is the rest of an interrupted add or delete, removed at start. Its bytes count in the
+// store's byte bound, and retention and delete remove it with its patch.
+//
 // Thread-safe: the acquisition adds while the protocol server lists, reads and deletes.
 #pragma once
 
@@ -15,6 +21,7 @@
 #include <vector>
 
 #include "pipeline/core/depth_patch.h"
+#include "pipeline/decode/frame_set.h"
 #include "pipeline/io/gsp_format.h"
 
 namespace gridscan::daemon {
@@ -33,6 +40,14 @@ struct StoredPatch {
   std::uint64_t valid_count = 0;
   std::vector<std::string> channels;  // "depth", "confidence", "texture", as stored
   std::uint64_t bytes = 0;            // the file's size
+  bool frame_set = false;             // a recorded patch: its frame set is stored beside it
+  std::uint64_t frame_set_bytes = 0;  // the frame-set directory's files' sizes
+};
+
+// A stored frame set's files as they are on disk: frames.json first, then the others by name.
+struct StoredFile {
+  std::string name;
+  std::string bytes;
 };
 
 // The result of add(): the stored patch and the ids retention removed to make room.
@@ -50,10 +65,14 @@ class PatchStore {
   // problems(). Throws gridscan::Error naming the directory when it cannot be made or read.
   PatchStore(std::filesystem::path directory, StoreLimits limits);
 
-  // Gives the patch the next id (one past the highest ever listed), writes it, then removes the
-  // oldest patches until the store is within both bounds again. Throws gridscan::Error when the
-  // patch alone is larger than max_bytes or the write fails; the store is then as it was.
-  AddResult add(DepthPatch patch, const GspOptions& options = {});
+  // Gives the patch the next id (one past the highest ever given), writes it (and `frames`, when
+  // given, as its frame set, its metadata's patch_id the patch's), then removes the oldest patches
+  // until the store is within both bounds again. Throws gridscan::Error when the patch (with its
+  // frame set) alone is larger than max_bytes or a write fails; the store then lists what it did
+  // before, and the id is used up. The files are written outside the lock, so that listing and
+  // reading go on meanwhile; the patch is listed once both are whole.
+  AddResult add(DepthPatch patch, const GspOptions& options = {},
+                std::optional<FrameSet> frames = std::nullopt);
 
   std::vector<StoredPatch> list() const;  // ascending id
   std::optional<StoredPatch> find(std::uint64_t id) const;
@@ -61,7 +80,9 @@ class PatchStore {
   std::optional<DepthPatch> read(std::uint64_t id) const;
   // Its header and payloads as stored, for the wire; std::nullopt for an unknown id.
   std::optional<EncodedPatch> readEncoded(std::uint64_t id) const;
-  // False for an unknown id.
+  // The files of a stored patch's frame set; std::nullopt for an unknown id or a patch without one.
+  std::optional<std::vector<StoredFile>> readFrameSetFiles(std::uint64_t id) const;
+  // False for an unknown id. Removes the patch's frame set too.
   bool remove(std::uint64_t id);
 
   std::uint64_t bytes() const;
@@ -72,6 +93,7 @@ class PatchStore {
   const std::vector<std::string>& problems() const { return problems_; }
 
   std::filesystem::path pathOf(std::uint64_t id) const;
+  std::filesystem::path framesPathOf(std::uint64_t id) const;
 
  private:
   // With mutex_ held: removes the oldest until the store is within its bounds.

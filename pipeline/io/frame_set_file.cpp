@@ -232,12 +232,26 @@ FrameSet readFrameSet(const std::filesystem::path& dir) {
   if (!fs::is_directory(status))
     throw Error(dir.string() + ": not a directory (a frame set is a directory with " + kJsonName +
                 ")");
+  return readFrameSet(FrameSetFiles{dir.string(),
+                                    [&](const std::string& name, std::uint64_t max_bytes,
+                                        std::string_view kind) -> std::optional<std::string> {
+                                      const fs::path path = dir / name;
+                                      std::error_code missing;
+                                      if (!fs::exists(fs::symlink_status(path, missing)))
+                                        return std::nullopt;
+                                      return readFile(path, max_bytes, kind);
+                                    }});
+}
+
+FrameSet readFrameSet(const FrameSetFiles& files) {
+  const fs::path dir = files.what;
   const fs::path json_path = dir / kJsonName;
-  if (!fs::exists(json_path, ec))
-    throw Error(json_path.string() + ": missing; " + dir.string() + " is not a frame set");
+  const std::optional<std::string> json_text =
+      files.read(kJsonName, kFrameSetJsonMaxBytes, "a frames.json");
+  if (!json_text)
+    throw Error(json_path.string() + ": missing; " + files.what + " is not a frame set");
   const std::string what = json_path.string();
-  const Json document =
-      parseJson(readFile(json_path, kFrameSetJsonMaxBytes, "a frames.json"), what);
+  const Json document = parseJson(*json_text, what);
 
   JsonFields root(document, what, "");
   if (const std::string got = root.string("format"); got != kFormat)
@@ -293,12 +307,11 @@ FrameSet readFrameSet(const std::filesystem::path& dir) {
   const std::size_t max_png_bytes = 2 * raw_bytes + (1 << 20);
   const unsigned max_sample = (1u << set.bit_depth) - 1;
   for (std::size_t k = 0; k < entries.size(); ++k) {
-    const fs::path path = dir / entries[k].file;
-    const std::string png = path.string();
-    if (!fs::exists(fs::symlink_status(path, ec)))
-      throw Error(png + ": missing (frame " + std::to_string(k) + " of " + what + ")");
-    const std::string file = readFile(path, max_png_bytes, "a frame PNG of this size");
-    const std::span<const std::uint8_t> bytes = asBytes(file);
+    const std::string png = (dir / entries[k].file).string();
+    const std::optional<std::string> file =
+        files.read(entries[k].file, max_png_bytes, "a frame PNG of this size");
+    if (!file) throw Error(png + ": missing (frame " + std::to_string(k) + " of " + what + ")");
+    const std::span<const std::uint8_t> bytes = asBytes(*file);
     checkPngSize(bytes, png, width, height);
     FrameImage frame =
         eight ? FrameImage(decodePng8(bytes, png)) : FrameImage(decodePng16(bytes, png));
@@ -316,7 +329,7 @@ FrameSet readFrameSet(const std::filesystem::path& dir) {
     }
     set.frames.push_back(std::move(frame));
   }
-  set.validate(dir.string());
+  set.validate(files.what);
   return set;
 }
 

@@ -10,8 +10,12 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
 
 #include "pipeline/decode/frame_set.h"
 
@@ -40,5 +44,19 @@ void writeFrameSet(const std::filesystem::path& dir, const FrameSet& frames,
 // 2^bit_depth - 1). Throws gridscan::Error naming the file (frames.json or the PNG) and the
 // problem. metadata.pattern is the sequence's text.
 FrameSet readFrameSet(const std::filesystem::path& dir);
+
+// Where a frame set's files come from when they are not a directory, e.g. the files of a set the
+// daemon sent (docs/protocol.md, get_frames). `what` names the set in errors as a directory's path
+// would ("<what>/frames.json: ..."); `read` gives the bytes of the file `name`, std::nullopt when
+// there is none, and throws gridscan::Error naming it when it holds more than `max_bytes`.
+struct FrameSetFiles {
+  std::string what;
+  std::function<std::optional<std::string>(const std::string& name, std::uint64_t max_bytes,
+                                           std::string_view kind)>
+      read;
+};
+
+// readFrameSet(dir) on files from elsewhere: the same checks and messages.
+FrameSet readFrameSet(const FrameSetFiles& files);
 
 }  // namespace gridscan

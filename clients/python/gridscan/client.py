@@ -1,6 +1,9 @@
 """The client of gridscand's control and stream sockets (docs/protocol.md)."""
 
 import json
+import os
+import shutil
+import tempfile
 import time
 
 import zmq
@@ -112,19 +115,55 @@ class Client:
             raise GridscanError(f"{self.endpoint}: patch {id}: no .gsp header frame")
         return decode_patch(frames[0], frames[1:], f"{self.endpoint}: patch {id}")
 
+    def get_frames(self, id, directory):
+        """Writes a recorded patch's frame set into `directory`, a new or empty directory, as the
+        daemon stores it (frames.json and its PNGs: what `gridscan decode` reads), and returns
+        its path. The files are staged in a hidden directory beside it and renamed into place,
+        so `directory` has the whole set or nothing. ProtocolError not_found for a patch without
+        a frame set. The PNGs' CRCs are not checked here; `gridscan decode` checks them."""
+        reply, frames = self.request("get_frames", id=int(id))
+        names = reply.get("files")
+        what = f"{self.endpoint}: frame set of patch {id}"
+        if not isinstance(names, list) or len(names) != len(frames):
+            raise GridscanError(f"{what}: the reply lists {names!r} but has {len(frames)} files")
+        for name in names:
+            if not isinstance(name, str) or name in ("", ".", "..") or "/" in name:
+                raise GridscanError(f"{what}: {name!r} is not a plain file name")
+        directory = os.path.abspath(directory)
+        if os.path.exists(directory) and (not os.path.isdir(directory) or os.listdir(directory)):
+            raise GridscanError(f"{directory}: exists and is not an empty directory; not "
+                                "replacing it")
+        parent = os.path.dirname(directory)
+        os.makedirs(parent, exist_ok=True)
+        staging = tempfile.mkdtemp(prefix=f".{os.path.basename(directory)}.tmp-", dir=parent)
+        try:
+            for name, data in zip(names, frames):
+                with open(os.path.join(staging, name), "wb") as f:
+                    f.write(data)
+            if os.path.isdir(directory):
+                os.rmdir(directory)
+            os.rename(staging, directory)
+        except BaseException:
+            shutil.rmtree(staging, ignore_errors=True)
+            raise
+        return directory
+
     def delete(self, id):
         return self.request("delete", id=int(id))[0]["deleted"]
 
     def cancel(self):
         return self.request("cancel")[0]["scan_id"]
 
-    def start_scan(self, views=None, exposure_us=None):
-        """Starts a scan and returns its id, without following it."""
+    def start_scan(self, views=None, exposure_us=None, record=False):
+        """Starts a scan and returns its id, without following it. `record`: the daemon keeps
+        each view's frame set with its patch (get_frames fetches it)."""
         fields = {}
         if views is not None:
             fields["views"] = int(views)
         if exposure_us is not None:
             fields["exposure_us"] = exposure_us
+        if record:
+            fields["record"] = True
         return self.request("scan", **fields)[0]["scan_id"]
 
     def stream_endpoint(self):
@@ -143,7 +182,7 @@ class Client:
         """A Subscriber on the daemon's stream, patches and events."""
         return Subscriber(self.stream_endpoint(), context=self._context)
 
-    def scan(self, views=None, exposure_us=None):
+    def scan(self, views=None, exposure_us=None, record=False):
         """Starts a scan and yields its patches, in view order, as each arrives.
 
         It subscribes to the stream before it sends `scan`, and keeps that subscription for the
@@ -158,7 +197,7 @@ class Client:
             self._scan_stream = self.subscribe()
         stream = self._scan_stream
         stream.drain()  # what other scans sent since this client's last one
-        scan_id = self.start_scan(views, exposure_us)
+        scan_id = self.start_scan(views, exposure_us, record)
         received = {}  # view -> Patch from the stream, not yet yielded
         yielded = set()  # views
 

@@ -3,6 +3,7 @@ spool): a scan yields its patches and their depth matches the simulator's truth 
 decoding tolerance of gridscand's own test, the spool's files (written by the C++ store) read as
 the C++ reader reads them, and the error paths give the documented codes."""
 
+import json
 import os
 
 import numpy as np
@@ -145,13 +146,41 @@ def test_delete_removes_a_patch(daemon):
     assert not os.path.exists(os.path.join(daemon.spool, f"{patch_id:012d}.gsp"))
 
 
+def test_a_recorded_scan_s_frame_sets_are_fetched_as_stored(daemon, workdir):
+    client = daemon.client()
+    patches = list(client.scan(views=2, record=True))
+    gridscan.wait_until_idle(client)
+    assert len(patches) == 2
+    for entry in client.list(patches[0].metadata["scan_id"]):
+        assert entry["frame_set"] and entry["frame_set_bytes"] > 0
+        out = client.get_frames(entry["id"], os.path.join(workdir, f"frames-{entry['id']}"))
+        stored = os.path.join(daemon.spool, f"{entry['id']:012d}.frames")
+        assert sorted(os.listdir(out)) == sorted(os.listdir(stored))
+        for name in os.listdir(stored):
+            with open(os.path.join(out, name), "rb") as a, open(os.path.join(stored, name),
+                                                              "rb") as b:
+                assert a.read() == b.read(), name
+        with open(os.path.join(out, "frames.json")) as f:
+            meta = json.load(f)["metadata"]
+        assert (meta["patch_id"], meta["view"]) == (entry["id"], entry["view"])
+        with pytest.raises(gridscan.GridscanError) as error:
+            client.get_frames(entry["id"], out)
+        assert "exists and is not an empty directory" in str(error.value)
+    plain = list(client.scan(views=1))[0].metadata["patch_id"]
+    with pytest.raises(gridscan.ProtocolError) as error:
+        client.get_frames(plain, os.path.join(workdir, "none"))
+    assert error.value.code == "not_found"
+    assert not os.path.exists(os.path.join(workdir, "none"))
+
+
 def test_bad_arguments_and_a_busy_daemon_get_their_codes(daemon):
     client = daemon.client()
     for call, code in [(lambda: client.get(1, depth="f64"), "bad_argument"),
                        (lambda: client.get(1, channels=["texture"]), "bad_argument"),
                        (lambda: client.request("scan", view=2), "bad_argument"),
                        (lambda: client.request("teleport"), "unknown_command"),
-                       (lambda: client.request("record"), "not_implemented")]:
+                       (lambda: client.request("scan", record="yes"), "bad_argument"),
+                       (lambda: client.get_frames(10**9, "unused"), "not_found")]:
         with pytest.raises(gridscan.ProtocolError) as error:
             call()
         assert error.value.code == code

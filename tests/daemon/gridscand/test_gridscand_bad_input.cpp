@@ -54,7 +54,12 @@ TEST(Gridscand, MalformedAndOversizedRequestsGetTheirErrorsAndTheDaemonServesOn)
             "bad_argument");
   EXPECT_EQ(codeOf(client, R"({"protocol":1,"command":"get","id":1,"channels":["texture"]})"),
             "bad_argument");
-  EXPECT_EQ(codeOf(client, R"({"protocol":1,"command":"record"})"), "not_implemented");
+  EXPECT_EQ(codeOf(client, R"({"protocol":1,"command":"scan","record":"yes"})"), "bad_argument");
+  EXPECT_EQ(codeOf(client, R"({"protocol":1,"command":"get_frames"})"), "bad_argument");
+  EXPECT_EQ(codeOf(client, R"({"protocol":1,"command":"get_frames","id":"1"})"), "bad_argument");
+  EXPECT_EQ(codeOf(client, R"({"protocol":1,"command":"get_frames","id":77})"), "not_found");
+  // The command of earlier builds that answered not_implemented; recording is scan's field now.
+  EXPECT_EQ(codeOf(client, R"({"protocol":1,"command":"record"})"), "unknown_command");
 
   const std::string oversized =
       R"({"protocol":1,"command":"status","pad":")" + std::string(2000, 'x') + "\"}";

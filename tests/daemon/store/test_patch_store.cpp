@@ -41,6 +41,49 @@ DepthPatch makePatch(int seed, std::uint32_t view = 0) {
   return patch;
 }
 
+// The frames of a 64x48 view under a 3-step, 2-period sequence (for a 200x100 projector), noise whose samples say `seed`.
+FrameSet makeFrames(int seed) {
+  FrameSet frames;
+  frames.sequence = PatternSequence::parse("het:steps=3;periods=20,22;size=200x100");
+  for (int k = 0; k < frames.sequence.count(); ++k) {
+    Image8 image(64, 48);
+    for (std::size_t i = 0; i < image.size(); ++i)
+      image[i] = std::uint8_t((i * 2654435761u + std::size_t(k + seed)) >> 24);
+    frames.frames.emplace_back(std::move(image));
+  }
+  frames.metadata.scan_id = 7;
+  return frames;
+}
+
+// A frame set is kept beside its patch, counted in the byte bound with it, and fetched as stored;
+// one that does not fit the bound with its patch is refused whole, leaving the store as it was.
+TEST(PatchStore, AFrameSetIsStoredCountedAndRefusedWithItsPatch) {
+  const auto dir = freshTestDir();
+  PatchStore probe(dir / "probe", {});
+  const AddResult sized = probe.add(makePatch(1), {}, makeFrames(1));
+  ASSERT_TRUE(sized.patch.frame_set);
+  EXPECT_GT(sized.patch.frame_set_bytes, 0u);
+  EXPECT_EQ(probe.bytes(), sized.patch.bytes + sized.patch.frame_set_bytes);
+  const std::optional<std::vector<StoredFile>> files = probe.readFrameSetFiles(1);
+  ASSERT_TRUE(files);
+  ASSERT_EQ(files->size(), 1u + std::size_t(makeFrames(1).sequence.count()));
+  EXPECT_EQ(files->front().name, "frames.json");
+  EXPECT_FALSE(probe.readFrameSetFiles(2));
+
+  // Room for the patch alone, not for it with its frame set.
+  PatchStore store(dir / "spool",
+                   {.max_bytes = sized.patch.bytes + sized.patch.frame_set_bytes / 2});
+  EXPECT_CONTAINS(gridscan::testing::errorOf([&] { store.add(makePatch(1), {}, makeFrames(1)); }),
+                  "bytes with its frame set, more than the store's bound of");
+  EXPECT_EQ(store.count(), 0u);
+  EXPECT_EQ(store.bytes(), 0u);
+  EXPECT_FALSE(std::filesystem::exists(store.framesPathOf(1)));
+  EXPECT_FALSE(std::filesystem::exists(store.pathOf(1)));
+  const AddResult plain = store.add(makePatch(2));
+  EXPECT_EQ(plain.patch.id, 2u) << "the refused add used its id up";
+  EXPECT_FALSE(plain.patch.frame_set);
+}
+
 TEST(PatchStore, APatchComesBackAsItWentIn) {
   const auto dir = freshTestDir();
   PatchStore store(dir / "spool", {});
