@@ -1,6 +1,7 @@
-// `gridscan scan --views N [--record]`: one scan through gridscand. It follows the scan on the
-// stream's events (a line per view), falls back to asking the status should an event be lost (the
-// stream drops what a slow reader misses), and ends with the stored patches' ids.
+// `gridscan scan --views N [--sequence TEXT] [--record]`: one scan through gridscand. It follows
+// the scan on the stream's events (a line per view), falls back to asking the status should an
+// event be lost (the stream drops what a slow reader misses), and ends with the stored patches'
+// ids.
 #include <cstdio>
 #include <optional>
 #include <string>
@@ -67,6 +68,9 @@ void addScanCommand(CLI::App& app) {
   addEndpointOptions(command, daemon_options);
   command->add_option("--views", scan.views, "Views (turntable positions); default: the daemon's");
   command->add_option("--exposure", scan.exposure_us, "Camera exposure, us; default: the daemon's");
+  command->add_option("--sequence", scan.sequence,
+                      "Pattern sequence text for this scan, e.g. \"nt:steps=5;gamma=2.2\"; "
+                      "default: the daemon's (gridscan devices --daemon shows it)");
   command->add_flag("--record", scan.record,
                     "Keep each view's frame set in the daemon's store too (gridscan pull --frames "
                     "fetches it)");

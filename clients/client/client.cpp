@@ -109,6 +109,7 @@ std::uint64_t Client::scan(const ScanOptions& options) {
   if (options.views) r["views"] = *options.views;
   if (options.exposure_us) r["exposure_us"] = *options.exposure_us;
   if (options.record) r["record"] = true;
+  if (options.sequence) r["sequence"] = *options.sequence;
   return request(r)["scan_id"];
 }
 

@@ -40,6 +40,8 @@ struct ScanOptions {
   std::optional<int> views = std::nullopt;
   std::optional<double> exposure_us = std::nullopt;
   bool record = false;  // the daemon keeps each view's frame set with its patch
+  // A pattern sequence's text for this scan instead of the daemon's (devices' "pattern").
+  std::optional<std::string> sequence = std::nullopt;
 };
 
 class Client {

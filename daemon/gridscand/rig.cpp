@@ -23,6 +23,15 @@ auto named(const DaemonConfig& config, const std::string& key, F open) {
 
 }  // namespace
 
+void checkFitsProjector(const PatternSequence& sequence, const RigModel& model) {
+  const CameraIntrinsics& p = model.projector.intrinsics;
+  if (sequence.spec().width != p.width || sequence.spec().height != p.height)
+    throw Error("the pattern is for a " + std::to_string(sequence.spec().width) + "x" +
+                std::to_string(sequence.spec().height) + " projector, the rig's is " +
+                std::to_string(p.width) + "x" + std::to_string(p.height) +
+                " (set size=" + std::to_string(p.width) + "x" + std::to_string(p.height) + ")");
+}
+
 Rig openRig(const DaemonConfig& config) {
   const DevicesConfig& d = config.devices;
   Rig rig;
@@ -55,11 +64,7 @@ Rig openRig(const DaemonConfig& config) {
   }
   rig.sequence = named(config, "scan.pattern", [&] {
     const PatternSequence sequence = PatternSequence::parse(config.scan.pattern);
-    const CameraIntrinsics& p = rig.model.projector.intrinsics;
-    if (sequence.spec().width != p.width || sequence.spec().height != p.height)
-      throw Error("the pattern is for a " + std::to_string(sequence.spec().width) + "x" +
-                  std::to_string(sequence.spec().height) + " projector, the rig's is " +
-                  std::to_string(p.width) + "x" + std::to_string(p.height) + " (set size=)");
+    checkFitsProjector(sequence, rig.model);
     return sequence;
   });
   named(config, "scan.exposure_us", [&] {

@@ -31,4 +31,8 @@ struct Rig {
 // calibration does not load, or the pattern does not fit the projector.
 Rig openRig(const DaemonConfig& config);
 
+// Throws gridscan::Error when `sequence` is made for another size than the rig model's projector
+// (the config's pattern and a scan's sequence alike).
+void checkFitsProjector(const PatternSequence& sequence, const RigModel& model);
+
 }  // namespace gridscan::daemon

@@ -43,7 +43,8 @@ ScanEngine::ScanEngine(Rig& rig, PatchStore& store, StreamPublisher& stream, Not
       notifier_(notifier),
       config_(config),
       endpoints_(std::move(endpoints)),
-      scanner_(*rig.projector, *rig.camera, rig.model, rig.sequence, scanOptions(config)) {
+      scanner_(std::make_shared<acquisition::ViewScanner>(*rig.projector, *rig.camera, rig.model,
+                                                          rig.sequence, scanOptions(config))) {
   // Scan ids go on from the store's, so that a restart does not give a stored scan's id again.
   for (const StoredPatch& p : store_.list())
     next_scan_id_ = std::max(next_scan_id_, p.metadata.scan_id + 1);
@@ -112,24 +113,47 @@ json ScanEngine::status() const {
           {"endpoints", endpoints_}};
 }
 
+void ScanEngine::checkIdle() const {
+  if (scan_)
+    throw Failure(protocol::code::kBusy,
+                  "scan: scan " + std::to_string(scan_->id) + " is running (view " +
+                      std::to_string(scan_->captured) + " of " + std::to_string(scan_->views) +
+                      "); cancel it or wait for its scan_done");
+  if (stopping_) throw Failure(protocol::code::kBusy, "scan: the daemon is stopping");
+}
+
 std::uint64_t ScanEngine::startScan(const ScanRequest& request) {
   Job job;
   job.views = request.views.value_or(config_.views);
   job.exposure_us = request.exposure_us.value_or(config_.exposure_us);
   job.record = request.record;
+  job.scanner = scanner_;
   if (job.views > 1 && !rig_.stage)
     throw Failure(protocol::code::kBadArgument,
                   "scan: " + std::to_string(job.views) +
                       " views need a stage, and this rig has none (devices.stage)");
+  if (request.sequence && !(*request.sequence == rig_.sequence)) {
+    // Only while idle: the scanner reads the camera's config, which a running scan may change.
+    {
+      std::lock_guard lock(mutex_);
+      checkIdle();
+    }
+    // Checked before the reply, so that a sequence the rig cannot decode is the request's error
+    // rather than the scan's. The projector loads it at each view's capture; a projector that
+    // refuses it then fails the scan with a device_error naming it.
+    try {
+      checkFitsProjector(*request.sequence, rig_.model);
+      job.scanner = std::make_shared<acquisition::ViewScanner>(
+          *rig_.projector, *rig_.camera, rig_.model, *request.sequence, scanOptions(config_));
+    } catch (const Error& e) {
+      throw Failure(protocol::code::kBadArgument,
+                    "scan: 'sequence' \"" + request.sequence->text() + "\": " + e.what());
+    }
+  }
   std::uint64_t id = 0;
   {
     std::lock_guard lock(mutex_);
-    if (scan_)
-      throw Failure(protocol::code::kBusy,
-                    "scan: scan " + std::to_string(scan_->id) + " is running (view " +
-                        std::to_string(scan_->captured) + " of " + std::to_string(scan_->views) +
-                        "); cancel it or wait for its scan_done");
-    if (stopping_) throw Failure(protocol::code::kBusy, "scan: the daemon is stopping");
+    checkIdle();
     id = job.scan_id = next_scan_id_++;
     scan_ = ScanState{.id = id, .views = job.views};
     job_ = job;
@@ -206,7 +230,8 @@ void ScanEngine::runScan(const Job& job) {
       item.scan_id = job.scan_id;
       item.view = std::uint32_t(view);
       item.record = job.record;
-      item.frames = scanner_.capture(metadata);
+      item.scanner = job.scanner;
+      item.frames = job.scanner->capture(metadata);
       if (rig_.stage) item.pose = rig_.stage->poseGuess();
       item.capture_ms = millisecondsSince(start);
       push(std::move(item));
@@ -274,7 +299,7 @@ void ScanEngine::decodeLoop() {
 void ScanEngine::decodeView(DecodeItem& item) {
   try {
     const auto start = std::chrono::steady_clock::now();
-    DepthPatch patch = scanner_.decode(item.frames);
+    DepthPatch patch = item.scanner->decode(item.frames);
     const double decode_ms = millisecondsSince(start);
     if (item.pose) patch.setPose(*item.pose);
     const AddResult added =

@@ -10,6 +10,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
+#include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -46,6 +47,8 @@ class ScanEngine final : public Scanner {
     int views = 1;
     double exposure_us = 0;
     bool record = false;
+    // The scan's sequence on the rig: the config's (scanner_), or the one the scan asked for.
+    std::shared_ptr<acquisition::ViewScanner> scanner;
   };
   struct ScanState {
     std::uint64_t id = 0;
@@ -63,6 +66,7 @@ class ScanEngine final : public Scanner {
     std::optional<Pose> pose;
     double capture_ms = 0;  // the stage's move and the view's frames, for view_done
     bool record = false;    // the frame set is stored with the patch
+    std::shared_ptr<acquisition::ViewScanner> scanner;  // its job's, which decodes it
     bool end = false;
   };
 
@@ -77,6 +81,8 @@ class ScanEngine final : public Scanner {
   void notifyStatus();
   // With mutex_ held.
   std::string statusLine() const;
+  // With mutex_ held: protocol::Failure (busy) while a scan runs or the daemon stops.
+  void checkIdle() const;
   nlohmann::json devicesSnapshot() const;
 
   Rig& rig_;
@@ -85,7 +91,7 @@ class ScanEngine final : public Scanner {
   Notifier& notifier_;
   ScanConfig config_;
   nlohmann::json endpoints_;
-  acquisition::ViewScanner scanner_;
+  std::shared_ptr<acquisition::ViewScanner> scanner_;  // for the config's pattern
 
   mutable std::mutex mutex_;
   std::condition_variable wake_;      // the acquisition loop: a job or stop

@@ -84,6 +84,22 @@ std::optional<bool> boolField(const json& request, const std::string& command, c
   return v.get<bool>();
 }
 
+std::optional<PatternSequence> sequenceField(const json& request, const std::string& command,
+                                             const char* field) {
+  if (!request.contains(field)) return std::nullopt;
+  const json& v = request[field];
+  if (!v.is_string())
+    throw Failure(code::kBadArgument, command + ": '" + field +
+                                          "' must be a pattern sequence's text (as devices "
+                                          "reports its pattern), not " +
+                                          v.dump());
+  try {
+    return PatternSequence::parse(v.get<std::string>());
+  } catch (const Error& e) {
+    throw Failure(code::kBadArgument, command + ": '" + field + "': " + e.what());
+  }
+}
+
 struct GetOptions {
   bool u16 = false;
   std::vector<std::string> channels;  // empty: as stored
@@ -205,11 +221,12 @@ json ControlHandler::run(const json& request, Reply& reply) const {
     return {{"config", json::parse(config_json_)}};
   }
   if (command == "scan") {
-    checkFields(request, command, {"views", "exposure_us", "record"});
+    checkFields(request, command, {"views", "exposure_us", "record", "sequence"});
     ScanRequest scan;
     if (auto views = integerField(request, command, "views", 1, 360)) scan.views = int(*views);
     scan.exposure_us = numberField(request, command, "exposure_us", 1, 10e6);
     scan.record = boolField(request, command, "record").value_or(false);
+    scan.sequence = sequenceField(request, command, "sequence");
     return {{"scan_id", scanner_.startScan(scan)}};
   }
   if (command == "cancel") {

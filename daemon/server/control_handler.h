@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "daemon/store/patch_store.h"
+#include "pipeline/patterns/pattern_sequence.h"
 
 namespace gridscan::daemon {
 
@@ -18,6 +19,7 @@ struct ScanRequest {
   std::optional<int> views;
   std::optional<double> exposure_us;
   bool record = false;  // keep each view's frame set in the store with its patch
+  std::optional<PatternSequence> sequence;  // parsed; the Scanner checks it fits the rig
 };
 
 // What runs scans, as the control socket sees it. Calls come from the server's thread.
@@ -26,7 +28,8 @@ class Scanner {
   virtual ~Scanner() = default;
   virtual nlohmann::json status() const = 0;
   virtual nlohmann::json devices() const = 0;
-  // The new scan's id; protocol::Failure (busy, bad_argument) when it cannot start.
+  // The new scan's id; protocol::Failure (busy, bad_argument: also a sequence the rig cannot run)
+  // when it cannot start.
   virtual std::uint64_t startScan(const ScanRequest& request) = 0;
   // The cancelled scan's id; protocol::Failure (not_scanning) with none running.
   virtual std::uint64_t cancelScan() = 0;

@@ -154,9 +154,10 @@ class Client:
     def cancel(self):
         return self.request("cancel")[0]["scan_id"]
 
-    def start_scan(self, views=None, exposure_us=None, record=False):
+    def start_scan(self, views=None, exposure_us=None, record=False, sequence=None):
         """Starts a scan and returns its id, without following it. `record`: the daemon keeps
-        each view's frame set with its patch (get_frames fetches it)."""
+        each view's frame set with its patch (get_frames fetches it). `sequence`: a pattern
+        sequence's text for this scan instead of the daemon's (devices()["pattern"])."""
         fields = {}
         if views is not None:
             fields["views"] = int(views)
@@ -164,6 +165,8 @@ class Client:
             fields["exposure_us"] = exposure_us
         if record:
             fields["record"] = True
+        if sequence is not None:
+            fields["sequence"] = sequence
         return self.request("scan", **fields)[0]["scan_id"]
 
     def stream_endpoint(self):
@@ -182,7 +185,7 @@ class Client:
         """A Subscriber on the daemon's stream, patches and events."""
         return Subscriber(self.stream_endpoint(), context=self._context)
 
-    def scan(self, views=None, exposure_us=None, record=False):
+    def scan(self, views=None, exposure_us=None, record=False, sequence=None):
         """Starts a scan and yields its patches, in view order, as each arrives.
 
         It subscribes to the stream before it sends `scan`, and keeps that subscription for the
@@ -197,7 +200,7 @@ class Client:
             self._scan_stream = self.subscribe()
         stream = self._scan_stream
         stream.drain()  # what other scans sent since this client's last one
-        scan_id = self.start_scan(views, exposure_us, record)
+        scan_id = self.start_scan(views, exposure_us, record, sequence)
         received = {}  # view -> Patch from the stream, not yet yielded
         yielded = set()  # views
 

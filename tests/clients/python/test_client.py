@@ -173,6 +173,19 @@ def test_a_recorded_scan_s_frame_sets_are_fetched_as_stored(daemon, workdir):
     assert not os.path.exists(os.path.join(workdir, "none"))
 
 
+def test_a_scan_with_its_own_sequence_names_it(daemon):
+    client = daemon.client()
+    configured = client.devices()["pattern"]
+    patches = list(client.scan(views=1, sequence="nt:steps=5;gamma=2.2"))
+    gridscan.wait_until_idle(client)
+    pattern = patches[0].metadata["pattern"]
+    assert pattern.startswith("nt:steps=5;") and pattern != configured
+    assert client.list(patches[0].metadata["scan_id"])[0]["pattern"] == pattern
+    with pytest.raises(gridscan.ProtocolError) as error:
+        client.start_scan(sequence="het:size=800x600")
+    assert error.value.code == "bad_argument" and "'sequence'" in error.value.message
+
+
 def test_bad_arguments_and_a_busy_daemon_get_their_codes(daemon):
     client = daemon.client()
     for call, code in [(lambda: client.get(1, depth="f64"), "bad_argument"),
