@@ -108,7 +108,7 @@ int runDevices(const DevicesOptions& o) {
         "devices: --sim lists this program's own simulated camera, not the daemon's: "
         "leave it out with --daemon");
   if (o.daemon) {
-    client::Client daemon(o.endpoint.endpoint, replyTimeout(o.endpoint));
+    client::Client daemon = connectTo(o.endpoint);
     const nlohmann::json devices = daemon.devices();
     if (o.json)
       std::printf("%s\n", devices.dump(2).c_str());

@@ -24,7 +24,7 @@ void pull(const DaemonOptions& options, std::optional<std::uint64_t> id,
           const std::filesystem::path& out) {
   if (id.has_value() == scan.has_value())
     throw Error("pull: name one patch id, or --scan with a scan id");
-  client::Client daemon(options.endpoint, replyTimeout(options));
+  client::Client daemon = connectTo(options);
   std::vector<std::uint64_t> ids;
   if (id) ids.push_back(*id);
   if (scan) {

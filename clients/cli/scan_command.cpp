@@ -22,8 +22,9 @@ bool finished(const nlohmann::json& status, std::uint64_t scan_id) {
 }
 
 int runScan(const DaemonOptions& options, const client::ScanOptions& scan) {
-  client::Client daemon(options.endpoint, replyTimeout(options));
-  client::Subscriber events(client::streamEndpointFor(daemon.status(), options.endpoint), false);
+  client::Client daemon = connectTo(options);
+  client::Subscriber events(client::streamEndpointFor(daemon.status(), options.endpoint), false,
+                            curveKeys(options));
   const std::uint64_t id = daemon.scan(scan);
   std::printf("scan %llu started\n", static_cast<unsigned long long>(id));
   std::fflush(stdout);

@@ -61,7 +61,7 @@ void addStatusCommand(CLI::App& app) {
   addEndpointOptions(command, daemon_options);
   command->add_flag("--json", as_json, "Print the protocol's status and devices replies");
   command->callback([] {
-    client::Client daemon(daemon_options.endpoint, replyTimeout(daemon_options));
+    client::Client daemon = connectTo(daemon_options);
     const nlohmann::json status = daemon.status();
     const nlohmann::json devices = daemon.devices();
     if (as_json)

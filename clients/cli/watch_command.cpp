@@ -41,9 +41,9 @@ std::uint64_t payloadBytes(const DepthPatch& patch) {
 }
 
 void watch(const DaemonOptions& options, int scans) {
-  client::Client daemon(options.endpoint, replyTimeout(options));
+  client::Client daemon = connectTo(options);
   const std::string endpoint = client::streamEndpointFor(daemon.status(), options.endpoint);
-  client::Subscriber stream(endpoint);
+  client::Subscriber stream(endpoint, true, curveKeys(options));
   std::printf("watching %s (Ctrl-C stops)\n", endpoint.c_str());
   std::fflush(stdout);
   std::map<std::uint64_t, ScanTally> tallies;

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -35,6 +36,20 @@ struct GetOptions {
   std::vector<std::string> channels;  // empty: every stored channel
 };
 
+// What a client needs to reach gridscand's tcp:// endpoints over CURVE (docs/protocol.md, "CURVE"):
+// the daemon's public key and the client's key pair, Z85.
+struct CurveKeys {
+  std::string server_public;
+  std::string client_public;
+  std::string client_secret;
+};
+
+// From key files in the daemon's format (docs/config.md): a file holding the daemon's public key,
+// and one holding the client's secret key, as the daemon's curve_secret_key holds its own; the
+// client's public key is derived from it. gridscan::Error naming the file and what is wrong.
+CurveKeys loadCurveKeys(const std::filesystem::path& server_public_file,
+                        const std::filesystem::path& client_secret_file);
+
 // A scan as `scan` asks for it (docs/protocol.md); unset fields take the daemon's config.
 struct ScanOptions {
   std::optional<int> views = std::nullopt;
@@ -49,7 +64,12 @@ class Client {
   static constexpr std::chrono::milliseconds kDefaultTimeout{30000};
 
   // Connects lazily; a request with no reply within `timeout` throws Error naming the endpoint.
-  explicit Client(std::string endpoint, std::chrono::milliseconds timeout = kDefaultTimeout);
+  // With `curve`, the connection speaks CURVE; it needs a tcp:// endpoint, since gridscand serves
+  // ipc:// without it. A handshake the daemon refuses (CURVE keys it does not admit, or none where
+  // it wants them) throws Error saying so as soon as ZeroMQ reports it, without waiting out
+  // `timeout`.
+  explicit Client(std::string endpoint, std::chrono::milliseconds timeout = kDefaultTimeout,
+                  std::optional<CurveKeys> curve = std::nullopt);
   ~Client();
 
   // One request (gets "protocol" added), its reply's JSON; ProtocolError for an error reply.
@@ -78,11 +98,16 @@ class Client {
  private:
   zmq::socket_t& socket();
 
+  // The handshake failure the monitor reported, if any, in words.
+  std::optional<std::string> refusal();
+
   std::string endpoint_;
   std::chrono::milliseconds timeout_;
+  std::optional<CurveKeys> curve_;
   zmq::context_t context_;
   std::unique_ptr<zmq::socket_t> socket_;
-  std::vector<std::string> last_frames_;  // the last reply, for get's payload frames
+  std::unique_ptr<zmq::socket_t> monitor_;  // socket_'s handshake failures
+  std::vector<std::string> last_frames_;    // the last reply, for get's payload frames
 };
 
 // A stream message: an event's JSON, or a new patch.
@@ -90,8 +115,10 @@ using StreamMessage = std::variant<nlohmann::json, DepthPatch>;
 
 class Subscriber {
  public:
-  // Subscribes to patches and events, or to events only.
-  explicit Subscriber(const std::string& endpoint, bool patches = true);
+  // Subscribes to patches and events, or to events only; over CURVE with `curve` (a tcp://
+  // endpoint only). A SUB socket the daemon refuses just receives nothing.
+  explicit Subscriber(const std::string& endpoint, bool patches = true,
+                      const std::optional<CurveKeys>& curve = std::nullopt);
 
   // The next message, or std::nullopt when none came within `timeout`. Throws Error for a message
   // that is not the protocol's.

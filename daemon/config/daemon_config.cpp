@@ -9,6 +9,7 @@
 #include <sstream>
 #include <toml.hpp>
 
+#include "daemon/config/curve_key_file.h"
 #include "daemon/config/default_config.h"
 #include "daemon/config/endpoint.h"
 #include "pipeline/core/error.h"
@@ -105,38 +106,18 @@ std::vector<std::string> readEndpoints(const toml::value& v, const std::string& 
   return endpoints;
 }
 
-constexpr std::uint64_t kMaxKeyFileBytes = 1 << 20;
-constexpr std::size_t kZ85KeyLength = 40;  // a 32-byte CURVE key in Z85
-
-// A key file's keys: one Z85 key a line; blank lines and lines starting with # are skipped.
-// `path_value` is the key's value, `what` names the key. An empty path: no file, no keys.
+// A key file's keys (readCurveKeyFile). `path_value` is the key's value, `what` names the key. An
+// empty path: no file, no keys.
 std::vector<std::string> readKeyFile(const toml::value& path_value, const std::string& what,
                                      std::filesystem::path& path) {
   path = readString(path_value, what);
   if (path.empty()) return {};
   if (!path.is_absolute()) throw Error(what + ": '" + path.string() + "' must be an absolute path");
-  std::string text;
   try {
-    text = readFile(path, kMaxKeyFileBytes, "a CURVE key file");
+    return readCurveKeyFile(path);
   } catch (const Error& e) {
     throw Error(what + ": " + e.what());
   }
-  std::vector<std::string> keys;
-  std::istringstream lines(text);
-  int number = 0;
-  for (std::string line; std::getline(lines, line);) {
-    ++number;
-    const std::size_t first = line.find_first_not_of(" \t\r");
-    if (first == std::string::npos || line[first] == '#') continue;
-    const std::string key = line.substr(first, line.find_last_not_of(" \t\r") + 1 - first);
-    std::uint8_t decoded[32];
-    if (key.size() != kZ85KeyLength || !zmq_z85_decode(decoded, key.c_str()))
-      throw Error(what + ": " + path.string() + ":" + std::to_string(number) +
-                  ": not a CURVE key (40 characters of Z85, as zmq_curve_keypair makes)");
-    keys.push_back(key);
-  }
-  if (keys.empty()) throw Error(what + ": " + path.string() + ": holds no key");
-  return keys;
 }
 
 void readSecretKey(const toml::value& v, const std::string& what, CurveConfig& curve) {

@@ -2,7 +2,10 @@
 // non-loopback address is not available to a test), and enforces it there: a client with a listed
 // key gets its replies and the stream, a client without CURVE or with an unlisted key gets no
 // reply at all, and the daemon logs the unlisted key. ipc:// stays plain. The clients are plain
-// ZeroMQ sockets with the options docs/protocol.md names, as a third party would set them.
+// ZeroMQ sockets with the options docs/protocol.md names, as a third party would set them; then
+// the `gridscan` CLI (the C++ client library) with key files: it scans with the listed key, and is
+// told of its refusal without a key or with an unlisted one as soon as ZeroMQ reports the failed
+// handshake, well within a reply timeout it never waits out.
 #include <gtest/gtest.h>
 #include <zmq.h>
 
@@ -11,7 +14,10 @@
 #include <thread>
 #include <zmq.hpp>
 
+#include "pipeline/io/gsp_file.h"
 #include "tests/daemon/gridscand/gridscand_fixture.h"
+#include "tests/support/cli_run.h"
+#include "tests/support/error_text.h"
 #include "tests/support/test_dir.h"
 
 namespace gridscan::testing {
@@ -152,6 +158,80 @@ TEST_F(GridscandCurve, AClientWithoutCurveOrWithAnUnlistedKeyGetsNoReply) {
       connect(context_, zmq::socket_type::req, control_, server_public_, allowed_);
   EXPECT_FALSE(status(allowed, kPatience).is_null());
   EXPECT_EQ(local_->status()["state"], "idle");
+}
+
+TEST_F(GridscandCurve, TheCliScansWithKeyFilesAndIsToldOfItsRefusal) {
+  std::ofstream(dir_ / "server.pub") << server_public_ << "\n";
+  std::ofstream(dir_ / "allowed.key") << "# this client's secret key\n"
+                                      << allowed_.secret_key << "\n";
+  std::ofstream(dir_ / "unlisted.key") << unlisted_.secret_key << "\n";
+  const std::vector<std::string> keys = {"--server-key", (dir_ / "server.pub").string(),
+                                         "--client-key", (dir_ / "allowed.key").string()};
+  auto run = [&](std::vector<std::string> args, const std::vector<std::string>& more,
+                 const std::string& log) {
+    args.insert(args.end(), more.begin(), more.end());
+    return runGridscan(args, dir_ / log);
+  };
+
+  const RunResult scan = run({"scan", "--endpoint", control_}, keys, "scan");
+  ASSERT_EQ(scan.status, 0) << scan.out << scan.err;
+  EXPECT_CONTAINS(scan.out, "  view 0: patch 1, ");
+  EXPECT_CONTAINS(scan.out, "scan 1 done: patches 1");
+  const RunResult pull =
+      run({"pull", "1", "--endpoint", control_, "--out", (dir_ / "out").string()}, keys, "pull");
+  ASSERT_EQ(pull.status, 0) << pull.err;
+  EXPECT_LT(compareWithTruth(readPatchFile(dir_ / "out" / "patch-1.gsp"), 1).rms_mm, 0.1);
+
+  // Refused: the reply timeout is far longer than the test may take, so the message can only come
+  // from the failed handshake.
+  const std::vector<std::string> patient = {"--timeout", "3600"};
+  const RunResult plain = run({"status", "--endpoint", control_}, patient, "plain");
+  EXPECT_EQ(plain.status, 1);
+  // The daemon may close the connection before the client has read its greeting: then ZeroMQ
+  // reports a failed write, not the mechanism mismatch, and the message says so.
+  EXPECT_TRUE(plain.err.starts_with("gridscan: " + control_ + ": refused in the handshake: "))
+      << plain.err;
+  EXPECT_CONTAINS(plain.err, "CURVE");
+  EXPECT_TRUE(plain.err.ends_with(": give it the daemon's public key and a client key pair\n"))
+      << plain.err;
+  std::vector<std::string> unlisted = patient;
+  unlisted.insert(unlisted.end(), {"--server-key", (dir_ / "server.pub").string(), "--client-key",
+                                   (dir_ / "unlisted.key").string()});
+  const RunResult refused = run({"status", "--endpoint", control_}, unlisted, "unlisted");
+  EXPECT_EQ(refused.status, 1);
+  EXPECT_EQ(refused.err, "gridscan: " + control_ +
+                             ": refused in the handshake: the daemon refused this client's CURVE "
+                             "key (status 400): its public key is not in the daemon's "
+                             "server.curve_client_keys\n");
+
+  // Bad key files and options: one line naming the file or option, before anything is sent.
+  std::ofstream(dir_ / "bad.key") << "# a comment\nnot a key\n";
+  const RunResult bad =
+      run({"status", "--endpoint", control_, "--server-key", (dir_ / "server.pub").string(),
+           "--client-key", (dir_ / "bad.key").string()},
+          {}, "bad");
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_EQ(bad.err, "gridscan: " + (dir_ / "bad.key").string() +
+                         ":2: not a CURVE key (40 characters of Z85, as zmq_curve_keypair "
+                         "makes)\n");
+  const RunResult missing =
+      run({"status", "--endpoint", control_, "--server-key", (dir_ / "nowhere.pub").string(),
+           "--client-key", (dir_ / "allowed.key").string()},
+          {}, "missing");
+  EXPECT_EQ(missing.status, 1);
+  EXPECT_CONTAINS(missing.err, "gridscan: " + (dir_ / "nowhere.pub").string() + ": ");
+  const RunResult half =
+      run({"status", "--endpoint", control_, "--server-key", (dir_ / "server.pub").string()}, {},
+          "half");
+  EXPECT_EQ(half.status, 1);
+  EXPECT_EQ(half.err,
+            "gridscan: --server-key needs --client-key too: CURVE takes the daemon's public key "
+            "and this client's secret key\n");
+  const RunResult ipc = run({"status", "--endpoint", daemon_->control()}, keys, "ipc");
+  EXPECT_EQ(ipc.status, 1);
+  EXPECT_EQ(ipc.err, "gridscan: " + daemon_->control() +
+                         ": CURVE keys are for tcp:// endpoints; gridscand serves ipc:// without "
+                         "CURVE\n");
 }
 
 }  // namespace
