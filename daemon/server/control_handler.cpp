@@ -280,14 +280,12 @@ json ControlHandler::run(const json& request, Reply& reply) const {
     checkFields(request, command, {"id"});
     const std::uint64_t id = idField(request, command, "id");
     const std::optional<StoredPatch> entry = store_.find(id);
-    if (!entry)
-      throw Failure(code::kNotFound,
-                    "get_frames: no patch " + std::to_string(id) + " in the store");
-    std::optional<std::vector<StoredFile>> files = store_.readFrameSetFiles(id);
-    if (!files && store_.find(id))
+    if (entry && !entry->frame_set)
       throw Failure(code::kNotFound, "get_frames: patch " + std::to_string(id) +
                                          " has no frame set (its scan did not record)");
-    if (!files)
+    std::optional<std::vector<StoredFile>> files;
+    if (entry) files = store_.readFrameSetFiles(id);
+    if (!files)  // unknown, or removed since
       throw Failure(code::kNotFound,
                     "get_frames: no patch " + std::to_string(id) + " in the store");
     json names = json::array();
