@@ -8,9 +8,10 @@
 docs/protocol.md is the protocol, docs/formats.md the .gsp encoding, docs/python.md this package.
 """
 
-from .client import Client, Subscriber, wait_until_idle
+from .client import Client, CurveKeys, Subscriber, load_curve_keys, wait_until_idle
 from .errors import GridscanError, GspError, ProtocolError, ScanError
 from .gsp import Camera, Patch, Pose, decode_patch, read_gsp
 
-__all__ = ["Camera", "Client", "GridscanError", "GspError", "Patch", "Pose", "ProtocolError",
-           "ScanError", "Subscriber", "decode_patch", "read_gsp", "wait_until_idle"]
+__all__ = ["Camera", "Client", "CurveKeys", "GridscanError", "GspError", "Patch", "Pose",
+           "ProtocolError", "ScanError", "Subscriber", "decode_patch", "load_curve_keys",
+           "read_gsp", "wait_until_idle"]

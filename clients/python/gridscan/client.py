@@ -1,12 +1,15 @@
 """The client of gridscand's control and stream sockets (docs/protocol.md)."""
 
+import collections
 import json
 import os
 import shutil
+import struct
 import tempfile
 import time
 
 import zmq
+from zmq.utils import z85
 
 from .errors import GridscanError, ProtocolError, ScanError
 from .gsp import decode_patch
@@ -14,6 +17,66 @@ from .gsp import decode_patch
 PROTOCOL = 1
 DEFAULT_TIMEOUT_S = 30.0
 RECEIVE_QUEUE = 32  # stream messages a Subscriber holds unread
+
+
+CurveKeys = collections.namedtuple("CurveKeys", "server_public client_public client_secret")
+CurveKeys.__doc__ = """What a client needs to reach gridscand's tcp:// endpoints over CURVE: the
+daemon's public key and the client's key pair, Z85 bytes."""
+
+_MAX_KEY_FILE_BYTES = 1 << 20
+
+
+def _read_one_key(path, kind):
+    # The daemon's key-file format (docs/config.md): one Z85 key a line, # lines and blanks skipped.
+    try:
+        with open(path, "rb") as f:
+            data = f.read(_MAX_KEY_FILE_BYTES + 1)
+    except OSError as e:
+        raise GridscanError(f"{path}: cannot read: {e.strerror}") from None
+    if len(data) > _MAX_KEY_FILE_BYTES:
+        raise GridscanError(f"{path}: more than the {_MAX_KEY_FILE_BYTES} bytes a CURVE key file "
+                            "may have")
+    keys = []
+    for number, line in enumerate(data.split(b"\n"), 1):
+        key = line.strip(b" \t\r")
+        if not key or key.startswith(b"#"):
+            continue
+        try:
+            valid = len(key) == 40 and len(z85.decode(key)) == 32
+        except (ValueError, KeyError, struct.error):
+            valid = False
+        if not valid:
+            raise GridscanError(f"{path}:{number}: not a CURVE key (40 characters of Z85, as "
+                                "zmq_curve_keypair makes)")
+        keys.append(key)
+    if not keys:
+        raise GridscanError(f"{path}: holds no key")
+    if len(keys) != 1:
+        raise GridscanError(f"{path}: holds {len(keys)} keys; {kind} holds one")
+    return keys[0]
+
+
+def load_curve_keys(server_key_file, client_key_file):
+    """CurveKeys from key files in the daemon's format: one holding the daemon's public key, one
+    holding this client's secret key (as the daemon's curve_secret_key holds its own); the
+    client's public key is derived from it. GridscanError naming the file."""
+    server_public = _read_one_key(server_key_file, "a public key file")
+    client_secret = _read_one_key(client_key_file, "a secret key file")
+    return CurveKeys(server_public, zmq.curve_public(client_secret), client_secret)
+
+
+def _check_curve_endpoint(endpoint):
+    if not endpoint.startswith("tcp://"):
+        transport = endpoint.split("://", 1)[0]
+        raise GridscanError(f"{endpoint}: CURVE keys are for tcp:// endpoints; gridscand serves "
+                            f"{transport}:// without CURVE")
+
+
+def _set_curve(socket, endpoint, curve):
+    _check_curve_endpoint(endpoint)
+    socket.curve_serverkey = curve.server_public
+    socket.curve_publickey = curve.client_public
+    socket.curve_secretkey = curve.client_secret
 
 
 def _loads(frame, what):
@@ -32,19 +95,32 @@ class Client:
     A request whose reply does not come within `timeout` seconds raises GridscanError naming the
     endpoint; the next request then uses a new socket, as a REQ socket that lost its reply cannot
     send again. An error reply raises ProtocolError with its code and message.
+
+    With `curve` (CurveKeys, e.g. from load_curve_keys) both sockets speak CURVE; the endpoints
+    must be tcp://. A handshake the daemon refuses raises GridscanError saying so as soon as
+    ZeroMQ's socket monitor reports it, without waiting out the timeout.
     """
 
-    def __init__(self, endpoint, timeout=DEFAULT_TIMEOUT_S, stream=None, context=None):
+    def __init__(self, endpoint, timeout=DEFAULT_TIMEOUT_S, stream=None, context=None,
+                 curve=None):
         """`stream`: the stream socket's endpoint; by default the daemon's own on the same
         transport as `endpoint` (from its status)."""
         self.endpoint = endpoint
         self.timeout = float(timeout)
         self._stream = stream
         self._context = context or zmq.Context.instance()
+        self._curve = curve
+        if curve is not None:
+            _check_curve_endpoint(endpoint)
         self._socket = None
+        self._monitor = None
         self._scan_stream = None  # scan()'s subscription, kept from one scan to the next
 
     def close(self):
+        if self._monitor is not None:
+            self._socket.disable_monitor()
+            self._monitor.close(linger=0)
+            self._monitor = None
         if self._socket is not None:
             self._socket.close(linger=0)
             self._socket = None
@@ -62,23 +138,66 @@ class Client:
         if self._socket is None:
             s = self._context.socket(zmq.REQ)
             s.setsockopt(zmq.LINGER, 0)
+            if self._curve is not None:
+                _set_curve(s, self.endpoint, self._curve)
+            # Before connect, so that the first handshake's failure is seen.
+            self._monitor = s.get_monitor_socket(zmq.EVENT_HANDSHAKE_FAILED_NO_DETAIL |
+                                                 zmq.EVENT_HANDSHAKE_FAILED_PROTOCOL |
+                                                 zmq.EVENT_HANDSHAKE_FAILED_AUTH)
+            self._socket = s
             try:
                 s.connect(self.endpoint)
             except zmq.ZMQError as e:
-                s.close(linger=0)
+                self.close()
                 raise GridscanError(f"{self.endpoint}: cannot connect: {e}") from None
-            self._socket = s
         return self._socket
+
+    def _refusal(self):
+        # A monitor event: [2-byte event id, 4-byte value], then the endpoint.
+        frames = self._monitor.recv_multipart()
+        event, value = struct.unpack("<HI", frames[0][:6])
+        if event == zmq.EVENT_HANDSHAKE_FAILED_AUTH:
+            return (f"the daemon refused this client's CURVE key (status {value}): its public "
+                    "key is not in the daemon's server.curve_client_keys")
+        give = "give it the daemon's public key and a client key pair"
+        mismatch = (event == zmq.EVENT_HANDSHAKE_FAILED_PROTOCOL and
+                    value == zmq.PROTOCOL_ERROR_ZMTP_MECHANISM_MISMATCH)
+        if mismatch and self._curve is not None:
+            return "the daemon does not speak CURVE there, and this client does"
+        if mismatch:
+            return f"the daemon speaks CURVE there and this client does not: {give}"
+        detail = f"ZeroMQ handshake event {event:#x}, {value:#x}"
+        if self._curve is not None:
+            return (f"the CURVE handshake failed ({detail}; is the daemon's public key the "
+                    "right one?)")
+        # The daemon may close the connection before this client has read its greeting.
+        return (f"the daemon ended the connection in the handshake ({detail}), as one serving "
+                f"CURVE does to a client without keys: {give}")
 
     def exchange(self, frames):
         """The raw exchange: frames (bytes) out, the reply's frames back, nothing checked."""
         s = self._control()
         s.send_multipart(frames)
-        if not s.poll(int(self.timeout * 1000), zmq.POLLIN):
-            self.close()
-            raise GridscanError(f"{self.endpoint}: no reply within {self.timeout:g} s (is "
-                                "gridscand running there?)")
-        return s.recv_multipart(copy=True)
+        # The reply, a refused handshake or the timeout, whichever comes first.
+        poller = zmq.Poller()
+        poller.register(s, zmq.POLLIN)
+        poller.register(self._monitor, zmq.POLLIN)
+        deadline = time.monotonic() + self.timeout
+        refused = None
+        while refused is None:
+            left = deadline - time.monotonic()
+            if left <= 0:
+                break
+            ready = dict(poller.poll(int(left * 1000) + 1))
+            if s in ready:
+                return s.recv_multipart(copy=True)
+            if self._monitor in ready:
+                refused = self._refusal()
+        self.close()
+        if refused is not None:
+            raise GridscanError(f"{self.endpoint}: refused in the handshake: {refused}")
+        raise GridscanError(f"{self.endpoint}: no reply within {self.timeout:g} s (is "
+                            "gridscand running there?)")
 
     def request(self, command, **fields):
         """One request; (the reply's JSON, the frames after it). ProtocolError for an error."""
@@ -183,7 +302,7 @@ class Client:
 
     def subscribe(self):
         """A Subscriber on the daemon's stream, patches and events."""
-        return Subscriber(self.stream_endpoint(), context=self._context)
+        return Subscriber(self.stream_endpoint(), context=self._context, curve=self._curve)
 
     def scan(self, views=None, exposure_us=None, record=False, sequence=None):
         """Starts a scan and yields its patches, in view order, as each arrives.
@@ -272,10 +391,18 @@ class Client:
 class Subscriber:
     """The stream socket (SUB): next() gives ("patch", Patch) or ("event", dict)."""
 
-    def __init__(self, endpoint, patches=True, context=None):
+    def __init__(self, endpoint, patches=True, context=None, curve=None):
+        """`curve`: CurveKeys for a tcp:// endpoint served over CURVE; a refused subscriber just
+        receives nothing."""
         self.endpoint = endpoint
         self._socket = (context or zmq.Context.instance()).socket(zmq.SUB)
         self._socket.setsockopt(zmq.LINGER, 0)
+        if curve is not None:
+            try:
+                _set_curve(self._socket, endpoint, curve)
+            except GridscanError:
+                self._socket.close(linger=0)
+                raise
         # At most this many messages wait here unread (each may be a whole patch); beyond it
         # ZeroMQ drops live messages, which a client that must have every patch fetches by id.
         self._socket.setsockopt(zmq.RCVHWM, RECEIVE_QUEUE)

@@ -59,9 +59,10 @@ def gsp_tool_ok(*args):
 
 class Daemon:
     """gridscand on the simulated rig at SENSOR, its spool in `directory`, ipc:// sockets in a
-    short /tmp directory (unix socket paths are short) and loopback TCP on free ports."""
+    short /tmp directory (unix socket paths are short) and loopback TCP on free ports; `server`
+    is TOML appended to its [server] table."""
 
-    def __init__(self, directory):
+    def __init__(self, directory, server=""):
         self.directory = directory
         self.sockets = tempfile.mkdtemp(prefix="gridscand-py-")
         self.spool = os.path.join(directory, "spool")
@@ -72,7 +73,7 @@ class Daemon:
             f.write(f"[simulation]\nsensor = [{SENSOR[0]}, {SENSOR[1]}]\n"
                     f'[store]\ndirectory = "{self.spool}"\n'
                     f'[server]\ncontrol = ["{self.control}", "tcp://127.0.0.1:*"]\n'
-                    f'stream = ["{self.stream}", "tcp://127.0.0.1:*"]\n')
+                    f'stream = ["{self.stream}", "tcp://127.0.0.1:*"]\n' + server)
         self.log_path = os.path.join(directory, "gridscand.log")
         env = {k: v for k, v in os.environ.items() if k not in ("NOTIFY_SOCKET", "WATCHDOG_USEC")}
         with open(self.log_path, "wb") as log:

@@ -268,3 +268,47 @@ def test_a_failed_scan_whose_stream_brought_nothing_still_raises(daemon):
             pytest.fail("the scan yielded a patch")
     assert failed.value.code is None, "the status does not say the code"
     assert "exposure 5.000000 us is outside 10 .. 10000000 us" in failed.value.message
+
+
+def test_curve_keys_reach_a_curve_daemon_and_a_refusal_is_told_at_once(workdir):
+    import zmq
+    from conftest import Daemon
+    server_public, server_secret = zmq.curve_keypair()
+    client_public, client_secret = zmq.curve_keypair()
+    _, unlisted_secret = zmq.curve_keypair()
+    files = {"server.key": server_secret, "server.pub": server_public,
+             "clients.keys": b"# admitted\n" + client_public, "me.key": client_secret,
+             "unlisted.key": unlisted_secret, "bad.key": b"# a comment\nnot a key"}
+    for name, data in files.items():
+        with open(os.path.join(workdir, name), "wb") as f:
+            f.write(data + b"\n")
+    path = lambda name: os.path.join(workdir, name)  # noqa: E731
+    os.makedirs(os.path.join(workdir, "daemon"))
+    d = Daemon(os.path.join(workdir, "daemon"),
+               f'curve_secret_key = "{path("server.key")}"\n'
+               f'curve_client_keys = "{path("clients.keys")}"\n')
+    try:
+        tcp = d.tcp_control()
+        keys = gridscan.load_curve_keys(path("server.pub"), path("me.key"))
+        assert keys.client_public == client_public
+        with gridscan.Client(tcp, curve=keys) as client:
+            patches = list(client.scan(views=1))
+            assert len(patches) == 1 and patches[0].metadata["view"] == 0
+        # The timeout is far longer than the test may take: the refusal comes from the handshake.
+        for curve, says in [(None, "give it the daemon's public key and a client key pair"),
+                            (gridscan.load_curve_keys(path("server.pub"), path("unlisted.key")),
+                             "the daemon refused this client's CURVE key (status 400)")]:
+            with gridscan.Client(tcp, timeout=3600, curve=curve) as client:
+                with pytest.raises(gridscan.GridscanError) as error:
+                    client.status()
+            assert str(error.value).startswith(f"{tcp}: refused in the handshake: ")
+            assert says in str(error.value)
+        with pytest.raises(gridscan.GridscanError) as error:
+            gridscan.load_curve_keys(path("server.pub"), path("bad.key"))
+        assert str(error.value) == (f'{path("bad.key")}:2: not a CURVE key (40 characters of '
+                                    "Z85, as zmq_curve_keypair makes)")
+        with pytest.raises(gridscan.GridscanError) as error:
+            gridscan.Client(d.control, curve=keys)
+        assert "CURVE keys are for tcp:// endpoints" in str(error.value)
+    finally:
+        d.stop()
