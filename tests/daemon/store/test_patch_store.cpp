@@ -41,7 +41,8 @@ DepthPatch makePatch(int seed, std::uint32_t view = 0) {
   return patch;
 }
 
-// The frames of a 64x48 view under a 3-step, 2-period sequence (for a 200x100 projector), noise whose samples say `seed`.
+// The frames of a 64x48 view under a 3-step, 2-period sequence (for a 200x100 projector): noise
+// whose samples say `seed`.
 FrameSet makeFrames(int seed) {
   FrameSet frames;
   frames.sequence = PatternSequence::parse("het:steps=3;periods=20,22;size=200x100");
