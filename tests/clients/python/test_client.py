@@ -3,6 +3,7 @@ spool): a scan yields its patches and their depth matches the simulator's truth 
 decoding tolerance of gridscand's own test, the spool's files (written by the C++ store) read as
 the C++ reader reads them, and the error paths give the documented codes."""
 
+import json
 import os
 
 import numpy as np
@@ -145,13 +146,54 @@ def test_delete_removes_a_patch(daemon):
     assert not os.path.exists(os.path.join(daemon.spool, f"{patch_id:012d}.gsp"))
 
 
+def test_a_recorded_scan_s_frame_sets_are_fetched_as_stored(daemon, workdir):
+    client = daemon.client()
+    patches = list(client.scan(views=2, record=True))
+    gridscan.wait_until_idle(client)
+    assert len(patches) == 2
+    for entry in client.list(patches[0].metadata["scan_id"]):
+        assert entry["frame_set"] and entry["frame_set_bytes"] > 0
+        out = client.get_frames(entry["id"], os.path.join(workdir, f"frames-{entry['id']}"))
+        stored = os.path.join(daemon.spool, f"{entry['id']:012d}.frames")
+        assert sorted(os.listdir(out)) == sorted(os.listdir(stored))
+        for name in os.listdir(stored):
+            with open(os.path.join(out, name), "rb") as a, open(os.path.join(stored, name),
+                                                              "rb") as b:
+                assert a.read() == b.read(), name
+        with open(os.path.join(out, "frames.json")) as f:
+            meta = json.load(f)["metadata"]
+        assert (meta["patch_id"], meta["view"]) == (entry["id"], entry["view"])
+        with pytest.raises(gridscan.GridscanError) as error:
+            client.get_frames(entry["id"], out)
+        assert "exists and is not an empty directory" in str(error.value)
+    plain = list(client.scan(views=1))[0].metadata["patch_id"]
+    with pytest.raises(gridscan.ProtocolError) as error:
+        client.get_frames(plain, os.path.join(workdir, "none"))
+    assert error.value.code == "not_found"
+    assert not os.path.exists(os.path.join(workdir, "none"))
+
+
+def test_a_scan_with_its_own_sequence_names_it(daemon):
+    client = daemon.client()
+    configured = client.devices()["pattern"]
+    patches = list(client.scan(views=1, sequence="nt:steps=5;gamma=2.2"))
+    gridscan.wait_until_idle(client)
+    pattern = patches[0].metadata["pattern"]
+    assert pattern.startswith("nt:steps=5;") and pattern != configured
+    assert client.list(patches[0].metadata["scan_id"])[0]["pattern"] == pattern
+    with pytest.raises(gridscan.ProtocolError) as error:
+        client.start_scan(sequence="het:size=800x600")
+    assert error.value.code == "bad_argument" and "'sequence'" in error.value.message
+
+
 def test_bad_arguments_and_a_busy_daemon_get_their_codes(daemon):
     client = daemon.client()
     for call, code in [(lambda: client.get(1, depth="f64"), "bad_argument"),
                        (lambda: client.get(1, channels=["texture"]), "bad_argument"),
                        (lambda: client.request("scan", view=2), "bad_argument"),
                        (lambda: client.request("teleport"), "unknown_command"),
-                       (lambda: client.request("record"), "not_implemented")]:
+                       (lambda: client.request("scan", record="yes"), "bad_argument"),
+                       (lambda: client.get_frames(10**9, "unused"), "not_found")]:
         with pytest.raises(gridscan.ProtocolError) as error:
             call()
         assert error.value.code == code
@@ -226,3 +268,47 @@ def test_a_failed_scan_whose_stream_brought_nothing_still_raises(daemon):
             pytest.fail("the scan yielded a patch")
     assert failed.value.code is None, "the status does not say the code"
     assert "exposure 5.000000 us is outside 10 .. 10000000 us" in failed.value.message
+
+
+def test_curve_keys_reach_a_curve_daemon_and_a_refusal_is_told_at_once(workdir):
+    import zmq
+    from conftest import Daemon
+    server_public, server_secret = zmq.curve_keypair()
+    client_public, client_secret = zmq.curve_keypair()
+    _, unlisted_secret = zmq.curve_keypair()
+    files = {"server.key": server_secret, "server.pub": server_public,
+             "clients.keys": b"# admitted\n" + client_public, "me.key": client_secret,
+             "unlisted.key": unlisted_secret, "bad.key": b"# a comment\nnot a key"}
+    for name, data in files.items():
+        with open(os.path.join(workdir, name), "wb") as f:
+            f.write(data + b"\n")
+    path = lambda name: os.path.join(workdir, name)  # noqa: E731
+    os.makedirs(os.path.join(workdir, "daemon"))
+    d = Daemon(os.path.join(workdir, "daemon"),
+               f'curve_secret_key = "{path("server.key")}"\n'
+               f'curve_client_keys = "{path("clients.keys")}"\n')
+    try:
+        tcp = d.tcp_control()
+        keys = gridscan.load_curve_keys(path("server.pub"), path("me.key"))
+        assert keys.client_public == client_public
+        with gridscan.Client(tcp, curve=keys) as client:
+            patches = list(client.scan(views=1))
+            assert len(patches) == 1 and patches[0].metadata["view"] == 0
+        # The timeout is far longer than the test may take: the refusal comes from the handshake.
+        for curve, says in [(None, "give it the daemon's public key and a client key pair"),
+                            (gridscan.load_curve_keys(path("server.pub"), path("unlisted.key")),
+                             "the daemon refused this client's CURVE key (status 400)")]:
+            with gridscan.Client(tcp, timeout=3600, curve=curve) as client:
+                with pytest.raises(gridscan.GridscanError) as error:
+                    client.status()
+            assert str(error.value).startswith(f"{tcp}: refused in the handshake: ")
+            assert says in str(error.value)
+        with pytest.raises(gridscan.GridscanError) as error:
+            gridscan.load_curve_keys(path("server.pub"), path("bad.key"))
+        assert str(error.value) == (f'{path("bad.key")}:2: not a CURVE key (40 characters of '
+                                    "Z85, as zmq_curve_keypair makes)")
+        with pytest.raises(gridscan.GridscanError) as error:
+            gridscan.Client(d.control, curve=keys)
+        assert "CURVE keys are for tcp:// endpoints" in str(error.value)
+    finally:
+        d.stop()
