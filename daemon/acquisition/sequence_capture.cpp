@@ -158,9 +158,16 @@ std::optional<std::string> runPairingProblem(const PatternSequence& sequence,
   return std::nullopt;
 }
 
-FrameRecord recordOf(const drivers::Frame& frame, int retakes) {
-  return {frame.id, frame.device_timestamp_ns, frame.host_timestamp_ns, retakes,
-          frame.pattern_index};
+FrameRecord recordOf(const drivers::Frame& frame, int retakes, std::int64_t shown_ns,
+                     std::int64_t triggered_ns, std::int64_t grabbed_ns) {
+  return {frame.id,
+          frame.device_timestamp_ns,
+          frame.host_timestamp_ns,
+          retakes,
+          frame.pattern_index,
+          shown_ns,
+          triggered_ns,
+          grabbed_ns};
 }
 
 // Host-stepped: show, trigger, grab, pattern by pattern, retaking broken frames.
@@ -171,14 +178,19 @@ void stepSequence(drivers::Projector& projector, drivers::Camera& camera,
   std::optional<std::uint64_t> previous_id;
   for (int k = 0; k < sequence.count(); ++k) {
     std::optional<drivers::Frame> frame;
-    std::int64_t shown_ns = 0;
+    std::int64_t shown_ns = 0, triggered_ns = 0, grabbed_ns = 0;
     int retakes = 0;
     while (true) {
       projector.show(k);
       shown_ns = realtimeNs();
-      if (config.trigger_mode == drivers::TriggerMode::Software) camera.trigger(k);
+      triggered_ns = shown_ns;
+      if (config.trigger_mode == drivers::TriggerMode::Software) {
+        camera.trigger(k);
+        triggered_ns = realtimeNs();
+      }
       try {
         frame = camera.grab(options.frame_timeout);
+        grabbed_ns = realtimeNs();
         break;
       } catch (const drivers::FrameIncomplete& broken) {
         if (retakes == options.retakes_per_pattern)
@@ -194,7 +206,7 @@ void stepSequence(drivers::Projector& projector, drivers::Camera& camera,
                     " ms of its trigger";
     if (problem) throw Error(camera.id() + ": " + patternName(sequence, k) + ": " + *problem);
     previous_id = frame->id;
-    paired.push_back(recordOf(*frame, retakes));
+    paired.push_back(recordOf(*frame, retakes, shown_ns, triggered_ns, grabbed_ns));
     set.frames.push_back(std::move(frame->image));
   }
 }
@@ -219,6 +231,7 @@ void runSequence(drivers::Projector& projector, drivers::Camera& camera,
                   "); a projector-run capture is not retaken pattern by pattern (the projector "
                   "runs the whole sequence), so the view must be taken again");
     }
+    const std::int64_t grabbed_ns = realtimeNs();
     std::optional<std::string> problem;
     if (!frame)
       problem = "no frame within " + std::to_string(wait.count()) + " ms" +
@@ -228,7 +241,7 @@ void runSequence(drivers::Projector& projector, drivers::Camera& camera,
       problem = runPairingProblem(sequence, *frame, paired.front(), paired.back(), k, period_ns);
     if (!problem) problem = patternProblem(*frame, k);
     if (problem) throw Error(camera.id() + ": " + patternName(sequence, k) + ": " + *problem);
-    paired.push_back(recordOf(*frame, 0));
+    paired.push_back(recordOf(*frame, 0, 0, 0, grabbed_ns));
     set.frames.push_back(std::move(frame->image));
   }
 }

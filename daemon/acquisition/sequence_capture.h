@@ -28,6 +28,16 @@ struct FrameRecord {
   // The pattern the camera says the frame shows, drivers::Frame::kUnknownPattern when it cannot
   // tell (the simulation can; a real camera cannot).
   int pattern_index = drivers::Frame::kUnknownPattern;
+  // Host CLOCK_REALTIME, ns, of the capture's steps for this pattern (its last take when
+  // retaken), where a pattern's time goes: show() returned, trigger() returned (in hardware
+  // trigger mode, when show() fired it: shown_ns), and grab() returned the frame. With the
+  // frame's host_timestamp_ns (its arrival, as the camera stamps it) and device_timestamp_ns
+  // (the exposure, on the device's clock) they split a pattern into trigger, exposure, transfer
+  // and copy. Projector-run: shown_ns and triggered_ns are 0 (the projector's clock runs the
+  // patterns; the host does not see them).
+  std::int64_t shown_ns = 0;
+  std::int64_t triggered_ns = 0;
+  std::int64_t grabbed_ns = 0;
 };
 
 struct CaptureOptions {

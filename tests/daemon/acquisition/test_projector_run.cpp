@@ -67,6 +67,10 @@ TEST_F(ProjectorRun, AThousandRunsPairEveryFrameWithThePatternItsPulseLit) {
     for (int k = 0; k < 12; ++k) {
       ASSERT_EQ(records[k].pattern_index, k)
           << "run " << run << ": frame paired to the wrong pattern";
+      // The projector's clock ran the patterns: the host knows only when it grabbed each frame.
+      EXPECT_EQ(records[k].shown_ns, 0);
+      EXPECT_EQ(records[k].triggered_ns, 0);
+      EXPECT_LE(records[k].host_timestamp_ns, records[k].grabbed_ns) << "run " << run;
       if (k > 0) {
         ASSERT_EQ(records[k].frame_id, records[k - 1].frame_id + 1) << "run " << run;
         ASSERT_EQ(records[k].device_timestamp_ns - records[0].device_timestamp_ns, k * period_ns)

@@ -77,6 +77,15 @@ TEST_F(Acquisition, AViewIsWhatTheSimulatorRendersAndDecodesToTheSamePatch) {
   EXPECT_EQ(captured.metadata.exposure_us, camera_->config().exposure_us);
   EXPECT_GT(captured.metadata.timestamp_ns, 0);
   EXPECT_LE(captured.metadata.timestamp_ns, records.front().host_timestamp_ns);
+  // Each pattern's steps in the order the host took them: shown, triggered, frame arrived,
+  // grabbed.
+  for (std::size_t k = 0; k < records.size(); ++k) {
+    const FrameRecord& r = records[k];
+    EXPECT_LE(captured.metadata.timestamp_ns, r.shown_ns) << "pattern " << k;
+    EXPECT_LE(r.shown_ns, r.triggered_ns) << "pattern " << k;
+    EXPECT_LE(r.triggered_ns, r.grabbed_ns) << "pattern " << k;
+    EXPECT_LE(r.host_timestamp_ns, r.grabbed_ns) << "pattern " << k;
+  }
 
   const DepthPatch patch = scanner.decode(captured);
   expectSamePatch(patch, scanner.decoder().decode(rendered));
