@@ -79,10 +79,11 @@ if(TARGET gridscan-simcam)
   target_link_libraries(bench_stream PRIVATE gridscan_bench_simcam gridscan_protocol_server)
   add_dependencies(bench_stream gridscan-simcam gridscand)
 
-  # Suite `scan`: views/s of gridscand from a gridscan-simcam against the camera alone.
+  # Suite `scan`: views/s of gridscand from a gridscan-simcam against the camera alone, and the
+  # acquisition library's per-pattern times (the simcam's projector is a simulated device).
   add_executable(bench_scan scan/bench_scan.cpp)
-  target_link_libraries(bench_scan PRIVATE gridscan_bench_simcam)
-  gridscan_link_backends(bench_scan gridscan_camera_aravis)
+  target_link_libraries(bench_scan PRIVATE gridscan_bench_simcam gridscan_acquisition)
+  gridscan_link_backends(bench_scan gridscan_camera_aravis gridscan_sim_devices)
   add_dependencies(bench_scan gridscan-simcam gridscand)
 else()
   message(STATUS "gridscan-simcam is not built: no bench suites camera, stream and scan")

@@ -5,7 +5,12 @@
 // over the 12 patterns of a view. The two take turns, twice: the camera alone, then a daemon
 // started for one scan of 12 views and stopped (a GigE Vision camera has one controller at a
 // time). A scan is timed from its request until its scan_done event; each view_done brings the
-// daemon's own capture and decode times.
+// daemon's own capture and decode times. Then, with no daemon, the acquisition library captures
+// views from the same devices (the Aravis camera, the simcam's projector), and its FrameRecords
+// split a pattern's time: show, trigger, until the exposure (the simcam stamps a
+// software-triggered frame with the host's CLOCK_REALTIME when it starts rendering it), until the
+// frame reached the host, until grab() returned it; and what a view costs beyond its patterns
+// (stopping and starting the devices).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -20,6 +25,8 @@
 #include "bench/daemon/daemon_process.h"
 #include "bench/report.h"
 #include "clients/client/client.h"
+#include "daemon/acquisition/sequence_capture.h"
+#include "drivers/factory.h"
 
 namespace gridscan::bench {
 namespace {
@@ -83,6 +90,67 @@ double mean(const std::vector<double>& v) {
   return sum / double(v.size());
 }
 
+// Per pattern, ms: show() from the previous pattern's grab (the simcam's control port), trigger()
+// (GVCP), from the trigger to the exposure (the simcam's look for a trigger), from the exposure to
+// the frame's arrival (render, then the send's first packet), from arrival to grab() returning it
+// (the rest of the transfer, the stream's delivery and the copy). Pattern 0 apart, since it
+// follows the devices' start (and has no previous grab).
+struct Steps {
+  std::vector<double> show, trigger, to_exposure, to_arrival, to_grabbed;
+};
+
+struct PatternTiming {
+  Steps first, rest;
+  std::vector<double> view_ms;      // captureFrameSet, call to return
+  std::vector<double> overhead_ms;  // of it, outside every pattern's show-to-grabbed
+};
+
+double ms(std::int64_t ns) {
+  return double(ns) / 1e6;
+}
+
+// `views` captures of the default sequence, host-stepped with software trigger, from the Aravis
+// camera and the simcam's projector, as gridscand drives them (no stage, no decode).
+PatternTiming timePatterns(int views) {
+  const std::unique_ptr<drivers::Projector> projector =
+      drivers::makeProjector(std::string("simcam:") + kSimcamAddress);
+  const std::unique_ptr<drivers::Camera> camera =
+      drivers::makeCamera(std::string("aravis:") + kSimcamAddress);
+  const PatternSequence sequence;
+  acquisition::CaptureOptions options;
+  options.frame_timeout = std::chrono::milliseconds(10000);
+  PatternTiming timing;
+  for (int view = 0; view < views; ++view) {
+    std::vector<acquisition::FrameRecord> records;
+    const auto start = Clock::now();
+    acquisition::captureFrameSet(*projector, *camera, sequence, {}, options, &records);
+    const double view_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+    double in_patterns = 0;
+    for (std::size_t k = 0; k < records.size(); ++k) {
+      const acquisition::FrameRecord& r = records[k];
+      Steps& steps = k == 0 ? timing.first : timing.rest;
+      const std::int64_t begin = k == 0 ? r.shown_ns : records[k - 1].grabbed_ns;
+      if (k > 0) steps.show.push_back(ms(r.shown_ns - begin));
+      steps.trigger.push_back(ms(r.triggered_ns - r.shown_ns));
+      steps.to_exposure.push_back(ms(r.device_timestamp_ns - r.triggered_ns));
+      steps.to_arrival.push_back(ms(r.host_timestamp_ns - r.device_timestamp_ns));
+      steps.to_grabbed.push_back(ms(r.grabbed_ns - r.host_timestamp_ns));
+      in_patterns += ms(r.grabbed_ns - begin);
+    }
+    timing.view_ms.push_back(view_ms);
+    timing.overhead_ms.push_back(view_ms - in_patterns);
+  }
+  return timing;
+}
+
+std::string stepsText(const Steps& s) {
+  const std::string show = s.show.empty() ? "" : format("show %.2f, ", mean(s.show));
+  return format(
+      "%strigger %.2f, trigger to exposure %.1f, exposure to arrival %.1f, arrival to "
+      "grabbed %.1f ms",
+      show.c_str(), mean(s.trigger), mean(s.to_exposure), mean(s.to_arrival), mean(s.to_grabbed));
+}
+
 int run(const char* out_path) {
   const std::filesystem::path logs = std::filesystem::path(out_path).parent_path() / "scan-logs";
   std::filesystem::remove_all(logs);
@@ -117,6 +185,8 @@ int run(const char* out_path) {
     capture_ms.insert(capture_ms.end(), scan.capture_ms.begin(), scan.capture_ms.end());
     decode_ms.insert(decode_ms.end(), scan.decode_ms.begin(), scan.decode_ms.end());
   }
+
+  const PatternTiming steps = timePatterns(kViews);
 
   const double fps = camera.frames / camera.seconds;
   const double alone_views = fps / patterns;
@@ -154,6 +224,22 @@ int run(const char* out_path) {
                      "stage's move and the %d frames, host-stepped: show, trigger, grab each), "
                      "decode %.0f ms (overlapped with the next view's capture)",
                      capture_ms.size(), mean(capture_ms), patterns, mean(decode_ms))});
+  double pattern_ms = 0;
+  for (const auto* v : {&steps.rest.show, &steps.rest.trigger, &steps.rest.to_exposure,
+                        &steps.rest.to_arrival, &steps.rest.to_grabbed})
+    pattern_ms += mean(*v);
+  report.add({"time a pattern, host-stepped", pattern_ms, "ms", "camera alone: 1 / (frames/s)",
+              1e3 / fps,
+              format("the acquisition library alone (captureFrameSet: no daemon, stage or "
+                     "decode) from the same devices, %d views, patterns 1 to 11: %s; pattern 0 "
+                     "(after the devices' start): %s. Host times from FrameRecord, the exposure "
+                     "from the simcam's stamp (host CLOCK_REALTIME at its render's start)",
+                     kViews, stepsText(steps.rest).c_str(), stepsText(steps.first).c_str())});
+  report.add({"a view's cost beyond its patterns", mean(steps.overhead_ms), "ms", "", std::nullopt,
+              format("captureFrameSet's time (%.0f ms a view, mean of %d) less each pattern's "
+                     "show-to-grabbed: stopping and starting both devices (a new Aravis stream "
+                     "each view) and loading the sequence",
+                     mean(steps.view_ms), kViews)});
   report.write(out_path);
   return 0;
 }
