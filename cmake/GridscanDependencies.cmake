@@ -3,9 +3,11 @@
 find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(ZLIB REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+# libdeflate: the .gsp CRC-32 (pipeline/io/checksum.cpp), with PCLMUL/ARMv8 CRC paths chosen at run
+# time; zlib 1.2.13's crc32 ran at a quarter of its speed on the stream's patches.
+pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 # Highway: the decoder's SIMD kernel, one source for every target (pipeline/decode).
 find_package(hwy 1.0 REQUIRED)
 # Debian ships OpenCV's CMake config only with libopencv-dev, which drags in contrib (a benchmark

@@ -4,7 +4,7 @@ add_library(gridscan_pipeline STATIC ${pipeline_sources})
 target_include_directories(gridscan_pipeline PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gridscan_pipeline
   PUBLIC Eigen3::Eigen gridscan_options
-  PRIVATE PkgConfig::ZSTD ZLIB::ZLIB nlohmann_json::nlohmann_json gridscan_opencv hwy::hwy)
+  PRIVATE PkgConfig::ZSTD PkgConfig::LIBDEFLATE nlohmann_json::nlohmann_json gridscan_opencv hwy::hwy)
 
 # The decoder's row loops hold conditionals and square roots: without the first two flags GCC
 # keeps them scalar (a select of a trapping operation, or sqrt setting errno, cannot run

@@ -6,7 +6,8 @@
 
 namespace gridscan {
 
-// CRC-32 of `size` bytes at `data`, as zlib's crc32() computes it (crc32 of no bytes is 0).
+// CRC-32 of `size` bytes at `data`, as zlib's crc32() computes it (crc32 of no bytes is 0);
+// computed by libdeflate.
 std::uint32_t crc32(const void* data, std::size_t size);
 
 }  // namespace gridscan

@@ -2,11 +2,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "pipeline/core/error.h"
+#include "pipeline/io/checksum.h"
 #include "pipeline/io/depth_u16.h"
 #include "pipeline/io/gsp_file.h"
 #include "pipeline/io/gsp_format.h"
@@ -203,6 +206,29 @@ TEST_F(GspRoundTrip, EncoderRefusesWhatTheDecoderWouldReject) {
   EXPECT_THROW(encodePatch(pattern), Error);
   EXPECT_THROW(encodePatch(*patch_, {.zstd_level = 1000}), Error);
   EXPECT_THROW(encodePatch(*patch_, {.depth = GspOptions::Depth::U16, .u16_scale = -1}), Error);
+}
+
+// The checksum is zlib's CRC-32 (docs/formats.md), whatever computes it: the check value, no bytes,
+// and lengths and alignments that take a vectorised library through its head, body and tail, each
+// against the bitwise definition (reflected 0xEDB88320, initial value and final XOR 0xFFFFFFFF).
+TEST(Checksum, IsZlibsCrc32) {
+  EXPECT_EQ(crc32("123456789", 9), 0xcbf43926u);
+  EXPECT_EQ(crc32(nullptr, 0), 0u);
+  const auto bitwise = [](const std::uint8_t* p, std::size_t n) {
+    std::uint32_t crc = 0xffffffffu;
+    for (std::size_t i = 0; i < n; ++i) {
+      crc ^= p[i];
+      for (int bit = 0; bit < 8; ++bit) crc = (crc >> 1) ^ (0xedb88320u & (0u - (crc & 1u)));
+    }
+    return ~crc;
+  };
+  std::vector<std::uint8_t> bytes(70000);
+  std::uint32_t state = 12345;
+  for (std::uint8_t& b : bytes) b = std::uint8_t((state = state * 1664525u + 1013904223u) >> 24);
+  for (const std::size_t offset : {0, 1, 3, 15})
+    for (const std::size_t size : {1, 15, 16, 63, 64, 255, 4096, 65537})
+      EXPECT_EQ(crc32(bytes.data() + offset, size), bitwise(bytes.data() + offset, size))
+          << "offset " << offset << ", " << size << " bytes";
 }
 
 }  // namespace
