@@ -146,11 +146,8 @@ std::optional<StreamMessage> Subscriber::next(std::chrono::milliseconds timeout)
   const std::string what = endpoint_ + ": stream message";
   if (frames.size() == 2 && frames[0] == protocol::kEventTopic)
     return StreamMessage(parseJson(frames[1], what));
-  if (frames.size() >= 2 && frames[0] == protocol::kPatchTopic) {
-    DepthPatch patch = decodeFrames(frames, 1, what);
-    camera_ = patch.cameraPtr();
-    return StreamMessage(std::move(patch));
-  }
+  if (frames.size() >= 2 && frames[0] == protocol::kPatchTopic)
+    return StreamMessage(decodeFrames(frames, 1, what));
   throw Error(what + ": neither an event nor a patch (" + std::to_string(frames.size()) +
               " frames)");
 }

@@ -87,10 +87,6 @@ class Subscriber {
   std::string endpoint_;
   zmq::context_t context_;
   zmq::socket_t socket_;
-  // The last patch's camera, kept so that the next patch of that camera reuses its ray table:
-  // CameraModel::shared interns only models still held, and building a 1280x1024 table costs
-  // some 200 ms, more than the rest of receiving the patch.
-  std::shared_ptr<const CameraModel> camera_;
 };
 
 // The stream endpoint of a daemon, from its status, on the transport of `control_endpoint` (ipc

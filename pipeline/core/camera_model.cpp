@@ -34,6 +34,10 @@ std::shared_ptr<const CameraModel> CameraModel::shared(const CameraIntrinsics& i
       std::tuple<int, int, double, double, double, double, double, double, double, double, double>;
   static std::mutex mutex;
   static std::map<Key, std::weak_ptr<const CameraModel>> models;
+  // The last model asked for, held so that a reader of one patch at a time (a client's get, a
+  // stream subscriber, a file reader) does not build the same ray table again for every patch once
+  // the previous patch is gone (~200 ms at 1280x1024).
+  static std::shared_ptr<const CameraModel> last;
   const Key key{in.width,
                 in.height,
                 in.fx,
@@ -47,11 +51,14 @@ std::shared_ptr<const CameraModel> CameraModel::shared(const CameraIntrinsics& i
                 in.distortion.k3};
   std::lock_guard lock(mutex);
   if (auto found = models.find(key); found != models.end())
-    if (auto model = found->second.lock()) return model;
+    if (auto model = found->second.lock()) return last = model;
+  // The last model is dropped before the new one is built, so at most one table is held for
+  // nothing.
+  last.reset();
   std::erase_if(models, [](const auto& entry) { return entry.second.expired(); });
   auto model = std::make_shared<const CameraModel>(in);
   models[key] = model;
-  return model;
+  return last = model;
 }
 
 }  // namespace gridscan

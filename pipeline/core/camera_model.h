@@ -19,7 +19,8 @@ class CameraModel {
   CameraModel(const CameraModel&) = delete;
   CameraModel& operator=(const CameraModel&) = delete;
 
-  // The one model for these intrinsics while any holder keeps it alive.
+  // The one model for these intrinsics while any holder keeps it alive; the last model returned is
+  // held too (one ray table, 10 MB at 1280x1024), so patches read one after another share it.
   static std::shared_ptr<const CameraModel> shared(const CameraIntrinsics& intrinsics);
 
   const CameraIntrinsics& intrinsics() const { return intrinsics_; }

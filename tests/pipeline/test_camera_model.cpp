@@ -1,6 +1,7 @@
 // CameraModel against OpenCV, the reference for the Brown-Conrady convention we follow.
 #include <gtest/gtest.h>
 
+#include <memory>
 #include <opencv2/calib3d.hpp>
 #include <random>
 #include <vector>
@@ -111,6 +112,21 @@ TEST(CameraModel, SharedInternsEqualIntrinsics) {
   CameraIntrinsics other = sim::defaultCameraIntrinsics();
   other.fx += 1;
   EXPECT_NE(CameraModel::shared(other).get(), a.get());
+}
+
+// A client reading one patch at a time drops each patch before it decodes the next; the last model
+// is kept for it, and let go once another camera's is asked for.
+TEST(CameraModel, SharedHoldsTheLastModelOnly) {
+  CameraIntrinsics small{
+      .width = 64, .height = 48, .fx = 80, .fy = 80, .cx = 31.5, .cy = 23.5, .distortion = {}};
+  std::weak_ptr<const CameraModel> first = CameraModel::shared(small);
+  EXPECT_FALSE(first.expired()) << "the last model was not held";
+  EXPECT_EQ(CameraModel::shared(small), first.lock()) << "the same camera built a second model";
+  CameraIntrinsics other = small;
+  other.fx += 1;
+  const std::weak_ptr<const CameraModel> second = CameraModel::shared(other);
+  EXPECT_TRUE(first.expired()) << "a model no longer the last is still held";
+  EXPECT_FALSE(second.expired());
 }
 
 TEST(CameraModel, RejectsBadIntrinsicsWithAClearMessage) {
