@@ -136,7 +136,7 @@ void runRender(const RenderOptions& o) {
     std::snprintf(name, sizeof name, "frame_%02d.png", k);
     const PatternInfo& info = sequence.info(k);
     patterns.push_back({{"file", name},
-                        {"kind", info.kind == PatternKind::kPhase ? "phase" : "gray"},
+                        {"kind", patternKindName(info.kind)},
                         {"axis", info.axis == PatternAxis::kU ? "u" : "v"},
                         {"frequency", info.frequency},
                         {"step", info.step},

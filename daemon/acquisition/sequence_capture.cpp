@@ -24,8 +24,9 @@ std::int64_t realtimeNs() {
 std::string patternName(const PatternSequence& sequence, int k) {
   const PatternInfo& info = sequence.info(k);
   std::string what = "pattern " + std::to_string(k) + " of " + std::to_string(sequence.count()) +
-                     " (" + (info.kind == PatternKind::kPhase ? "phase" : "gray") + ", " +
-                     (info.axis == PatternAxis::kU ? "u" : "v") + " axis, ";
+                     " (" + patternKindName(info.kind);
+  if (info.kind == PatternKind::kWhite) return what + ")";
+  what += std::string(", ") + (info.axis == PatternAxis::kU ? "u" : "v") + " axis, ";
   if (info.kind == PatternKind::kPhase)
     return what + "period " + formatNumber(info.period) + " px, step " + std::to_string(info.step) +
            ")";

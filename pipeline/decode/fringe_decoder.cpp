@@ -154,7 +154,7 @@ FringeDecoder::FringeDecoder(const RigModel& rig, const PatternSequence& sequenc
       if (info.axis != axis) continue;
       if (info.kind == PatternKind::kPhase)
         a.phase[std::size_t(info.frequency)][std::size_t(info.step)] = k;
-      else
+      else if (info.kind == PatternKind::kGray)
         a.gray.push_back(k);
     }
     state_->axes.push_back(std::move(a));

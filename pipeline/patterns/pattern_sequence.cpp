@@ -23,7 +23,7 @@ constexpr std::pair<FringeOrientation, std::string_view> kOrientNames[] = {
     {FringeOrientation::kHorizontal, "h"},
     {FringeOrientation::kBoth, "vh"},
 };
-constexpr std::string_view kKeys = "steps, periods, orient, bits, gamma, size";
+constexpr std::string_view kKeys = "steps, periods, orient, bits, gamma, size, white";
 
 std::string_view codecName(PatternCodec codec) {
   for (const auto& [c, name] : kCodecNames)
@@ -123,6 +123,10 @@ class Parser {
         for (const auto& [o, name] : kOrientNames)
           if (value == name) spec.orientation = o, found = true;
         if (!found) fail(key, "expected v, h or vh, got \"" + std::string(value) + "\"");
+      } else if (key == "white") {
+        if (value != "0" && value != "1")
+          fail(key, "expected 0 or 1, got \"" + std::string(value) + "\"");
+        spec.white = value == "1";
       } else if (key == "size") {
         const std::size_t x = value.find('x');
         if (x == std::string_view::npos)
@@ -147,7 +151,8 @@ std::string specText(const PatternSpec& spec) {
   return std::string(codecName(spec.codec)) + ":steps=" + std::to_string(spec.steps) +
          ";periods=" + formatPeriods(spec.periods) + ";orient=" + orient +
          ";bits=" + std::to_string(spec.bits) + ";gamma=" + formatNumber(spec.gamma) +
-         ";size=" + std::to_string(spec.width) + "x" + std::to_string(spec.height);
+         ";size=" + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
+         (spec.white ? ";white=1" : "");
 }
 
 // `text` is how errors quote the sequence: as the user wrote it, or the canonical form.
@@ -219,6 +224,18 @@ void validate(const PatternSpec& spec, std::string_view text) {
 
 }  // namespace
 
+const char* patternKindName(PatternKind kind) {
+  switch (kind) {
+    case PatternKind::kPhase:
+      return "phase";
+    case PatternKind::kGray:
+      return "gray";
+    case PatternKind::kWhite:
+      return "white";
+  }
+  return "?";
+}
+
 std::vector<double> defaultPeriods(PatternCodec codec) {
   switch (codec) {
     case PatternCodec::kHeterodyne:
@@ -255,6 +272,18 @@ PatternSequence::PatternSequence(PatternSpec spec) : spec_(std::move(spec)) {
         patterns_.push_back(info);
       }
   }
+  if (spec_.white) {
+    PatternInfo white;
+    white.kind = PatternKind::kWhite;
+    white.period = 0;
+    patterns_.push_back(white);
+  }
+}
+
+PatternSequence PatternSequence::withoutWhite() const {
+  PatternSpec spec = spec_;
+  spec.white = false;
+  return PatternSequence(spec);
 }
 
 PatternSequence PatternSequence::parse(std::string_view text) {
@@ -316,6 +345,7 @@ std::uint32_t PatternSequence::grayDecode(std::uint32_t gray) {
 }
 
 double PatternSequence::ideal(const PatternInfo& info, double c) const {
+  if (info.kind == PatternKind::kWhite) return 1;
   if (info.kind == PatternKind::kPhase)
     return 0.5 + 0.5 * std::cos(2 * std::numbers::pi * c / info.period - info.phase_offset);
   const int bits = grayBits(info.axis);

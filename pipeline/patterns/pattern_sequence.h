@@ -14,13 +14,17 @@
 // I^(1/gamma) (gamma pre-compensation; gamma = 1 is none), quantised to 0..2^bits-1.
 //
 // Order of the patterns: for each axis used (kU, then kV): for the Gray codec its G Gray bits then
-// the complementary bit, then for each period (in the given order) its N steps.
+// the complementary bit, then for each period (in the given order) its N steps. With white=1 a
+// last pattern lights every projector pixel at full drive (kind kWhite, axis kU): the board under
+// flat light that a calibration capture needs beside its fringes (docs/calibration.md); decoders
+// skip it.
 //
 // Text form, for configs, file metadata and the wire (every field written, so it round-trips):
 //   het:steps=4;periods=20,22,24;orient=v;bits=8;gamma=1;size=912x1140
 // codec: het (multi-frequency heterodyne), nt (number-theoretic: pairwise coprime integer
 // periods), gray (Gray code plus complementary Gray code plus phase shift, exactly one period).
-// orient: v, h or vh. Omitted fields take the PatternSpec defaults below (periods: the codec's).
+// orient: v, h or vh. white: 0 or 1; written only when 1, so that every sequence without it keeps
+// its text. Omitted fields take the PatternSpec defaults below (periods: the codec's).
 #pragma once
 
 #include <cstdint>
@@ -36,7 +40,9 @@ enum class PatternCodec { kHeterodyne, kNumberTheoretic, kGrayPhase };
 enum class FringeOrientation { kVertical, kHorizontal, kBoth };
 // The projector axis a pattern varies along: kU for vertical fringes, kV for horizontal ones.
 enum class PatternAxis { kU, kV };
-enum class PatternKind { kPhase, kGray };
+enum class PatternKind { kPhase, kGray, kWhite };
+// "phase", "gray" or "white".
+const char* patternKindName(PatternKind kind);
 
 struct PatternSpec {
   PatternCodec codec = PatternCodec::kHeterodyne;
@@ -47,6 +53,7 @@ struct PatternSpec {
   double gamma = 1.0;  // pre-compensated projector gamma, 0.2..5; 1 = none
   int width = 912;     // the projector resolution the codes must cover
   int height = 1140;
+  bool white = false;  // a full-white pattern after the fringes
   bool operator==(const PatternSpec&) const = default;
 };
 
@@ -60,7 +67,7 @@ struct PatternInfo {
   int frequency = -1;       // phase: index into periods; gray: -1
   int step = -1;            // phase: n in 0..N-1; gray: -1
   double phase_offset = 0;  // phase: delta_n (radians); gray: 0
-  double period = 0;        // projector pixels (gray: the phase period its orders count)
+  double period = 0;        // projector pixels (gray: the phase period its orders count; white: 0)
   int gray_bit = -1;        // gray: 0..G-1 the code, G the complementary bit; phase: -1
   bool operator==(const PatternInfo&) const = default;
 };
@@ -82,6 +89,10 @@ class PatternSequence {
   // Throws gridscan::Error when k is outside 0..count()-1.
   const PatternInfo& info(int k) const;
   const std::vector<PatternInfo>& patterns() const { return patterns_; }
+  // The white pattern's index (the last), or -1 without white=1.
+  int whiteIndex() const { return spec_.white ? count() - 1 : -1; }
+  // The same sequence without its white pattern: the fringes a decoder reads.
+  PatternSequence withoutWhite() const;
   std::vector<PatternAxis> axes() const;
   // Projector pixels along `axis`: width for kU, height for kV.
   int extent(PatternAxis axis) const;

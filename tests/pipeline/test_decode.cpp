@@ -84,6 +84,40 @@ TEST(Decode, BothOrientationsTriangulateRayToRay) {
   expectDecodesTheSphere("het:steps=4;periods=20,22,24;orient=vh", 0.95);
 }
 
+// The white pattern is a frame of the set that the decoder skips: the same fringes with and
+// without it give the same patch, bit for bit, and the white frame is the brightest.
+TEST(Decode, TheWhiteFrameIsSkipped) {
+  const sim::RigSpec rig = rigOfWidth(320, 8);
+  const sim::ViewRenderer view(rig, sim::namedScene("sphere-on-plane"), 0);
+  PatternSpec spec;
+  spec.orientation = FringeOrientation::kBoth;
+  spec.white = true;
+  const PatternSequence sequence = compensatedSequence(rig, spec);
+  const FrameSet with = sim::renderFrameSet(view, sequence, 3);
+  FrameSet without = with;
+  without.sequence = sequence.withoutWhite();
+  without.frames.pop_back();
+  const DepthPatch a = FringeDecoder(rig.model(), sequence, {.threads = 1}).decode(with);
+  const DepthPatch b = FringeDecoder(rig.model(), without.sequence, {.threads = 1}).decode(without);
+  ASSERT_GT(a.validCount(), 10000u);
+  EXPECT_EQ(a.validCount(), b.validCount());
+  std::size_t differ = 0, brightest = 0, lit = 0;
+  const auto& white = std::get<Image8>(with.frames.back());
+  for (int v = 0; v < a.height(); ++v)
+    for (int u = 0; u < a.width(); ++u) {
+      const float da = a.depth()(u, v), db = b.depth()(u, v);
+      differ += !(da == db || (std::isnan(da) && std::isnan(db)));
+      if (!a.valid(u, v)) continue;
+      ++lit;
+      bool top = true;
+      for (std::size_t k = 0; k + 1 < with.frames.size(); ++k)
+        top &= std::get<Image8>(with.frames[k])(u, v) <= white(u, v) + 8;
+      brightest += top;
+    }
+  EXPECT_EQ(differ, 0u);
+  EXPECT_GT(double(brightest), 0.99 * double(lit));
+}
+
 // Exactness under distortion: the truth's projector coordinates (exact, from the renderer's
 // projector lens model) go through the float row solvers; the depth must come back to float
 // precision (400 mm * 2^-24 is 0.02 um; a few ulps of the intermediate terms give 0.1-0.3 um).

@@ -50,6 +50,28 @@ TEST(PatternSequence, TextRoundTripsForEveryCodecAndOption) {
   }
 }
 
+// white=1 appends one full-drive pattern after the fringes (whatever the gamma), written back only
+// when set, so every other sequence keeps its text.
+TEST(PatternSequence, WhiteAppendsAFullDrivePatternAfterTheFringes) {
+  const PatternSequence plain = PatternSequence::parse("het:orient=vh;gamma=2.2");
+  const PatternSequence seq = PatternSequence::parse("het:orient=vh;gamma=2.2;white=1");
+  ASSERT_EQ(seq.count(), plain.count() + 1);
+  EXPECT_EQ(seq.text(), plain.text() + ";white=1");
+  EXPECT_EQ(PatternSequence::parse(seq.text()), seq);
+  EXPECT_EQ(PatternSequence::parse("het:white=0"), PatternSequence());
+  EXPECT_EQ(seq.whiteIndex(), seq.count() - 1);
+  EXPECT_EQ(plain.whiteIndex(), -1);
+  EXPECT_EQ(seq.withoutWhite(), plain);
+  for (int k = 0; k < plain.count(); ++k) EXPECT_EQ(seq.info(k), plain.info(k));
+  EXPECT_EQ(seq.info(seq.whiteIndex()).kind, PatternKind::kWhite);
+  EXPECT_STREQ(patternKindName(PatternKind::kWhite), "white");
+  const Image16 white = seq.image(seq.whiteIndex());
+  for (int v = 0; v < white.height(); v += 37)
+    for (int u = 0; u < white.width(); u += 41) ASSERT_EQ(white(u, v), seq.maxLevel());
+  EXPECT_NE(parseError("het:white=yes").find("white: expected 0 or 1, got \"yes\""),
+            std::string::npos);
+}
+
 TEST(PatternSequence, OmittedFieldsTakeTheDefaults) {
   EXPECT_EQ(PatternSequence::parse("het"), PatternSequence());
   const PatternSequence nt = PatternSequence::parse("nt:steps=3");
@@ -67,7 +89,7 @@ TEST(PatternSequence, BadTextNamesTheFieldAndTheValidValues) {
            Case{"", "codec: unknown codec \"\" (valid: het, nt, gray)"},
            Case{"psx:steps=4", "codec: unknown codec \"psx\" (valid: het, nt, gray)"},
            Case{"het:step=4",
-                "step: unknown key (valid: steps, periods, orient, bits, gamma, size)"},
+                "step: unknown key (valid: steps, periods, orient, bits, gamma, size, white)"},
            Case{"het:steps", "steps: expected key=value"},
            Case{"het:steps=four", "steps: expected an integer, got \"four\""},
            Case{"het:steps=2", "steps: expected 3..64, got 2"},
