@@ -214,6 +214,7 @@ std::uint64_t Client::scan(const ScanOptions& options) {
   if (options.exposure_us) r["exposure_us"] = *options.exposure_us;
   if (options.record) r["record"] = true;
   if (options.sequence) r["sequence"] = *options.sequence;
+  if (options.start_deg) r["start_deg"] = *options.start_deg;
   return request(r)["scan_id"];
 }
 

@@ -57,6 +57,8 @@ struct ScanOptions {
   bool record = false;  // the daemon keeps each view's frame set with its patch
   // A pattern sequence's text for this scan instead of the daemon's (devices' "pattern").
   std::optional<std::string> sequence = std::nullopt;
+  // The stage's position for view 0, degrees; unset: 0.
+  std::optional<double> start_deg = std::nullopt;
 };
 
 class Client {

@@ -1,11 +1,13 @@
 #include "daemon/gridscand/scan_engine.h"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <utility>
 
 #include "daemon/server/protocol.h"
 #include "pipeline/core/error.h"
+#include "pipeline/core/format_number.h"
 
 namespace gridscan::daemon {
 namespace {
@@ -127,11 +129,16 @@ std::uint64_t ScanEngine::startScan(const ScanRequest& request) {
   job.views = request.views.value_or(config_.views);
   job.exposure_us = request.exposure_us.value_or(config_.exposure_us);
   job.record = request.record;
+  job.start_deg = request.start_deg;
   job.scanner = scanner_;
   if (job.views > 1 && !rig_.stage)
     throw Failure(protocol::code::kBadArgument,
                   "scan: " + std::to_string(job.views) +
                       " views need a stage, and this rig has none (devices.stage)");
+  if (job.start_deg != 0 && !rig_.stage)
+    throw Failure(protocol::code::kBadArgument,
+                  "scan: 'start_deg' " + formatNumber(job.start_deg) +
+                      " needs a stage, and this rig has none (devices.stage)");
   if (request.sequence && !(*request.sequence == rig_.sequence)) {
     // Only while idle: the scanner reads the camera's config, which a running scan may change.
     {
@@ -222,7 +229,7 @@ void ScanEngine::runScan(const Job& job) {
         if (scan_->cancelled) break;
       }
       const auto start = std::chrono::steady_clock::now();
-      if (rig_.stage) rig_.stage->moveTo(360.0 * view / job.views);
+      if (rig_.stage) rig_.stage->moveTo(std::fmod(job.start_deg + 360.0 * view / job.views, 360));
       PatchMetadata metadata;
       metadata.scan_id = job.scan_id;
       metadata.view = std::uint32_t(view);

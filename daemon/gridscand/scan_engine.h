@@ -47,6 +47,7 @@ class ScanEngine final : public Scanner {
     int views = 1;
     double exposure_us = 0;
     bool record = false;
+    double start_deg = 0;
     // The scan's sequence on the rig: the config's (scanner_), or the one the scan asked for.
     std::shared_ptr<acquisition::ViewScanner> scanner;
   };

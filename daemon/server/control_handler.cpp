@@ -221,12 +221,15 @@ json ControlHandler::run(const json& request, Reply& reply) const {
     return {{"config", json::parse(config_json_)}};
   }
   if (command == "scan") {
-    checkFields(request, command, {"views", "exposure_us", "record", "sequence"});
+    checkFields(request, command, {"views", "exposure_us", "record", "sequence", "start_deg"});
     ScanRequest scan;
     if (auto views = integerField(request, command, "views", 1, 360)) scan.views = int(*views);
     scan.exposure_us = numberField(request, command, "exposure_us", 1, 10e6);
     scan.record = boolField(request, command, "record").value_or(false);
     scan.sequence = sequenceField(request, command, "sequence");
+    scan.start_deg = numberField(request, command, "start_deg", 0, 360).value_or(0);
+    if (scan.start_deg == 360)
+      throw Failure(code::kBadArgument, "scan: 'start_deg' must be below 360, not 360 (use 0)");
     return {{"scan_id", scanner_.startScan(scan)}};
   }
   if (command == "cancel") {

@@ -20,6 +20,8 @@ struct ScanRequest {
   std::optional<double> exposure_us;
   bool record = false;  // keep each view's frame set in the store with its patch
   std::optional<PatternSequence> sequence;  // parsed; the Scanner checks it fits the rig
+  // The stage's position for view 0, degrees in [0, 360); view k at start_deg + k * 360 / views.
+  double start_deg = 0;
 };
 
 // What runs scans, as the control socket sees it. Calls come from the server's thread.

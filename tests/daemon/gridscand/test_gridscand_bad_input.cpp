@@ -55,6 +55,8 @@ TEST(Gridscand, MalformedAndOversizedRequestsGetTheirErrorsAndTheDaemonServesOn)
   EXPECT_EQ(codeOf(client, R"({"protocol":1,"command":"get","id":1,"channels":["texture"]})"),
             "bad_argument");
   EXPECT_EQ(codeOf(client, R"({"protocol":1,"command":"scan","record":"yes"})"), "bad_argument");
+  EXPECT_EQ(codeOf(client, R"({"protocol":1,"command":"scan","start_deg":360})"), "bad_argument");
+  EXPECT_EQ(codeOf(client, R"({"protocol":1,"command":"scan","start_deg":-1})"), "bad_argument");
   EXPECT_EQ(codeOf(client, R"({"protocol":1,"command":"get_frames"})"), "bad_argument");
   EXPECT_EQ(codeOf(client, R"({"protocol":1,"command":"get_frames","id":"1"})"), "bad_argument");
   EXPECT_EQ(codeOf(client, R"({"protocol":1,"command":"get_frames","id":77})"), "not_found");
