@@ -20,9 +20,6 @@ namespace {
 using PoseBlock = std::array<double, 6>;  // axis-angle, translation
 using Vector24 = Eigen::Matrix<double, 24, 1>;
 
-// Views with fewer corners say too little about their own pose to help.
-constexpr int kMinimumCorners = 12;
-
 PoseBlock toBlock(const Pose& pose) {
   const Eigen::AngleAxisd aa(pose.rotation);
   const Eigen::Vector3d r = aa.angle() * aa.axis();
@@ -120,7 +117,8 @@ Pose averageExtrinsics(const std::vector<Pose>& board_to_camera,
   return out;
 }
 
-// Which ninths of the image no kept corner falls in, for the message of a capture that is short.
+}  // namespace
+
 std::string uncoveredRegions(const std::vector<BoardObservation>& views, int width, int height) {
   bool covered[3][3] = {};
   for (const BoardObservation& v : views)
@@ -137,6 +135,8 @@ std::string uncoveredRegions(const std::vector<BoardObservation>& views, int wid
       if (!covered[j][i]) out += (out.empty() ? "" : ", ") + std::string(rows[j]) + " " + cols[i];
   return out.empty() ? "every ninth of the image has corners" : "no corners yet in the " + out;
 }
+
+namespace {
 
 struct Problem {
   IntrinsicBlock camera, projector;

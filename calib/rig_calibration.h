@@ -76,6 +76,13 @@ struct CalibrationResult {
 
 // At least this many board views with enough corners are needed.
 inline constexpr int kMinimumViews = 6;
+// A view is used when it has at least this many corners with a projector pixel: with fewer it
+// says too little about its own pose to help.
+inline constexpr int kMinimumCorners = 12;
+
+// Which ninths of a `width` x `height` image (a 3 x 3 grid) no camera corner of `views` falls in:
+// "no corners yet in the top left, bottom right", or "every ninth of the image has corners".
+std::string uncoveredRegions(const std::vector<BoardObservation>& views, int width, int height);
 
 // `projector_width` x `projector_height`: the projector's resolution (the pattern size). Throws
 // gridscan::Error when fewer than kMinimumViews views are good, saying how many more are needed

@@ -3,7 +3,7 @@
 # camera backend this configuration builds, so that `gridscan devices` lists what they find, and
 # every projector backend.
 add_executable(
-  gridscan main.cpp calibrate_command.cpp decode_command.cpp decode_summary.cpp devices_command.cpp
+  gridscan main.cpp calibrate_capture.cpp calibrate_command.cpp decode_command.cpp decode_summary.cpp devices_command.cpp
            file_commands.cpp patch_export.cpp pull_command.cpp scan_command.cpp
            status_command.cpp watch_command.cpp)
 target_link_libraries(gridscan PRIVATE gridscan_pipeline gridscan_calib gridscan_drivers

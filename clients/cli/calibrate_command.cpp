@@ -2,8 +2,8 @@
 // (pipeline/io/board_session_file.h) to a calibrated gridscan-rig file with its uncertainty, a line
 // per solver iteration, and the text report printed and written beside the output
 // (<output>.report.txt), with the residual and depth-uncertainty images (calib/report_images.h)
-// as <output>.residuals.png and <output>.depth-sigma.png. Capturing through the daemon is not
-// here yet.
+// as <output>.residuals.png and <output>.depth-sigma.png. `calibrate capture` is in
+// calibrate_capture.cpp.
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -97,6 +97,7 @@ void addCalibrateCommand(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   solve->add_flag("--quiet", options.quiet, "No line per solver iteration");
   solve->callback([] { runSolve(options); });
+  addCalibrateCaptureCommand(*calibrate);
 }
 
 }  // namespace gridscan::cli

@@ -6,6 +6,8 @@
 namespace gridscan::cli {
 
 void addCalibrateCommand(CLI::App& app);
+// `calibrate capture`, on the calibrate subcommand (calibrate_capture.cpp).
+void addCalibrateCaptureCommand(CLI::App& calibrate);
 void addDecodeCommand(CLI::App& app);
 void addDevicesCommand(CLI::App& app);
 // info and export, on .gsp files.

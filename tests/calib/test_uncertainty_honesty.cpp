@@ -10,38 +10,12 @@
 #include <vector>
 
 #include "calib/rig_calibration.h"
+#include "rig_errors.h"
 #include "sim/scaled_sensor.h"
 #include "simulated_session.h"
 
 namespace gridscan::calib {
 namespace {
-
-struct Checked {
-  const char* name;
-  double error, sigma;
-};
-
-std::vector<Checked> errors(const CalibrationResult& r, const RigModel& truth) {
-  const CameraIntrinsics& c = r.rig.camera->intrinsics();
-  const CameraIntrinsics& ct = truth.camera->intrinsics();
-  const CameraIntrinsics& p = r.rig.projector.intrinsics;
-  const CameraIntrinsics& pt = truth.projector.intrinsics;
-  const RigUncertainty& u = *r.rig.uncertainty;
-  return {
-      {"camera fx", c.fx - ct.fx, u.camera.fx},
-      {"camera fy", c.fy - ct.fy, u.camera.fy},
-      {"camera cx", c.cx - ct.cx, u.camera.cx},
-      {"camera cy", c.cy - ct.cy, u.camera.cy},
-      {"camera k1", c.distortion.k1 - ct.distortion.k1, u.camera.distortion.k1},
-      {"projector fx", p.fx - pt.fx, u.projector.fx},
-      {"projector fy", p.fy - pt.fy, u.projector.fy},
-      {"projector cx", p.cx - pt.cx, u.projector.cx},
-      {"projector cy", p.cy - pt.cy, u.projector.cy},
-      {"projector k1", p.distortion.k1 - pt.distortion.k1, u.projector.distortion.k1},
-      {"baseline",
-       r.rig.camera_to_projector.translation.norm() - truth.camera_to_projector.translation.norm(),
-       u.baseline_mm}};
-}
 
 TEST(UncertaintyHonesty, TenSeedsSmallSensor) {
   const sim::RigSpec rig = sim::withSensor(sim::RigSpec(), 320, 256);
@@ -54,7 +28,7 @@ TEST(UncertaintyHonesty, TenSeedsSmallSensor) {
         calibrateRig(session.observe(seed), 320, 256, truth.projector.intrinsics.width,
                      truth.projector.intrinsics.height);
     std::string line;
-    for (const Checked& c : errors(result, truth)) {
+    for (const test::ParameterError& c : test::parameterErrors(result.rig, truth)) {
       const double z = c.error / c.sigma;
       EXPECT_LT(std::abs(z), 3) << "seed " << seed << ": " << c.name << " is off by " << c.error
                                 << ", reported sigma " << c.sigma;

@@ -94,21 +94,22 @@ std::uint64_t scanAndWait(client::Client& daemon, int views) {
 }
 
 std::string testConfig(const std::filesystem::path& dir, const std::filesystem::path& sockets,
-                       bool tcp, const std::string& store) {
+                       bool tcp, const std::string& store, const std::string& simulation) {
   const std::string more = tcp ? ", \"tcp://127.0.0.1:*\"" : "";
   return "[simulation]\nsensor = [" + std::to_string(kSensorWidth) + ", " +
-         std::to_string(kSensorHeight) + "]\n[store]\ndirectory = \"" + (dir / "spool").string() +
-         "\"\n" + store + "[server]\ncontrol = [\"ipc://" + (sockets / "control").string() + "\"" +
-         more + "]\nstream = [\"ipc://" + (sockets / "stream").string() + "\"" + more + "]\n";
+         std::to_string(kSensorHeight) + "]\n" + simulation + "[store]\ndirectory = \"" +
+         (dir / "spool").string() + "\"\n" + store + "[server]\ncontrol = [\"ipc://" +
+         (sockets / "control").string() + "\"" + more + "]\nstream = [\"ipc://" +
+         (sockets / "stream").string() + "\"" + more + "]\n";
 }
 
 Daemon::Daemon(const std::filesystem::path& dir, const std::string& extra, long watchdog_usec,
-               bool expect_ready, bool tcp, const std::string& store)
+               bool expect_ready, bool tcp, const std::string& store, const std::string& simulation)
     : dir_(dir) {
   char sockets[] = "/tmp/gridscand-test-XXXXXX";
   if (!::mkdtemp(sockets)) throw std::runtime_error("cannot make a directory in /tmp");
   sockets_ = sockets;
-  std::ofstream(config()) << testConfig(dir, sockets_, tcp, store) << extra;
+  std::ofstream(config()) << testConfig(dir, sockets_, tcp, store, simulation) << extra;
   notify_ = std::make_unique<NotifySocket>(sockets_ / "notify");
   ::setenv("NOTIFY_SOCKET", notify_->path().c_str(), 1);
   if (watchdog_usec > 0) ::setenv("WATCHDOG_USEC", std::to_string(watchdog_usec).c_str(), 1);

@@ -63,11 +63,11 @@ class Daemon {
   // `extra` TOML appended) and starts gridscand on it; `watchdog_usec` > 0 sets $WATCHDOG_USEC as
   // systemd's WatchdogSec= does. Waits for READY=1 or the daemon's exit; unless `expect_ready` is
   // false, no READY=1 fails the test with the daemon's output.
-  // `tcp` adds tcp://127.0.0.1:* (a free port) to both sockets' endpoints; `store` is TOML
-  // appended to the config's [store] table.
+  // `tcp` adds tcp://127.0.0.1:* (a free port) to both sockets' endpoints; `store` and
+  // `simulation` are TOML appended to the config's [store] and [simulation] tables.
   explicit Daemon(const std::filesystem::path& dir, const std::string& extra = "",
                   long watchdog_usec = 0, bool expect_ready = true, bool tcp = false,
-                  const std::string& store = "");
+                  const std::string& store = "", const std::string& simulation = "");
 
   ~Daemon();
   Daemon(const Daemon&) = delete;
@@ -95,10 +95,11 @@ bool waitUntilIdle(client::Client& daemon);
 // A scan of `views` views, waited for; its id, or 0 if it never ended.
 std::uint64_t scanAndWait(client::Client& daemon, int views);
 
-// The test config's text for a spool in `dir` and sockets in `sockets`, `store` appended to its
-// [store] table.
+// The test config's text for a spool in `dir` and sockets in `sockets`, `store` and `simulation`
+// appended to its [store] and [simulation] tables.
 std::string testConfig(const std::filesystem::path& dir, const std::filesystem::path& sockets,
-                       bool tcp = false, const std::string& store = "");
+                       bool tcp = false, const std::string& store = "",
+                       const std::string& simulation = "");
 
 // A patch's depth against the simulator's truth for view `view` of an N-view scan (the part
 // scene's view view * 8 / N).
