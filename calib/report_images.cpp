@@ -9,6 +9,7 @@ namespace gridscan::calib {
 namespace {
 
 constexpr int kCell = 8;
+constexpr double kProjectionUnitPx = 1e-3;
 
 }  // namespace
 
@@ -35,6 +36,18 @@ void writeUncertaintyImage(const std::filesystem::path& path, const CalibrationR
   for (int v = 0; v < image.height(); ++v)
     for (int u = 0; u < image.width(); ++u)
       image(u, v) = top > 0 ? std::uint8_t(std::lround(255 * map(u / kCell, v / kCell) / top)) : 0;
+  writePng(path, image);
+}
+
+void writeProjectionImage(const std::filesystem::path& path, const CalibrationResult& result,
+                          ProjectionDevice device) {
+  const Grid<float>& map = device == ProjectionDevice::kCamera ? result.camera_projection_px
+                                                               : result.projector_projection_px;
+  Image16 image(map.width() * kCell, map.height() * kCell, 0);
+  for (int v = 0; v < image.height(); ++v)
+    for (int u = 0; u < image.width(); ++u)
+      image(u, v) = std::uint16_t(
+          std::min(65535.0, std::round(double(map(u / kCell, v / kCell)) / kProjectionUnitPx)));
   writePng(path, image);
 }
 

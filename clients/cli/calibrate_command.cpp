@@ -1,9 +1,10 @@
 // `gridscan calibrate solve FRAMES_DIR -o rig.json`: a board capture session on disk
 // (pipeline/io/board_session_file.h) to a calibrated gridscan-rig file with its uncertainty, a line
 // per solver iteration, and the text report printed and written beside the output
-// (<output>.report.txt), with the residual and depth-uncertainty images (calib/report_images.h)
-// as <output>.residuals.png and <output>.depth-sigma.png. `calibrate capture` is in
-// calibrate_capture.cpp.
+// (<output>.report.txt), with the residual, depth-uncertainty and projection-uncertainty images
+// (calib/report_images.h) as <output>.residuals.png, <output>.depth-sigma.png,
+// <output>.camera-projection-sigma.png and <output>.projector-projection-sigma.png. `calibrate
+// capture` is in calibrate_capture.cpp.
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -71,13 +72,18 @@ void runSolve(const SolveOptions& o) {
   std::filesystem::path report_path = o.out;
   report_path += ".report.txt";
   writeFileAtomically(report_path, report);
-  std::filesystem::path residuals = o.out, uncertainty = o.out;
+  std::filesystem::path residuals = o.out, uncertainty = o.out, camera = o.out, projector = o.out;
   residuals += ".residuals.png";
   uncertainty += ".depth-sigma.png";
+  camera += ".camera-projection-sigma.png";
+  projector += ".projector-projection-sigma.png";
   calib::writeResidualImage(residuals, result, index.board.corners_x * index.board.corners_y);
   calib::writeUncertaintyImage(uncertainty, result);
-  std::printf("\n%s\nwrote %s, %s, %s and %s\n", report.c_str(), o.out.c_str(), report_path.c_str(),
-              residuals.c_str(), uncertainty.c_str());
+  calib::writeProjectionImage(camera, result, calib::ProjectionDevice::kCamera);
+  calib::writeProjectionImage(projector, result, calib::ProjectionDevice::kProjector);
+  std::printf("\n%s\nwrote %s, %s, %s, %s, %s and %s\n", report.c_str(), o.out.c_str(),
+              report_path.c_str(), residuals.c_str(), uncertainty.c_str(), camera.c_str(),
+              projector.c_str());
 }
 
 }  // namespace

@@ -1,17 +1,22 @@
 // The solver's bookkeeping on corners made from the truth with Gaussian noise (no images): too few
 // views, an outlier view flagged by name, outlier corners, and corners whose phase neighbourhood
-// is invalid or not a plane.
+// is invalid or not a plane; the projection-uncertainty images hold the report's values.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
+#include <span>
 #include <string>
 
 #include "calib/projector_corners.h"
+#include "calib/report_images.h"
 #include "calib/rig_calibration.h"
+#include "pipeline/io/file_io.h"
+#include "pipeline/io/png_image.h"
 #include "sim/rig_spec.h"
 #include "simulated_session.h"
 #include "tests/support/error_text.h"
+#include "tests/support/test_dir.h"
 
 namespace gridscan::calib {
 namespace {
@@ -50,6 +55,33 @@ TEST(CalibrationInput, TooFewGoodViewsSaysHowManyMoreAndWhere) {
     EXPECT_NE(text.find("no corners yet in the top right, middle right, bottom right"),
               std::string::npos)
         << text;
+  }
+}
+
+// Each map sample is an 8 x 8 block of thousandths of a pixel, so the image's maximum is the
+// report's (the rig file's) maximum to the image's resolution.
+TEST(CalibrationInput, ProjectionImagesHoldTheReportedUncertainty) {
+  const CalibrationResult result = solve(test::syntheticViews(truthRig(), 12, 0.05, 0.005, 4));
+  const auto dir = testing::freshTestDir();
+  const RigUncertainty& u = *result.rig.uncertainty;
+  for (const auto& [device, reported] :
+       {std::pair{ProjectionDevice::kCamera, u.camera_projection_px},
+        std::pair{ProjectionDevice::kProjector, u.projector_projection_px}}) {
+    const auto path = dir / "projection.png";
+    writeProjectionImage(path, result, device);
+    const std::string bytes = readFile(path, 1 << 26, "a projection image");
+    const Image16 image =
+        decodePng16(std::span(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()),
+                    path.string());
+    EXPECT_EQ(image.width(), 8 * result.camera_projection_px.width());
+    EXPECT_EQ(image.height(), 8 * result.camera_projection_px.height());
+    std::uint16_t top = 0;
+    for (int v = 0; v < image.height(); ++v)
+      for (int u2 = 0; u2 < image.width(); ++u2) top = std::max(top, image(u2, v));
+    std::printf("%s projection: image maximum %.3f px, reported %.4f px\n",
+                device == ProjectionDevice::kCamera ? "camera" : "projector", top * 1e-3, reported);
+    EXPECT_GT(reported, 0.001);
+    EXPECT_NEAR(top * 1e-3, reported, 0.0005);
   }
 }
 

@@ -64,6 +64,9 @@ TEST(GridscandCalibrate, CaptureTwelvePosesThenSolveNearTheTruth) {
       {"calibrate", "solve", session.string(), "-o", (dir / "rig.json").string(), "--quiet"},
       dir / "solve");
   ASSERT_EQ(solve.status, 0) << solve.out << solve.err;
+  for (const char* image : {".residuals.png", ".depth-sigma.png", ".camera-projection-sigma.png",
+                            ".projector-projection-sigma.png"})
+    EXPECT_TRUE(std::filesystem::exists(dir / (std::string("rig.json") + image))) << image;
   const RigModel solved = loadRig(dir / "rig.json");
   ASSERT_TRUE(solved.uncertainty);
   const RigModel truth = sim::withSensor(sim::RigSpec(), kSensorWidth, kSensorHeight).model();
