@@ -52,11 +52,7 @@ BoardSessionIndex readBoardSessionIndex(const fs::path& dir) {
   const std::string what = path.string();
   const Json document = parseJson(readFile(path, 1 << 20, "a session.json"), what);
   JsonFields root(document, what, "");
-  if (const std::string got = root.string("format"); got != kFormat)
-    root.fail("format", "expected \"" + std::string(kFormat) + "\", got \"" + got + "\"");
-  if (const std::int64_t got = root.integer("version", 0, INT32_MAX); got != kVersion)
-    root.fail("version", "version " + std::to_string(got) + " is not supported (this build reads " +
-                             std::to_string(kVersion) + ")");
+  root.formatVersion(kFormat, kVersion, kVersion);
   BoardSessionIndex index;
   JsonFields board = root.object("board");
   index.board.corners_x = int(board.integer("corners_x", 2, 1000));

@@ -26,14 +26,8 @@ auto load(const std::filesystem::path& path, std::string_view format, int max_ve
   const Json document =
       parseJson(readFile(path, kCalibrationFileMaxBytes, "a calibration file"), what);
   JsonFields root(document, what, "");
-  if (const std::string got = root.string("format"); got != format)
-    root.fail("format", "expected \"" + std::string(format) + "\", got \"" + got + "\"");
-  const std::int64_t version = root.integer("version", 0, INT32_MAX);
-  if (version < 1 || version > max_version)
-    root.fail("version", "version " + std::to_string(version) +
-                             " is not supported (this build reads 1.." +
-                             std::to_string(max_version) + ")");
-  return parse(int(version), std::move(root));
+  const int version = root.formatVersion(format, 1, max_version);
+  return parse(version, std::move(root));
 }
 
 void save(const std::filesystem::path& path, std::string_view format, int version, Json body) {

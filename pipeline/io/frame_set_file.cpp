@@ -254,11 +254,7 @@ FrameSet readFrameSet(const FrameSetFiles& files) {
   const Json document = parseJson(*json_text, what);
 
   JsonFields root(document, what, "");
-  if (const std::string got = root.string("format"); got != kFormat)
-    root.fail("format", "expected \"" + std::string(kFormat) + "\", got \"" + got + "\"");
-  if (const std::int64_t got = root.integer("version", 0, INT32_MAX); got != kVersion)
-    root.fail("version", "version " + std::to_string(got) + " is not supported (this build reads " +
-                             std::to_string(kVersion) + ")");
+  root.formatVersion(kFormat, kVersion, kVersion);
   FrameSet set;
   {
     const std::string text = root.string("sequence");

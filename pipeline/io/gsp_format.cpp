@@ -177,13 +177,7 @@ GspHeader parseGspHeader(std::string_view text, std::string_view what_view) {
                 std::to_string(kGspMaxHeaderBytes));
   const Json document = parseJson(text, what);
   JsonFields f(document, what, "");
-  // format and version first, so another file or a newer version gets that error and no other.
-  if (const std::string format = f.string("format"); format != "gsp")
-    f.fail("format", "expected \"gsp\", got \"" + format + "\"");
-  if (const std::int64_t version = f.integer("version", 0, INT32_MAX); version != kGspVersion)
-    f.fail("version", "version " + std::to_string(version) +
-                          " is not supported (this build reads " + std::to_string(kGspVersion) +
-                          ")");
+  f.formatVersion("gsp", kGspVersion, kGspVersion);
   const int width = int(f.integer("width", 1, kGspMaxDimension));
   const int height = int(f.integer("height", 1, kGspMaxDimension));
   if (const std::string units = f.string("units"); units != "mm")

@@ -77,6 +77,20 @@ std::string JsonFields::path(std::string_view key) const {
   return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
 }
 
+int JsonFields::formatVersion(std::string_view format, int min_version, int max_version) {
+  if (const std::string got = string("format"); got != format)
+    fail("format", "expected \"" + std::string(format) + "\", got \"" + got + "\"");
+  const std::int64_t version = integer("version", 0, INT32_MAX);
+  if (version < min_version || version > max_version) {
+    const std::string reads = min_version == max_version ? std::to_string(max_version)
+                                                         : std::to_string(min_version) + ".." +
+                                                               std::to_string(max_version);
+    fail("version", "version " + std::to_string(version) + " is not supported (this build reads " +
+                        reads + ")");
+  }
+  return int(version);
+}
+
 void JsonFields::fail(std::string_view key, const std::string& problem) const {
   throw Error(what_ + ": field \"" + path(key) + "\": " + problem);
 }

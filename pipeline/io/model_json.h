@@ -51,6 +51,10 @@ class JsonFields {
   std::vector<double> numbers(std::string_view key, std::size_t count);  // finite
   JsonFields object(std::string_view key);
   const Json& array(std::string_view key);
+  // A file's "format", which must be `format`, then its "version", which must lie in
+  // min_version..max_version; returns the version. Read first, so that another kind of file or a
+  // newer version gets that error and no other.
+  int formatVersion(std::string_view format, int min_version, int max_version);
 
   // Throws naming the first field that was never read.
   void finish() const;
