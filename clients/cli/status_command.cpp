@@ -10,20 +10,31 @@
 namespace gridscan::cli {
 namespace {
 
+// What a scan runs beyond its views: its sequence when it is not the config's, and recording.
+std::string scanKind(const nlohmann::json& scan, const nlohmann::json& devices) {
+  std::string kind;
+  if (scan["sequence"] != devices["pattern"])
+    kind += ", sequence " + scan["sequence"].get<std::string>();
+  if (scan["record"].get<bool>()) kind += ", recording frames";
+  return kind;
+}
+
 void printStatus(const nlohmann::json& s, const nlohmann::json& devices) {
   std::printf("gridscand: %s\n", s["state"].get<std::string>().c_str());
   if (!s["scan"].is_null()) {
     const auto& scan = s["scan"];
-    std::printf("  scan         %llu: %d of %d views captured, %d stored%s\n",
+    std::printf("  scan         %llu: %d of %d views captured, %d stored%s%s\n",
                 scan["id"].get<unsigned long long>(), scan["captured"].get<int>(),
                 scan["views"].get<int>(), scan["stored"].get<int>(),
+                scanKind(scan, devices).c_str(),
                 scan["cancelled"].get<bool>() ? ", cancelling" : "");
   }
   if (!s["last_scan"].is_null()) {
     const auto& scan = s["last_scan"];
-    std::printf("  last scan    %llu: %d of %d views stored%s%s\n",
+    std::printf("  last scan    %llu: %d of %d views stored%s%s%s\n",
                 scan["id"].get<unsigned long long>(), scan["stored"].get<int>(),
-                scan["views"].get<int>(), scan["cancelled"].get<bool>() ? ", cancelled" : "",
+                scan["views"].get<int>(), scanKind(scan, devices).c_str(),
+                scan["cancelled"].get<bool>() ? ", cancelled" : "",
                 scan["failed"].get<bool>() ? ", failed" : "");
   }
   const auto& store = s["store"];

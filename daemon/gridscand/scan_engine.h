@@ -14,6 +14,7 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <string>
 #include <thread>
 
 #include "daemon/acquisition/view_scanner.h"
@@ -47,6 +48,7 @@ class ScanEngine final : public Scanner {
     int views = 1;
     double exposure_us = 0;
     bool record = false;
+    std::string sequence;  // its text form
     double start_deg = 0;
     // The scan's sequence on the rig: the config's (scanner_), or the one the scan asked for.
     std::shared_ptr<acquisition::ViewScanner> scanner;
@@ -54,6 +56,8 @@ class ScanEngine final : public Scanner {
   struct ScanState {
     std::uint64_t id = 0;
     int views = 0;
+    bool record = false;
+    std::string sequence;  // the pattern sequence's text form
     int captured = 0;
     int stored = 0;
     bool cancelled = false;

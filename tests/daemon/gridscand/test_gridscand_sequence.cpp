@@ -1,7 +1,7 @@
 // A scan's own pattern sequence (docs/protocol.md, scan's `sequence`): `gridscan scan --sequence`
-// scans with it, for that scan only; its patches (entries, metadata, frame sets) name it and
-// decode to the simulator's truth; bad text, a sequence for another projector size and a field of
-// the wrong type are bad_argument errors naming the field, and start nothing.
+// scans with it, for that scan only; its patches (entries, metadata, frame sets) and `status` name
+// it and decode to the simulator's truth; bad text, a sequence for another projector size and a
+// field of the wrong type are bad_argument errors naming the field, and start nothing.
 #include <gtest/gtest.h>
 
 #include "daemon/server/protocol.h"
@@ -52,11 +52,22 @@ TEST_P(GridscandSequence, AScanWithItsOwnSequenceDecodesToTheTruthAndItsPatchesN
     EXPECT_EQ(int(frames.frames.size()), sequence.count());
     expectTruth(patch, 2, GetParam() + " view " + std::to_string(patch.metadata().view));
   }
+  // status says what the scan ran.
+  const json last = client.status()["last_scan"];
+  EXPECT_EQ(last["id"], 1) << last.dump();
+  EXPECT_EQ(last["record"], true) << last.dump();
+  EXPECT_EQ(last["sequence"], sequence.text()) << last.dump();
+  const RunResult status = runGridscan({"status", "--endpoint", daemon.control()}, dir / "status");
+  ASSERT_EQ(status.status, 0) << status.err;
+  EXPECT_CONTAINS(status.out, "last scan    1: 2 of 2 views stored, sequence " + sequence.text() +
+                                  ", recording frames");
 
   // For that scan only: the next runs the config's pattern again.
   const std::uint64_t next = scanAndWait(client, 1);
   ASSERT_NE(next, 0u);
   EXPECT_EQ(client.list(next).at(0)["pattern"], configured);
+  EXPECT_EQ(client.status()["last_scan"]["sequence"], configured);
+  EXPECT_EQ(client.status()["last_scan"]["record"], false);
   EXPECT_EQ(client.devices()["pattern"], configured);
 }
 
