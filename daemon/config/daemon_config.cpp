@@ -134,6 +134,21 @@ void readSecretKey(const toml::value& v, const std::string& what, CurveConfig& c
 
 constexpr std::int64_t kGiB = std::int64_t(1) << 30;
 
+// In the enum's order, so that an encoding's name is at its index.
+constexpr std::pair<StreamEncoding, std::string_view> kStreamEncodings[] = {
+    {StreamEncoding::Auto, "auto"}, {StreamEncoding::Raw, "raw"}, {StreamEncoding::Zstd, "zstd"}};
+
+StreamEncoding readStreamEncoding(const toml::value& v, const std::string& what) {
+  const std::string name = readString(v, what);
+  for (const auto& [encoding, spelled] : kStreamEncodings)
+    if (name == spelled) return encoding;
+  throw Error(what + ": '" + name + "' is not an encoding (auto, raw or zstd)");
+}
+
+std::string_view streamEncodingName(StreamEncoding encoding) {
+  return kStreamEncodings[std::size_t(encoding)].second;
+}
+
 const std::vector<Key>& schema() {
   using C = DaemonConfig;
   using V = toml::value;
@@ -201,6 +216,8 @@ const std::vector<Key>& schema() {
        [](const V& v, const S& w, C& c) {
          c.server.stream = readEndpoints(v, w, c.server.curve.enabled());
        }},
+      {"server", "stream_encoding",
+       [](const V& v, const S& w, C& c) { c.server.stream_encoding = readStreamEncoding(v, w); }},
       {"server", "runtime_directory",
        [](const V& v, const S& w, C& c) { c.server.runtime_directory = readString(v, w); }},
       {"server", "max_request_bytes",
@@ -325,6 +342,8 @@ void resolve(DaemonConfig& config) {
   if (config.server.stream.empty())
     config.server.stream = {"tcp://127.0.0.1:" + std::to_string(kDefaultStreamPort),
                             "ipc://" + runtime + "/stream"};
+  if (config.server.stream_encoding == StreamEncoding::Auto)
+    config.server.stream_encoding = streamEncodingFor(config.server.stream);
 }
 
 DaemonConfig fromText(std::string_view text, std::string_view source) {
@@ -337,6 +356,12 @@ DaemonConfig fromText(std::string_view text, std::string_view source) {
 }
 
 }  // namespace
+
+StreamEncoding streamEncodingFor(const std::vector<std::string>& endpoints) {
+  const bool local = std::all_of(endpoints.begin(), endpoints.end(),
+                                 [](const std::string& e) { return isLocalEndpoint(e); });
+  return local ? StreamEncoding::Raw : StreamEncoding::Zstd;
+}
 
 std::string_view defaultConfigText() {
   return kDefaultConfigToml;
@@ -378,6 +403,7 @@ std::string configJson(const DaemonConfig& c) {
       {"server",
        {{"control", c.server.control},
         {"stream", c.server.stream},
+        {"stream_encoding", streamEncodingName(c.server.stream_encoding)},
         {"runtime_directory", c.server.runtime_directory.string()},
         {"max_request_bytes", c.server.max_request_bytes},
         {"curve_secret_key", c.server.curve.secret_key_file.string()},

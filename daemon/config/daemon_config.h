@@ -50,10 +50,19 @@ struct CurveConfig {
   bool enabled() const { return !secret_key.empty(); }
 };
 
+// How the stream sends a patch's channels (server.stream_encoding): raw, or zstd as the store
+// keeps them. Auto is resolved at load (streamEncodingFor).
+enum class StreamEncoding { Auto, Raw, Zstd };
+
+// What auto means for these stream endpoints: raw when every one is ipc:// or loopback TCP, where
+// the link outruns a client's zstd decompression; zstd when any reaches another interface.
+StreamEncoding streamEncodingFor(const std::vector<std::string>& endpoints);
+
 struct ServerConfig {
   std::vector<std::string> control;  // resolved endpoints, never empty
   std::vector<std::string> stream;
-  std::filesystem::path runtime_directory;  // resolved: never empty
+  StreamEncoding stream_encoding = StreamEncoding::Auto;  // resolved: never Auto
+  std::filesystem::path runtime_directory;                // resolved: never empty
   std::uint64_t max_request_bytes = 0;
   CurveConfig curve;
 };

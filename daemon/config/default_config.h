@@ -35,6 +35,7 @@ max_patches = 1000
 [server]
 control = []
 stream = []
+stream_encoding = "auto"
 runtime_directory = ""
 max_request_bytes = 65536
 curve_secret_key = ""

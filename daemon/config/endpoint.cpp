@@ -5,6 +5,22 @@
 #include "pipeline/core/error.h"
 
 namespace gridscan::daemon {
+namespace {
+
+bool isLoopbackHost(std::string_view host) {
+  return host == "localhost" || host == "[::1]" ||
+         (host.starts_with("127.") &&
+          host.find_first_not_of("0123456789.") == std::string_view::npos);
+}
+
+}  // namespace
+
+bool isLocalEndpoint(std::string_view endpoint) {
+  if (endpoint.starts_with("ipc://")) return true;
+  if (!endpoint.starts_with("tcp://")) return false;
+  const std::string_view rest = endpoint.substr(6);
+  return isLoopbackHost(rest.substr(0, rest.rfind(':')));
+}
 
 void checkEndpoint(std::string_view endpoint, const std::string& what, bool curve) {
   const std::string named = what + ": '" + std::string(endpoint) + "': ";
@@ -24,10 +40,7 @@ void checkEndpoint(std::string_view endpoint, const std::string& what, bool curv
     if (ec != std::errc() || end != port.data() + port.size() || n < 1 || n > 65535)
       throw Error(named + "'" + std::string(port) + "' is not a port (1..65535 or *)");
   }
-  const bool loopback =
-      host == "localhost" || host == "[::1]" ||
-      (host.starts_with("127.") && host.find_first_not_of("0123456789.") == std::string_view::npos);
-  if (!loopback && !curve)
+  if (!isLoopbackHost(host) && !curve)
     throw Error(named + "'" + std::string(host) +
                 "' is not a loopback address; serving another interface needs ZeroMQ CURVE keys: "
                 "set server.curve_secret_key and server.curve_client_keys (docs/config.md), or "

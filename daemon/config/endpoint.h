@@ -8,6 +8,9 @@
 
 namespace gridscan::daemon {
 
+// True for ipc:// and for tcp:// on a loopback host, of an endpoint that checkEndpoint accepted.
+bool isLocalEndpoint(std::string_view endpoint);
+
 // Throws gridscan::Error, "<what>: '<endpoint>': <why>", for anything but the above.
 void checkEndpoint(std::string_view endpoint, const std::string& what, bool curve);
 

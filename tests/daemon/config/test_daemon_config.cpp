@@ -181,6 +181,57 @@ TEST(DaemonConfig, ABadCurveKeyFileIsAnErrorNamingTheKeyAndTheFileLine) {
             "the server's secret key and the clients' keys)");
 }
 
+// server.stream_encoding: auto is raw while every stream endpoint is ipc:// or loopback TCP and
+// zstd once one reaches another interface; raw and zstd are taken as they are; it reads resolved.
+TEST(DaemonConfig, TheStreamIsRawOnLocalEndpointsUnlessTheConfigSaysOtherwise) {
+  EXPECT_EQ(defaultConfig().server.stream_encoding, StreamEncoding::Raw);
+  EXPECT_EQ(nlohmann::json::parse(configJson(defaultConfig()))["server"]["stream_encoding"], "raw");
+  const auto encoding = [](const std::string& server) {
+    return parseConfig("[server]\n" + server, "r").server.stream_encoding;
+  };
+  EXPECT_EQ(encoding("stream = [\"ipc:///tmp/s\", \"tcp://[::1]:*\", \"tcp://localhost:5561\"]\n"),
+            StreamEncoding::Raw);
+  EXPECT_EQ(encoding("stream_encoding = \"auto\"\n"), StreamEncoding::Raw);
+  EXPECT_EQ(encoding("stream_encoding = \"zstd\"\n"), StreamEncoding::Zstd);
+  EXPECT_EQ(nlohmann::json::parse(configJson(parseConfig("[server]\nstream_encoding = \"zstd\"\n",
+                                                         "r")))["server"]["stream_encoding"],
+            "zstd");
+  EXPECT_EQ(streamEncodingFor({"ipc:///tmp/s", "tcp://127.0.0.1:5561"}), StreamEncoding::Raw);
+  EXPECT_EQ(streamEncodingFor({"ipc:///tmp/s", "tcp://192.168.1.2:5561"}), StreamEncoding::Zstd);
+  EXPECT_EQ(streamEncodingFor({"tcp://0.0.0.0:5561"}), StreamEncoding::Zstd);
+
+  // Another interface, which needs CURVE keys.
+  const auto dir = gridscan::testing::freshTestDir();
+  const auto [server_public, server_secret] = keyPair();
+  const auto [alice, alice_secret] = keyPair();
+  std::ofstream(dir / "server.key") << server_secret << "\n";
+  std::ofstream(dir / "clients.keys") << alice << "\n";
+  const std::string curve = "curve_secret_key = \"" + (dir / "server.key").string() +
+                            "\"\ncurve_client_keys = \"" + (dir / "clients.keys").string() +
+                            "\"\nstream = [\"ipc:///tmp/s\", \"tcp://0.0.0.0:5561\"]\n";
+  EXPECT_EQ(encoding(curve), StreamEncoding::Zstd);
+  EXPECT_EQ(encoding(curve + "stream_encoding = \"raw\"\n"), StreamEncoding::Raw);
+}
+
+TEST(DaemonConfig, ABadStreamEncodingNamesTheFileTheLineAndTheKey) {
+  auto error = [](const std::string& text) {
+    return errorOf([&] { parseConfig(text, "rig.toml"); });
+  };
+  EXPECT_EQ(error("[server]\nstream_encoding = \"lz4\"\n"),
+            "rig.toml:2: server.stream_encoding: 'lz4' is not an encoding (auto, raw or zstd)");
+  EXPECT_EQ(error("[server]\n\nstream_encoding = \"Raw\"\n"),
+            "rig.toml:3: server.stream_encoding: 'Raw' is not an encoding (auto, raw or zstd)");
+  EXPECT_EQ(error("[server]\nstream_encoding = \"\"\n"),
+            "rig.toml:2: server.stream_encoding: '' is not an encoding (auto, raw or zstd)");
+  EXPECT_EQ(error("[server]\nstream_encoding = false\n"),
+            "rig.toml:2: server.stream_encoding: must be a string, not a boolean");
+  EXPECT_EQ(error("[server]\nstream_encoding = [\"raw\"]\n"),
+            "rig.toml:2: server.stream_encoding: must be a string, not an array");
+  EXPECT_EQ(error("[stream]\nencoding = \"raw\"\n"),
+            "rig.toml:1: unknown table [stream] (the tables are: devices, simulation, scan, store, "
+            "server)");
+}
+
 TEST(DaemonConfig, AFileIsReadFromDiskAndAMissingOneIsNamed) {
   const auto dir = gridscan::testing::freshTestDir();
   std::ofstream(dir / "g.toml") << "[scan]\nviews = 4\n";
