@@ -67,15 +67,17 @@ int serve(const DaemonConfig& config) {
                         secret_key);
   const nlohmann::json endpoints = {{"control", control.endpoints()},
                                     {"stream", stream.endpoints()}};
-  ScanEngine engine(rig, store, stream, notifier, config.scan, endpoints);
+  ScanEngine engine(rig, store, stream, notifier, config.scan, config.server.stream_encoding,
+                    endpoints);
   const ControlHandler handler(engine, store, configJson(config), config.server.max_request_bytes);
   std::fprintf(stderr,
                "gridscand: config %s; camera %s, projector %s, stage %s; store %s (%zu patches)\n"
-               "gridscand: control on %s\ngridscand: stream on %s%s\n",
+               "gridscand: control on %s\ngridscand: stream on %s (%s channels)%s\n",
                config.source.c_str(), rig.camera->id().c_str(), rig.projector->id().c_str(),
                rig.stage ? rig.stage->id().c_str() : "none", store.directory().c_str(),
                store.count(), joined(control.endpoints()).c_str(),
                joined(stream.endpoints()).c_str(),
+               config.server.stream_encoding == StreamEncoding::Raw ? "raw" : "zstd",
                curve ? ("\ngridscand: CURVE on tcp:// for " +
                         std::to_string(config.server.curve.client_keys.size()) + " client keys")
                            .c_str()

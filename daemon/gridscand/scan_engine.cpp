@@ -38,12 +38,15 @@ json scanJson(const auto& s) {
 }  // namespace
 
 ScanEngine::ScanEngine(Rig& rig, PatchStore& store, StreamPublisher& stream, Notifier& notifier,
-                       const ScanConfig& config, json endpoints)
+                       const ScanConfig& config, StreamEncoding stream_encoding, json endpoints)
     : rig_(rig),
       store_(store),
       stream_(stream),
       notifier_(notifier),
       config_(config),
+      stream_options_(stream_encoding == StreamEncoding::Raw
+                          ? std::optional<GspOptions>(GspOptions{.compress = false})
+                          : std::nullopt),
       endpoints_(std::move(endpoints)),
       scanner_(std::make_shared<acquisition::ViewScanner>(*rig.projector, *rig.camera, rig.model,
                                                           rig.sequence, scanOptions(config))) {
@@ -311,8 +314,9 @@ void ScanEngine::decodeView(DecodeItem& item) {
     if (item.pose) patch.setPose(*item.pose);
     const AddResult added =
         store_.add(std::move(patch), {},
-                   item.record ? std::optional<FrameSet>(std::move(item.frames)) : std::nullopt);
-    stream_.publishPatch(added.encoded);
+                   item.record ? std::optional<FrameSet>(std::move(item.frames)) : std::nullopt,
+                   stream_options_);
+    stream_.publishPatch(added.stream ? *added.stream : added.encoded);
     json event = {{"event", "view_done"},
                   {"scan_id", item.scan_id},
                   {"view", item.view},

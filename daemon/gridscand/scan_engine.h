@@ -29,8 +29,10 @@ namespace gridscan::daemon {
 class ScanEngine final : public Scanner {
  public:
   // All borrowed; they must outlive the engine. `endpoints` goes into status as it is.
+  // `stream_encoding` (resolved, not Auto): what the stream sends of each patch, the store's zstd
+  // bytes or the patch encoded once more with raw channels.
   ScanEngine(Rig& rig, PatchStore& store, StreamPublisher& stream, Notifier& notifier,
-             const ScanConfig& config, nlohmann::json endpoints);
+             const ScanConfig& config, StreamEncoding stream_encoding, nlohmann::json endpoints);
   ~ScanEngine() override;
 
   nlohmann::json status() const override;
@@ -91,6 +93,8 @@ class ScanEngine final : public Scanner {
   StreamPublisher& stream_;
   Notifier& notifier_;
   ScanConfig config_;
+  // The stream's encoding when it is not the store's.
+  std::optional<GspOptions> stream_options_;
   nlohmann::json endpoints_;
   std::shared_ptr<acquisition::ViewScanner> scanner_;  // for the config's pattern
 

@@ -131,7 +131,7 @@ std::filesystem::path PatchStore::framesPathOf(std::uint64_t id) const {
 }
 
 AddResult PatchStore::add(DepthPatch patch, const GspOptions& options,
-                          std::optional<FrameSet> frames) {
+                          std::optional<FrameSet> frames, const std::optional<GspOptions>& stream) {
   std::uint64_t id = 0;
   {
     std::lock_guard lock(mutex_);
@@ -149,6 +149,8 @@ AddResult PatchStore::add(DepthPatch patch, const GspOptions& options,
   patch.metadata().patch_id = id;
   AddResult result;
   result.encoded = encodePatch(patch, options);
+  // Before anything is written, so that an encoding refused leaves nothing behind.
+  if (stream) result.stream = encodePatch(patch, *stream);
   const std::uint64_t bytes = encodedPatchFileBytes(result.encoded);
   checkBound(bytes, "");
   std::uint64_t frame_bytes = 0;

@@ -50,10 +50,12 @@ struct StoredFile {
   std::string bytes;
 };
 
-// The result of add(): the stored patch and the ids retention removed to make room.
+// The result of add(): the stored patch, its encodings and the ids retention removed to make room.
 struct AddResult {
   StoredPatch patch;
-  EncodedPatch encoded;  // what was written, for the stream
+  EncodedPatch encoded;  // what was written
+  // The patch encoded once more with add()'s `stream` options; absent without them.
+  std::optional<EncodedPatch> stream;
   std::vector<std::uint64_t> removed;
 };
 
@@ -70,9 +72,11 @@ class PatchStore {
   // until the store is within both bounds again. Throws gridscan::Error when the patch (with its
   // frame set) alone is larger than max_bytes or a write fails; the store then lists what it did
   // before, and the id is used up. The files are written outside the lock, so that listing and
-  // reading go on meanwhile; the patch is listed once both are whole.
+  // reading go on meanwhile; the patch is listed once both are whole. `stream`: options for a
+  // second encoding of the patch, its id set, for a stream that sends other bytes than the file's.
   AddResult add(DepthPatch patch, const GspOptions& options = {},
-                std::optional<FrameSet> frames = std::nullopt);
+                std::optional<FrameSet> frames = std::nullopt,
+                const std::optional<GspOptions>& stream = std::nullopt);
 
   std::vector<StoredPatch> list() const;  // ascending id
   std::optional<StoredPatch> find(std::uint64_t id) const;

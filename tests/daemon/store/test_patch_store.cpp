@@ -114,6 +114,32 @@ TEST(PatchStore, APatchComesBackAsItWentIn) {
       << "nothing but the patch and the id counter: no temporary file left";
 }
 
+// With stream options the patch is encoded once more, its id set, while the file keeps the store's
+// encoding: the stream's raw channels decode to the stored patch bit for bit.
+TEST(PatchStore, AStreamEncodingIsTheSamePatchInOtherBytes) {
+  const auto dir = freshTestDir();
+  PatchStore store(dir / "spool", {});
+  EXPECT_FALSE(store.add(makePatch(1)).stream) << "no stream options, no second encoding";
+  const AddResult added = store.add(makePatch(2), {}, std::nullopt, GspOptions{.compress = false});
+  ASSERT_TRUE(added.stream);
+  const GspHeader streamed = parseGspHeader(added.stream->header, "stream");
+  const GspHeader stored = parseGspHeader(added.encoded.header, "stored");
+  EXPECT_EQ(streamed.metadata.patch_id, 2u);
+  ASSERT_EQ(streamed.channels.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(streamed.channels[i].encoding, GspChannel::Encoding::Raw);
+    EXPECT_EQ(stored.channels[i].encoding, GspChannel::Encoding::Zstd);
+  }
+  EXPECT_EQ(store.readEncoded(2)->channels, added.encoded.channels);
+  std::vector<std::span<const std::uint8_t>> channels(added.stream->channels.begin(),
+                                                      added.stream->channels.end());
+  const DepthPatch live = decodePatch(streamed, channels, "stream");
+  const DepthPatch back = *store.read(2);
+  EXPECT_TRUE(sameBits(live.depth(), back.depth()));
+  EXPECT_TRUE(sameBits(*live.confidence(), *back.confidence()));
+  EXPECT_EQ(live.metadata(), back.metadata());
+}
+
 TEST(PatchStore, RetentionKeepsTheCountAndByteBoundsByDroppingTheOldest) {
   const auto dir = freshTestDir();
   PatchStore probe(dir / "probe", {});
