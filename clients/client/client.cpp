@@ -19,13 +19,22 @@ namespace {
 
 using nlohmann::json;
 
+// Every frame of the next message, as ZeroMQ received them.
+std::vector<zmq::message_t> receiveMessages(zmq::socket_t& socket) {
+  std::vector<zmq::message_t> frames;
+  for (bool more = true; more;) {
+    zmq::message_t frame;
+    if (!socket.recv(frame)) break;
+    more = frame.more();
+    frames.push_back(std::move(frame));
+  }
+  return frames;
+}
+
 std::vector<std::string> receiveAll(zmq::socket_t& socket) {
   std::vector<std::string> frames;
-  zmq::message_t frame;
-  do {
-    if (!socket.recv(frame)) break;
+  for (const zmq::message_t& frame : receiveMessages(socket))
     frames.emplace_back(frame.to_string());
-  } while (frame.more());
   return frames;
 }
 
@@ -283,12 +292,18 @@ std::optional<StreamMessage> Subscriber::next(std::chrono::milliseconds timeout)
   zmq::pollitem_t item{socket_.handle(), 0, ZMQ_POLLIN, 0};
   zmq::poll(&item, 1, timeout);
   if (!(item.revents & ZMQ_POLLIN)) return std::nullopt;
-  const std::vector<std::string> frames = receiveAll(socket_);
+  // Decoded from ZeroMQ's buffers: a patch's 8-16 MB are not copied first.
+  const std::vector<zmq::message_t> frames = receiveMessages(socket_);
   const std::string what = endpoint_ + ": stream message";
-  if (frames.size() == 2 && frames[0] == protocol::kEventTopic)
-    return StreamMessage(parseJson(frames[1], what));
-  if (frames.size() >= 2 && frames[0] == protocol::kPatchTopic)
-    return StreamMessage(decodeFrames(frames, 1, what));
+  const std::string_view topic = frames.empty() ? "" : frames[0].to_string_view();
+  if (frames.size() == 2 && topic == protocol::kEventTopic)
+    return StreamMessage(parseJson(frames[1].to_string(), what));
+  if (frames.size() >= 2 && topic == protocol::kPatchTopic) {
+    std::vector<std::span<const std::uint8_t>> channels;
+    for (std::size_t i = 2; i < frames.size(); ++i)
+      channels.emplace_back(frames[i].data<std::uint8_t>(), frames[i].size());
+    return StreamMessage(decodePatch(frames[1].to_string_view(), channels, what));
+  }
   throw Error(what + ": neither an event nor a patch (" + std::to_string(frames.size()) +
               " frames)");
 }
