@@ -3,12 +3,14 @@
 // Throughput and latency run in this one process, through the daemon's own StreamPublisher (its
 // PUB socket, high-water mark 16) and the C++ client's Subscriber, over tcp://127.0.0.1, with a
 // real 1280x1024 patch: the part scene's view 0 rendered and decoded as gridscand decodes it, then
-// encoded as its store encodes it (zstd), so the messages are byte for byte the daemon's. The
-// daemon itself cannot serve these two: it makes a patch a second at most (the camera), and its
-// headers carry the acquisition's start, not the moment a patch is ready. The peer is a plain
+// encoded as gridscand streams it on loopback TCP (server.stream_encoding "auto": raw channels,
+// while its store keeps zstd), so the messages are byte for byte the daemon's. The daemon itself
+// cannot serve these two: it makes a patch a second at most (the camera), and its headers carry
+// the acquisition's start, not the moment a patch is ready. The peer is a plain
 // ZeroMQ PUB and SUB sending the same multipart messages over the same transport, its SUB taking
 // the frames and nothing more. A third pair, the StreamPublisher to a plain SUB, splits what the
-// client's decoding (zstd, checksums, the DepthPatch) costs from what the socket costs.
+// client's decoding (checksums, the raw channels' copy, the DepthPatch) costs from what the socket
+// costs.
 // - Throughput: 40 patches, at most 4 ahead of the reader (below every high-water mark, so nothing
 //   is dropped and the time is the transfer's), from the first send until the reader has the last.
 // - Latency: one patch at a time, from the call of publishPatch (the moment the daemon's decode
@@ -44,6 +46,7 @@
 #include "bench/report.h"
 #include "bench/timing.h"
 #include "clients/client/client.h"
+#include "daemon/config/daemon_config.h"
 #include "daemon/server/protocol.h"
 #include "daemon/server/stream_publisher.h"
 #include "pipeline/decode/fringe_decoder.h"
@@ -72,6 +75,7 @@ constexpr int kScanViews = 16;
 constexpr int kScanRounds = 2;
 constexpr double kRateGoal = 0.95;  // "unchanged", read as within 5%
 constexpr auto kReceiveTimeout = std::chrono::seconds(10);
+constexpr const char* kEndpoint = "tcp://127.0.0.1:*";  // every in-process pair's
 
 // ---- In-process: a publisher and one subscriber over loopback TCP ----
 
@@ -123,7 +127,7 @@ class PlainSubscriber {
 class OursLink final : public Link {
  public:
   explicit OursLink(bool plain_reader)
-      : publisher_(context_, {"tcp://127.0.0.1:*"}), endpoint_(publisher_.endpoints().at(0)) {
+      : publisher_(context_, {kEndpoint}), endpoint_(publisher_.endpoints().at(0)) {
     if (plain_reader)
       plain_ = std::make_unique<PlainSubscriber>(endpoint_);
     else
@@ -152,7 +156,7 @@ class PlainLink final : public Link {
   PlainLink() : socket_(context_, zmq::socket_type::pub) {
     socket_.set(zmq::sockopt::sndhwm, daemon::StreamPublisher::kHighWaterMark);
     socket_.set(zmq::sockopt::linger, 0);
-    socket_.bind("tcp://127.0.0.1:*");
+    socket_.bind(kEndpoint);
     subscriber_ = std::make_unique<PlainSubscriber>(socket_.get(zmq::sockopt::last_endpoint));
   }
   void publish(const EncodedPatch& patch) override {
@@ -231,7 +235,7 @@ double percentile(std::vector<double> v, double p) {
 }
 
 // The daemon's message for one view: the part scene's view 0 on the default 1280x1024 rig, the
-// default sequence, decoded and encoded as gridscand does (store defaults: zstd level 3).
+// default sequence, decoded as gridscand does and encoded as it streams on this transport.
 EncodedPatch daemonPatch(std::string& description) {
   const sim::RigSpec rig;
   const PatternSequence sequence = PatternSequence::parse("het:steps=4;periods=20,22,24;gamma=2.2");
@@ -240,13 +244,16 @@ EncodedPatch daemonPatch(std::string& description) {
   DepthPatch patch = FringeDecoder(rig.model(), sequence).decode(frames);
   patch.metadata().patch_id = 1;
   patch.metadata().scan_id = 1;
-  EncodedPatch encoded = encodePatch(patch);
+  const bool raw = daemon::streamEncodingFor({kEndpoint}) == daemon::StreamEncoding::Raw;
+  EncodedPatch encoded = encodePatch(patch, {.compress = !raw});
   std::size_t payload = 0;
   for (const auto& c : encoded.channels) payload += c.size();
   description = format(
-      "a %dx%d patch of the part scene, view 0, decoded from the default sequence: %zu channels, "
-      "%.2f MB of zstd payload for %.2f MB raw, %zu B header",
-      patch.width(), patch.height(), encoded.channels.size(), double(payload) / 1e6,
+      "a %dx%d patch of the part scene, view 0, decoded from the default sequence: %zu channels "
+      "%s (what gridscand streams on tcp://127.0.0.1 with server.stream_encoding auto; its store "
+      "keeps zstd), %.2f MB of payload for %.2f MB decoded, %zu B header",
+      patch.width(), patch.height(), encoded.channels.size(), raw ? "raw" : "zstd",
+      double(payload) / 1e6,
       double(patch.depth().size()) * 4 * double(encoded.channels.size()) / 1e6,
       encoded.header.size());
   return encoded;
@@ -285,8 +292,8 @@ void inProcess(Report& report) {
       patch_text.c_str(), std::thread::hardware_concurrency());
   report.add(
       {"throughput to one client", ours, "MB/s", "plain ZeroMQ PUB/SUB", plain,
-       format("StreamPublisher to client::Subscriber (each patch decoded: zstd, "
-              "checksums); median of %d rounds of %d patches, %d in flight; %.1f patches/s "
+       format("StreamPublisher to client::Subscriber (each patch decoded: checksums, "
+              "channels); median of %d rounds of %d patches, %d in flight; %.1f patches/s "
               "against %.1f; higher is better, a ratio above 1 favours the peer. Goal: at "
               "least %.0f%% of the peer: %.0f%%, %s; %s",
               kRounds, kThroughputPatches, kWindow, ours / mb, plain / mb, 100 * kThroughputGoal,
@@ -320,7 +327,8 @@ void inProcess(Report& report) {
              "the same publisher, until a plain SUB has every frame (no decoding)");
 
   // What the client does with the frames once they are in: decodePatch as client::Subscriber
-  // calls it (checksums, zstd, the valid count), its camera model held as the Subscriber holds it.
+  // calls it (checksums, the channels, the valid count), its camera model held as the Subscriber
+  // holds it.
   std::vector<std::span<const std::uint8_t>> payloads;
   for (const auto& c : patch.channels) payloads.emplace_back(c.data(), c.size());
   DepthPatch held = decodePatch(patch.header, payloads, "bench");
@@ -415,9 +423,9 @@ void withDaemon(Report& report, const std::filesystem::path& logs) {
   const std::string rig = format(
       "gridscand (as make demo runs it: gridscan-simcam on 127.0.0.1 through Aravis, the "
       "simcam's projector, the sim stage) scanning %d views of %s at 1280x1024, 12 patterns a "
-      "view, stream on tcp://127.0.0.1; %d scans with and %d without subscribers, taking turns; "
-      "views/s from the scan request until status says it ended; a loaded %u-core box shared "
-      "by simcam, daemon and subscribers",
+      "view, stream on tcp://127.0.0.1 (raw channels: server.stream_encoding auto); %d scans "
+      "with and %d without subscribers, taking turns; views/s from the scan request until status "
+      "says it ended; a loaded %u-core box shared by simcam, daemon and subscribers",
       kScanViews, scene.c_str(), kScanRounds, kScanRounds, std::thread::hardware_concurrency());
   std::string failed;
   for (const std::string& f : failures0) failed += "; without subscribers, " + f;
