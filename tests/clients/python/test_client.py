@@ -70,9 +70,15 @@ def test_what_scan_yielded_is_what_the_store_holds(daemon, scanned):
     client = daemon.client()
     listed = client.list(scanned[0].metadata["scan_id"])
     assert [e["id"] for e in listed] == [p.metadata["patch_id"] for p in scanned]
+    # The same patch, not the same bytes: the stream sends raw channels on ipc:// and loopback
+    # (server.stream_encoding), the store keeps zstd.
     for patch in scanned:
         stored = client.get(patch.metadata["patch_id"])
-        assert stored.to_bytes() == patch.to_bytes()
+        assert stored.channels == patch.channels
+        for name in ("depth", "confidence", "texture"):
+            assert np.array_equal(bits(getattr(stored, name)), bits(getattr(patch, name))), name
+        assert stored.metadata == patch.metadata
+        assert stored.camera == patch.camera and stored.pose == patch.pose
 
 
 def test_a_spool_file_reads_as_the_cpp_reader_reads_it_and_get_sends_it_as_stored(
