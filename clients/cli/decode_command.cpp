@@ -70,9 +70,9 @@ void runDecode(const DecodeCommandOptions& o) {
   std::size_t triangles = 0;
   if (!o.ply.empty()) {
     start = std::chrono::steady_clock::now();
-    const GridMesh mesh = triangulate(patch, {}, o.decode.threads);
-    triangles = mesh.triangles.size();
+    const CellMesh mesh = triangulate(patch, {}, o.decode.threads);
     t_mesh = secondsSince(start);
+    triangles = triangleCount(mesh);
     start = std::chrono::steady_clock::now();
     writePlyMesh(o.ply, patch, mesh);
     t_write_mesh = secondsSince(start);

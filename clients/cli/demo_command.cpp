@@ -85,7 +85,7 @@ void runDemo(const std::filesystem::path& out_dir) {
   const double t_decode = secondsSince(start);
 
   start = std::chrono::steady_clock::now();
-  const GridMesh mesh = triangulate(patch);
+  const CellMesh mesh = triangulate(patch);
   const double t_mesh = secondsSince(start);
 
   std::error_code ec;
@@ -126,7 +126,7 @@ void runDemo(const std::filesystem::path& out_dir) {
       error.both, error.rms_um, error.p99_um, error.max_um);
   std::printf("               %zu pixels decoded where the truth has no valid surface\n",
               error.decoded_only);
-  std::printf("  mesh         %zu triangles\n", mesh.triangles.size());
+  std::printf("  mesh         %zu triangles\n", triangleCount(mesh));
   std::printf("  wrote        %s (%ju bytes), %s (%ju bytes)\n", gsp.c_str(),
               std::uintmax_t(std::filesystem::file_size(gsp)), ply.c_str(),
               std::uintmax_t(std::filesystem::file_size(ply)));

@@ -101,7 +101,8 @@ inline Eigen::Vector3f triangleNormal(const V3<T>& p0, const V3<T>& p1, const V3
   return {float(n.x * inv), float(n.y * inv), float(n.z * inv)};
 }
 
-void requireMeshOf(const GridMesh& mesh, int w, int h) {
+template <typename Mesh>
+void requireMeshOf(const Mesh& mesh, int w, int h) {
   if (mesh.width != w || mesh.height != h)
     throw Error("triangle normals: the mesh is for a " + std::to_string(mesh.width) + "x" +
                 std::to_string(mesh.height) + " patch, not " + std::to_string(w) + "x" +
@@ -164,16 +165,18 @@ NormalMap pointNormals(const S& surface, const ConnectivityOptions& options) {
   return normals;
 }
 
-std::vector<Eigen::Vector3f> triangleNormals(const DepthPatch& patch, const GridMesh& mesh) {
+std::vector<Eigen::Vector3f> triangleNormals(const DepthPatch& patch, const CellMesh& mesh) {
   requireMeshOf(mesh, patch.width(), patch.height());
+  requireValidCodes(mesh, "triangle normals");
   const float* d = patch.depth().data();
   const float* rx = patch.camera().rayX().data();
   const float* ry = patch.camera().rayY().data();
   auto point = [&](std::uint32_t i) { return V3<float>{rx[i] * d[i], ry[i] * d[i], d[i]}; };
   std::vector<Eigen::Vector3f> normals;
-  normals.reserve(mesh.triangles.size());
-  for (const auto& tri : mesh.triangles)
+  normals.reserve(triangleCount(mesh));
+  forEachTriangle(mesh, [&](const GridMesh::Triangle& tri) {
     normals.push_back(triangleNormal(point(tri[0]), point(tri[1]), point(tri[2])));
+  });
   return normals;
 }
 

@@ -16,6 +16,7 @@
 #include "pipeline/core/depth_patch.h"
 #include "pipeline/core/grid.h"
 #include "pipeline/core/representations.h"
+#include "pipeline/geometry/cell_mesh.h"
 #include "pipeline/geometry/connectivity.h"
 #include "pipeline/geometry/grid_mesh.h"
 
@@ -48,11 +49,13 @@ void pointNormals(const DepthPatch& patch, NormalMap& normals,
 template <GridSurface S>
 NormalMap pointNormals(const S& surface, const ConnectivityOptions& options = {});
 
-// One unit normal per triangle of `mesh`, which must have been made from `patch` (same size, else
-// gridscan::Error): (p1 - p0) x (p2 - p0) normalised, which faces the camera.
-std::vector<Eigen::Vector3f> triangleNormals(const DepthPatch& patch, const GridMesh& mesh);
+// One unit normal per triangle of `mesh`, in expand()'s order, which must have been made from
+// `patch` (same size and valid codes, else gridscan::Error): (p1 - p0) x (p2 - p0) normalised,
+// which faces the camera. The triangles are visited from the codes, with no index list.
+std::vector<Eigen::Vector3f> triangleNormals(const DepthPatch& patch, const CellMesh& mesh);
 
-// The same for the paper's representations; instantiated as pointNormals is.
+// The same per triangle of an index list (the reference triangulation's, on the paper's
+// representations); instantiated as pointNormals is.
 template <GridSurface S>
 std::vector<Eigen::Vector3f> triangleNormals(const S& surface, const GridMesh& mesh);
 

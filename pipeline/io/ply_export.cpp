@@ -31,8 +31,12 @@ struct VertexColumns {
 };
 
 // Writes the whole file; the face element is written when `with_faces`, so a point cloud has none.
+// The `face_count` faces come from for_each_face(emit), which calls emit(Face) for each in order,
+// so a mesh whose faces are computed (a CellMesh's) needs no face list.
+template <typename ForEachFace>
 void writePly(const fs::path& path, const std::vector<std::string>& comments,
-              const VertexColumns& columns, std::span<const Face> faces, bool with_faces) {
+              const VertexColumns& columns, std::size_t face_count, bool with_faces,
+              const ForEachFace& for_each_face) {
   const std::span<const Eigen::Vector3f> vertices = columns.points;
   std::string header = "ply\nformat binary_little_endian 1.0\n";
   for (const std::string& comment : comments) header += "comment " + comment + "\n";
@@ -41,7 +45,7 @@ void writePly(const fs::path& path, const std::vector<std::string>& comments,
   if (columns.with_normals) header += "property float nx\nproperty float ny\nproperty float nz\n";
   if (columns.with_intensity) header += "property float intensity\n";
   if (with_faces) {
-    header += "element face " + std::to_string(faces.size()) + "\n";
+    header += "element face " + std::to_string(face_count) + "\n";
     header += "property list uchar int vertex_indices\n";
   }
   header += "end_header\n";
@@ -50,7 +54,7 @@ void writePly(const fs::path& path, const std::vector<std::string>& comments,
   if (columns.with_normals) record += 3 * sizeof(float);
   if (columns.with_intensity) record += sizeof(float);
   constexpr std::size_t kFaceRecord = 1 + 3 * sizeof(std::int32_t);
-  std::vector<std::uint8_t> body(vertices.size() * record + faces.size() * kFaceRecord);
+  std::vector<std::uint8_t> body(vertices.size() * record + face_count * kFaceRecord);
   std::uint8_t* out = body.data();
   const auto put = [&out](const void* data, std::size_t size) {
     std::memcpy(out, data, size);
@@ -61,7 +65,7 @@ void writePly(const fs::path& path, const std::vector<std::string>& comments,
     if (columns.with_normals) put(columns.normals[i].data(), 3 * sizeof(float));
     if (columns.with_intensity) put(&columns.intensity[i], sizeof(float));
   }
-  for (const Face& face : faces) {
+  for_each_face([&](const Face& face) {
     const std::uint8_t corners = 3;
     put(&corners, 1);
     for (const std::uint32_t index : face) {
@@ -69,10 +73,17 @@ void writePly(const fs::path& path, const std::vector<std::string>& comments,
       const auto i = std::int32_t(index);
       put(&i, sizeof(i));
     }
-  }
+  });
   const std::span<const std::uint8_t> parts[] = {
       {reinterpret_cast<const std::uint8_t*>(header.data()), header.size()}, body};
   writeFileAtomically(path, parts);
+}
+
+// The faces of a list, for writePly.
+auto facesOf(std::span<const Face> faces) {
+  return [faces](const auto& emit) {
+    for (const Face& face : faces) emit(face);
+  };
 }
 
 // Collects the point, normal and intensity of chosen pixels of a patch, in the requested frame.
@@ -132,31 +143,24 @@ std::string pixelName(std::size_t index, int width) {
 
 constexpr std::size_t kMaxVertices = std::size_t(std::numeric_limits<std::int32_t>::max()) + 1;
 
-}  // namespace
-
-void writePlyPoints(const std::filesystem::path& path, const DepthPatch& patch,
-                    const PlyPointOptions& options) {
-  const std::string what = "PLY point export " + path.string();
-  PatchVertices vertices(patch, options, what);
-  for (int v = 0; v < patch.height(); ++v)
-    for (int u = 0; u < patch.width(); ++u)
-      if (patch.valid(u, v)) vertices.add(u, v);
-  writePly(path, vertices.comments(), vertices.columns(), {}, false);
-}
-
-void writePlyMesh(const std::filesystem::path& path, const DepthPatch& patch, const GridMesh& mesh,
-                  const PlyPointOptions& options) {
+// A mesh of pixel indices over `patch`, its `count` triangles from for_each_triangle(emit), which
+// is run twice: once to find the pixels used, once to write the faces.
+template <typename ForEachTriangle>
+void writeGridMesh(const fs::path& path, const DepthPatch& patch, int mesh_width, int mesh_height,
+                   std::size_t count, const ForEachTriangle& for_each_triangle,
+                   const PlyPointOptions& options) {
   const std::string what = "PLY mesh export " + path.string();
-  if (mesh.width != patch.width() || mesh.height != patch.height())
-    throw Error(what + ": the mesh is for a " + std::to_string(mesh.width) + "x" +
-                std::to_string(mesh.height) + " patch but the patch is " +
+  if (mesh_width != patch.width() || mesh_height != patch.height())
+    throw Error(what + ": the mesh is for a " + std::to_string(mesh_width) + "x" +
+                std::to_string(mesh_height) + " patch but the patch is " +
                 std::to_string(patch.width()) + "x" + std::to_string(patch.height()));
   const std::size_t pixels = patch.depth().size();
   constexpr std::uint32_t kUnused = std::numeric_limits<std::uint32_t>::max();
   // Pixel index -> vertex index; first only marks the pixels the triangles use.
   std::vector<std::uint32_t> vertex_of(pixels, kUnused);
-  for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
-    for (const std::uint32_t p : mesh.triangles[t]) {
+  std::size_t t = 0;
+  for_each_triangle([&](const Face& triangle) {
+    for (const std::uint32_t p : triangle) {
       if (p >= pixels)
         throw Error(what + ": triangle " + std::to_string(t) + " refers to pixel index " +
                     std::to_string(p) + ", outside the " + std::to_string(patch.width()) + "x" +
@@ -166,6 +170,8 @@ void writePlyMesh(const std::filesystem::path& path, const DepthPatch& patch, co
                     pixelName(p, patch.width()) + ", which has no point");
       vertex_of[p] = 0;
     }
+    ++t;
+  });
   PatchVertices vertices(patch, options, what);
   for (std::size_t p = 0; p < pixels; ++p) {
     if (vertex_of[p] == kUnused) continue;
@@ -173,10 +179,37 @@ void writePlyMesh(const std::filesystem::path& path, const DepthPatch& patch, co
     vertex_of[p] = std::uint32_t(vertices.points.size());
     vertices.add(int(p % std::size_t(patch.width())), int(p / std::size_t(patch.width())));
   }
-  std::vector<Face> faces(mesh.triangles.size());
-  for (std::size_t t = 0; t < faces.size(); ++t)
-    for (int k = 0; k < 3; ++k) faces[t][k] = vertex_of[mesh.triangles[t][k]];
-  writePly(path, vertices.comments(), vertices.columns(), faces, true);
+  writePly(path, vertices.comments(), vertices.columns(), count, true, [&](const auto& emit) {
+    for_each_triangle([&](const Face& triangle) {
+      emit(Face{vertex_of[triangle[0]], vertex_of[triangle[1]], vertex_of[triangle[2]]});
+    });
+  });
+}
+
+}  // namespace
+
+void writePlyPoints(const std::filesystem::path& path, const DepthPatch& patch,
+                    const PlyPointOptions& options) {
+  const std::string what = "PLY point export " + path.string();
+  PatchVertices vertices(patch, options, what);
+  for (int v = 0; v < patch.height(); ++v)
+    for (int u = 0; u < patch.width(); ++u)
+      if (patch.valid(u, v)) vertices.add(u, v);
+  writePly(path, vertices.comments(), vertices.columns(), 0, false, facesOf({}));
+}
+
+void writePlyMesh(const std::filesystem::path& path, const DepthPatch& patch, const GridMesh& mesh,
+                  const PlyPointOptions& options) {
+  writeGridMesh(path, patch, mesh.width, mesh.height, mesh.triangles.size(),
+                facesOf(mesh.triangles), options);
+}
+
+void writePlyMesh(const std::filesystem::path& path, const DepthPatch& patch, const CellMesh& mesh,
+                  const PlyPointOptions& options) {
+  requireValidCodes(mesh, ("PLY mesh export " + path.string()).c_str());
+  writeGridMesh(
+      path, patch, mesh.width, mesh.height, triangleCount(mesh),
+      [&mesh](const auto& emit) { forEachTriangle(mesh, emit); }, options);
 }
 
 void writePlyMesh(const std::filesystem::path& path, std::span<const Eigen::Vector3f> vertices,
@@ -198,8 +231,8 @@ void writePlyMesh(const std::filesystem::path& path, std::span<const Eigen::Vect
         throw Error(what + ": face " + std::to_string(t) + " refers to vertex " +
                     std::to_string(i) + ", which is not finite");
     }
-  writePly(path, {"gridscan units mm"}, {vertices, normals, {}, !normals.empty(), false}, faces,
-           true);
+  writePly(path, {"gridscan units mm"}, {vertices, normals, {}, !normals.empty(), false},
+           faces.size(), true, facesOf(faces));
 }
 
 }  // namespace gridscan

@@ -1,5 +1,5 @@
-// Binary little-endian PLY exports: a patch's points, a GridMesh over a patch, and a general
-// triangle mesh. ply_read.h reads them back.
+// Binary little-endian PLY exports: a patch's points, a CellMesh or a GridMesh over a patch, and a
+// general triangle mesh. ply_read.h reads them back.
 // Coordinates are millimetres, float32. Every write goes to a temporary file beside the destination
 // and is renamed over it, so no reader ever sees a half-written file.
 #pragma once
@@ -11,6 +11,7 @@
 #include <span>
 
 #include "pipeline/core/depth_patch.h"
+#include "pipeline/geometry/cell_mesh.h"
 #include "pipeline/geometry/grid_mesh.h"
 #include "pipeline/geometry/normals.h"
 
@@ -37,6 +38,11 @@ void writePlyPoints(const std::filesystem::path& path, const DepthPatch& patch,
 // `property list uchar int vertex_indices`. Throws gridscan::Error when the mesh size differs from
 // the patch, a triangle refers to a pixel out of range or without a point, or as writePlyPoints.
 void writePlyMesh(const std::filesystem::path& path, const DepthPatch& patch, const GridMesh& mesh,
+                  const PlyPointOptions& options = {});
+
+// The same file as for expand(mesh), its faces written straight from the codes with no index list.
+// Throws gridscan::Error also on invalid codes (requireValidCodes).
+void writePlyMesh(const std::filesystem::path& path, const DepthPatch& patch, const CellMesh& mesh,
                   const PlyPointOptions& options = {});
 
 // A general mesh (e.g. the merged one). `normals` is empty or one per vertex. Throws

@@ -151,7 +151,7 @@ TEST_F(Cli, DecodeWritesTheGridMeshWhenAsked) {
   ASSERT_EQ(run.status, 0) << run.out << run.err;
   // The PLY is the grid triangulation of the patch the .gsp holds (float depth, stored exactly).
   const DepthPatch patch = readPatchFile(gsp);
-  const GridMesh mesh = triangulate(patch);
+  const GridMesh mesh = expand(triangulate(patch));
   const PlyData data = readPly(ply);
   ASSERT_GT(mesh.triangles.size(), 0u);
   EXPECT_EQ(data.faces.size(), mesh.triangles.size());

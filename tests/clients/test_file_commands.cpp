@@ -81,7 +81,7 @@ TEST_F(FileCommands, ExportsReadBackAsThePatch) {
     ASSERT_EQ(r.status, 0) << format << ": " << r.err;
     EXPECT_CONTAINS(r.out, "1175 points -> " + (dir_ / "p.").string() + format);
   }
-  EXPECT_EQ(readPly(dir_ / "p.ply").faces.size(), triangulate(patch_).triangles.size());
+  EXPECT_EQ(readPly(dir_ / "p.ply").faces.size(), triangleCount(triangulate(patch_)));
   const OrganizedPcd pcd = readOrganizedPcd(dir_ / "p.pcd");
   ASSERT_EQ(pcd.points.width(), 40);
   const Eigen::Vector3f expected = patch_.camera().ray(3, 4) * patch_.depth()(3, 4);

@@ -225,8 +225,9 @@ TEST_F(Normals, ReferencePathsAndTriangleNormalsAgree) {
   // within 0.1 degree of the true normal at the centroid (a flat triangle's normal is the sphere's
   // at its circumcentre, up to 0.03 mm from the centroid here, which turns it by up to 0.05
   // degree).
-  const GridMesh mesh = triangulate(patch);
-  const std::vector<Eigen::Vector3f> tri = triangleNormals(patch, mesh);
+  const CellMesh cells = triangulate(patch);
+  const GridMesh mesh = expand(cells);
+  const std::vector<Eigen::Vector3f> tri = triangleNormals(patch, cells);
   ASSERT_EQ(tri.size(), mesh.triangles.size());
   const std::vector<Eigen::Vector3f> tri_reference = triangleNormals(PointArray(patch), mesh);
   double worst = 0, worst_reference = 0;
@@ -244,7 +245,11 @@ TEST_F(Normals, ReferencePathsAndTriangleNormalsAgree) {
   std::printf("triangle normals: worst error %.5f degrees (incidence < 45 degrees)\n", worst);
   EXPECT_LT(worst, 0.1);
   EXPECT_LT(worst_reference, 1e-3);
-  EXPECT_THROW(triangleNormals(patch, GridMesh{10, 10, {}}), Error);
+  EXPECT_THROW(triangleNormals(patch, CellMesh{10, 10, CellMesh::Codes(81, 0)}), Error);
+  EXPECT_THROW(triangleNormals(PointArray(patch), GridMesh{10, 10, {}}), Error);
+  CellMesh bad = cells;
+  bad.codes[0] = 9;
+  EXPECT_THROW(triangleNormals(patch, bad), Error);
 }
 
 }  // namespace

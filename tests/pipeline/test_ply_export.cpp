@@ -6,11 +6,14 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <random>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "pipeline/core/error.h"
+#include "pipeline/geometry/normals.h"
+#include "pipeline/geometry/triangulate.h"
 #include "pipeline/io/ply_export.h"
 #include "pipeline/io/ply_read.h"
 #include "sim/default_rig.h"
@@ -241,6 +244,68 @@ std::string readBytes(const fs::path& path) {
 
 void writeBytes(const fs::path& path, const std::string& bytes) {
   std::ofstream(path, std::ios::binary) << bytes;
+}
+
+// The mesh streamed from cell codes is the file of the index mesh: the codes' expansion and the
+// reference triangulation's, byte for byte, with every vertex option.
+TEST(PlyMesh, CellCodesWriteTheFileOfTheirIndexMesh) {
+  DepthPatch patch = spherePatch();
+  patch.setPose(Pose::fromAxisAngle({0, 0.3, 0}, {1, 2, 3}));
+  Grid<float> texture(patch.width(), patch.height());
+  for (std::size_t i = 0; i < texture.size(); ++i) texture[i] = float(i % 251);
+  patch.setTexture(std::move(texture));
+  const NormalMap normals = pointNormals(patch);
+  const CellMesh cells = triangulate(patch);
+  const GridMesh reference = triangulate<DepthPatch>(patch);
+  ASSERT_EQ(expand(cells).triangles, reference.triangles);
+  const fs::path dir = testing::freshTestDir();
+  const PlyPointOptions options[] = {
+      {}, {.world_frame = true, .normals = &normals}, {.normals = &normals, .texture = false}};
+  for (const PlyPointOptions& o : options) {
+    writePlyMesh(dir / "codes.ply", patch, cells, o);
+    writePlyMesh(dir / "index.ply", patch, reference, o);
+    const std::string codes = readBytes(dir / "codes.ply");
+    ASSERT_GT(codes.size(), 20'000'000u);
+    EXPECT_TRUE(codes == readBytes(dir / "index.ply"));
+  }
+  EXPECT_EQ(readPly(dir / "codes.ply").faces.size(), reference.triangles.size());
+}
+
+TEST(PlyMesh, CellCodesOfRandomGridsWriteTheFileOfTheirIndexMesh) {
+  std::mt19937 random(18);
+  std::uniform_real_distribution<float> unit(0, 1);
+  const fs::path dir = testing::freshTestDir();
+  const std::pair<int, int> sizes[] = {{1, 5}, {2, 2}, {3, 7}, {16, 12}, {31, 17}};
+  for (const auto& [w, h] : sizes)
+    for (int trial = 0; trial < 5; ++trial) {
+      DepthPatch patch(CameraModel::shared(
+          CameraIntrinsics{w, h, 1000, 1000, 0.5 * (w - 1), 0.5 * (h - 1), {}}));
+      // At 300 mm a side may step 1.5 mm: steps of 1 mm, ties, jumps to 330 and holes.
+      for (std::size_t i = 0; i < patch.depth().size(); ++i) {
+        const float r = unit(random);
+        patch.depth()[i] = r < 0.25f ? kNaN : r < 0.35f ? 330.0f : 300 + float(int(r * 8));
+      }
+      const CellMesh cells = triangulate(patch);
+      writePlyMesh(dir / "codes.ply", patch, cells);
+      writePlyMesh(dir / "index.ply", patch, triangulate<DepthPatch>(patch));
+      EXPECT_TRUE(readBytes(dir / "codes.ply") == readBytes(dir / "index.ply"))
+          << w << "x" << h << " trial " << trial;
+    }
+}
+
+TEST(PlyMesh, InvalidCellCodesThrowAndWriteNothing) {
+  const DepthPatch patch = smallPatch();
+  const fs::path dir = testing::freshTestDir();
+  CellMesh cells = triangulate(patch);
+  cells.codes[7] = 12;
+  EXPECT_THROW(writePlyMesh(dir / "bad.ply", patch, cells), Error);
+  cells.codes.pop_back();
+  EXPECT_THROW(writePlyMesh(dir / "bad.ply", patch, cells), Error);
+  CellMesh over_a_hole = triangulate(patch);
+  over_a_hole.codes[0] = kFirstTriangle;  // pixel (0, 0) has no point
+  EXPECT_THROW(writePlyMesh(dir / "bad.ply", patch, over_a_hole), Error);
+  EXPECT_THROW(writePlyMesh(dir / "bad.ply", smallPatch(), triangulate(spherePatch())), Error);
+  EXPECT_TRUE(testing::filesIn(dir).empty());
 }
 
 TEST(PlyMesh, TruncatedOrPaddedExportsDoNotRead) {

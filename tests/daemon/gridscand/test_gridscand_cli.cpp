@@ -51,7 +51,7 @@ TEST(GridscanCli, StatusScanAndPullThroughTheDaemon) {
       run({"pull", "2", "--format", "ply", "--out", (dir / "out").string()}, "ply");
   ASSERT_EQ(ply.status, 0) << ply.err;
   EXPECT_EQ(readPly(dir / "out" / "patch-2.ply").faces.size(),
-            triangulate(client.get(2)).triangles.size());
+            triangleCount(triangulate(client.get(2))));
 
   status = run({"status"}, "status2");
   EXPECT_CONTAINS(status.out, "last scan    1: 2 of 2 views stored");
