@@ -36,9 +36,8 @@ namespace {
 // which this CPU runs; both give bit-identical results (checked on all three operations).
 constexpr const char* kTriangulateSimd =
     "SIMD: the cell-code loop is auto-vectorised (8 cells per AVX2 instruction, branch-free "
-    "connectivity tests); triangles are emitted two cells at a time by one 16-value table store "
-    "(GCC vector extensions), empty pairs skipped, into an L1-resident row buffer copied whole "
-    "into the mesh's uninitialised storage (no zero-fill)";
+    "connectivity tests), one byte per cell written straight into the CellMesh's uninitialised "
+    "storage (no zero-fill); each row band writes its own rows, with no counting pass";
 constexpr const char* kNormalsSimd =
     "SIMD: the row loop is auto-vectorised, 8 pixels per iteration in the AVX2 clone (135 "
     "instructions); selects are bit masks and 1/sqrt is 3 Newton steps, because GCC's default "
@@ -249,16 +248,24 @@ int run(const char* out_path) {
               "two threads spinning vs one, measured at the start of this run: the most any "
               "2-thread row below can gain over 1 thread here"});
 
-  // ---- Triangulation ----
+  // ---- Triangulation: one code per cell, expanded to the index list where a consumer needs it
+  // ----
   const ConnectivityOptions connectivity;
-  GridMesh mesh;
-  const double tri_ms = medianMs(kReps, [&] { triangulate(patch, mesh, connectivity); });
+  CellMesh cells;
+  const double tri_ms = medianMs(kReps, [&] { triangulate(patch, cells, connectivity); });
   const double tri_fresh_ms =
-      medianMs(kReps, [&] { GridMesh m = triangulate(patch, connectivity); });
+      medianMs(kReps, [&] { CellMesh m = triangulate(patch, connectivity); });
+  const std::size_t code_bytes = cells.codes.size();
+  const double tri_floor = floorMs({bytesOf(patch.depth().data(), pixels)}, scratch, code_bytes, 1);
+  const double tri2_ms = medianMs(kReps, [&] { triangulate(patch, cells, connectivity, 2); });
+  const double tri_floor2 =
+      floorMs({bytesOf(patch.depth().data(), pixels)}, scratch, code_bytes, 2);
+  GridMesh mesh;
+  const double expand_ms = medianMs(kReps, [&] { expand(cells, mesh); });
   const std::size_t tri_bytes = mesh.triangles.size() * sizeof(mesh.triangles[0]);
-  const double tri_floor = floorMs({bytesOf(patch.depth().data(), pixels)}, scratch, tri_bytes, 1);
-  const double tri2_ms = medianMs(kReps, [&] { triangulate(patch, mesh, connectivity, 2); });
-  const double tri_floor2 = floorMs({bytesOf(patch.depth().data(), pixels)}, scratch, tri_bytes, 2);
+  const double expand_floor =
+      floorMs({bytesOf(cells.codes.data(), code_bytes)}, scratch, tri_bytes, 1);
+  const double expand2_ms = medianMs(kReps, [&] { expand(cells, mesh, 2); });
   const OrganizedCloud cloud = organized(patch);
   const float angle_tolerance = float(std::atan(1.0 / connectivity.max_slope));
   Triangles pcl_triangles;
@@ -266,30 +273,44 @@ int run(const char* out_path) {
   const SetComparison sets =
       compareTriangles(mesh.triangles, pcl_triangles, patch, connectivity.max_slope);
   std::printf(
-      "triangulation: ours %.2f / %.2f ms (1 / 2 threads), floor %.2f / %.2f ms, PCL %.1f ms\n",
-      tri_ms, tri2_ms, tri_floor, tri_floor2, pcl_mesh_ms);
+      "triangulation into codes: ours %.2f / %.2f ms (1 / 2 threads), floor %.2f / %.2f ms, PCL "
+      "%.1f ms; expansion to %zu triangles %.2f / %.2f ms, floor %.2f ms\n",
+      tri_ms, tri2_ms, tri_floor, tri_floor2, pcl_mesh_ms, mesh.triangles.size(), expand_ms,
+      expand2_ms, expand_floor);
   const std::string tri_notes = format(
-      "%s; 1 thread; output reused (no allocation after the first patch); %zu triangles. PCL with "
-      "the equivalent cut: angle tolerance atan(1/max_slope) = %.2f deg, no distance tolerance, no "
-      "max edge length, viewpoint at the camera; PCL's diagonal rule is ours (smaller |dz|, a-d on "
-      "a tie) and so is its winding. %s",
-      input.c_str(), angle_tolerance * 180 / kPi, mesh.triangles.size(), kTriangulateSimd);
+      "%s; 1 thread; into cell codes (one byte per cell: which triangles, which diagonal), output "
+      "reused (no allocation after the first patch); %zu triangles. PCL with the equivalent cut: "
+      "angle tolerance atan(1/max_slope) = %.2f deg, no distance tolerance, no max edge length, "
+      "viewpoint at the camera; PCL's diagonal rule is ours (smaller |dz|, a-d on a tie) and so "
+      "is its winding; PCL writes its index list, which the codes replace. %s",
+      input.c_str(), mesh.triangles.size(), angle_tolerance * 180 / kPi, kTriangulateSimd);
   report.add({"triangulate", tri_ms, "ms", "PCL OrganizedFastMesh TRIANGLE_ADAPTIVE_CUT",
               pcl_mesh_ms, tri_notes});
   report.add({"triangulate_vs_floor", tri_ms, "ms", "memory floor", tri_floor,
-              format("read the depth (%.1f MB) and write the triangles (%.1f MB) once, 1 thread",
-                     patch.depth().bytes() / 1e6, tri_bytes / 1e6)});
+              format("read the depth (%.1f MB) and write one byte a cell (%.1f MB) once, 1 thread",
+                     patch.depth().bytes() / 1e6, code_bytes / 1e6)});
   report.add({"triangulate_2_threads", tri2_ms, "ms", "PCL OrganizedFastMesh TRIANGLE_ADAPTIVE_CUT",
               pcl_mesh_ms,
-              "ours on 2 threads (row bands: the triangles of the first band's rows counted first, "
-              "split over both threads, then each band writes its rows in place); PCL on 1 (it "
-              "has no parallel mesher); the mesh is the same"});
+              "ours on 2 threads (two row bands, each writing its rows' codes in place); PCL on 1 "
+              "(it has no parallel mesher); the codes are the same"});
   report.add({"triangulate_2_threads_vs_floor", tri2_ms, "ms", "memory floor, 2 threads",
               tri_floor2, "the same floor on 2 threads"});
   report.add({"triangulate_fresh_output", tri_fresh_ms, "ms",
               "PCL OrganizedFastMesh TRIANGLE_ADAPTIVE_CUT", pcl_mesh_ms,
-              "a new GridMesh per call, its allocation inside the clock (glibc hands freed memory "
-              "back, so first-touch page faults mostly are not)"});
+              "a new CellMesh per call, its allocation inside the clock"});
+  report.add({"triangulate_bytes", double(code_bytes), "bytes", "index list (GridMesh)",
+              double(tri_bytes),
+              format("the codes, one byte per cell, against the same %zu triangles as three 32-bit "
+                     "pixel indices each (%.2f bytes per pixel against %.2f)",
+                     mesh.triangles.size(), double(code_bytes) / double(pixels),
+                     double(tri_bytes) / double(pixels))});
+  report.add({"expand_index_list_vs_floor", expand_ms, "ms", "memory floor", expand_floor,
+              format("the codes expanded to the index list (GridMesh, reused), for a consumer that "
+                     "needs one; 1 thread; floor: read the codes and write the triangles (%.1f "
+                     "MB) once",
+                     tri_bytes / 1e6)});
+  report.add({"expand_index_list_2_threads", expand2_ms, "ms", "", std::nullopt,
+              "the same on 2 threads (the rows' triangle counts from the codes first)"});
   report.add(
       {"triangulate_triangles", double(mesh.triangles.size()), "triangles",
        "PCL OrganizedFastMesh TRIANGLE_ADAPTIVE_CUT", double(pcl_triangles.size()),
@@ -363,16 +384,16 @@ int run(const char* out_path) {
   report.add({"point_normals_2_threads_vs_floor", nrm2_ms, "ms", "memory floor, 2 threads",
               nrm_floor2, "the same floor on 2 threads"});
   std::vector<Eigen::Vector3f> tri_normals;
-  const double trin_ms = medianMs(kReps, [&] { tri_normals = triangleNormals(patch, mesh); });
+  const double trin_ms = medianMs(kReps, [&] { tri_normals = triangleNormals(patch, cells); });
   const std::size_t trin_out = tri_normals.size() * sizeof(tri_normals[0]);
-  const double trin_floor = floorMs(
-      {bytesOf(mesh.triangles.data(), mesh.triangles.size()), bytesOf(patch.depth().data(), pixels),
-       bytesOf(camera->rayX().data(), pixels), bytesOf(camera->rayY().data(), pixels)},
-      scratch, trin_out, 1);
+  const double trin_floor =
+      floorMs({bytesOf(cells.codes.data(), code_bytes), bytesOf(patch.depth().data(), pixels),
+               bytesOf(camera->rayX().data(), pixels), bytesOf(camera->rayY().data(), pixels)},
+              scratch, trin_out, 1);
   report.add(
       {"triangle_normals_vs_floor", trin_ms, "ms", "memory floor", trin_floor,
-       format("%zu triangles, 1 thread; floor: read the triangles, depth and rays, write the "
-              "normals (%.1f MB) once",
+       format("%zu triangles visited from the cell codes, 1 thread; floor: read the codes, depth "
+              "and rays, write the normals (%.1f MB) once",
               tri_normals.size(), trin_out / 1e6)});
 
   // ---- Nearest point: every valid point of the second view against the first ----
@@ -558,8 +579,9 @@ int run(const char* out_path) {
   const std::string part_input =
       format("input: the part scene, view 0 (e = %.3f), true depth from the simulator",
              part0.acquisitionRatio());
-  GridMesh part_mesh;
-  const double part_tri_ms = medianMs(kReps, [&] { triangulate(part0, part_mesh, connectivity); });
+  CellMesh part_cells;
+  const double part_tri_ms = medianMs(kReps, [&] { triangulate(part0, part_cells, connectivity); });
+  const GridMesh part_mesh = expand(part_cells);
   Triangles part_pcl;
   const double part_pcl_ms =
       pclOrganizedFastMesh(organized(part0), angle_tolerance, kPeerReps, part_pcl);
@@ -567,22 +589,24 @@ int run(const char* out_path) {
       compareTriangles(part_mesh.triangles, part_pcl, part0, connectivity.max_slope);
   report.add({"part_triangulate", part_tri_ms, "ms", "PCL OrganizedFastMesh TRIANGLE_ADAPTIVE_CUT",
               part_pcl_ms,
-              format("%s; 1 thread; %zu triangles: %zu equal to PCL's, %zu ours only, %zu PCL "
-                     "only, %zu of those with an edge within 25%% of the cut",
+              format("%s; 1 thread, into cell codes; %zu triangles: %zu equal to PCL's, %zu ours "
+                     "only, %zu PCL only, %zu of those with an edge within 25%% of the cut",
                      part_input.c_str(), part_mesh.triangles.size(), part_sets.equal,
                      part_sets.ours_only, part_sets.peer_only, part_sets.near_threshold)});
   const double part_tri2_ms =
-      medianMs(kReps, [&] { triangulate(part0, part_mesh, connectivity, 2); });
+      medianMs(kReps, [&] { triangulate(part0, part_cells, connectivity, 2); });
   report.add({"part_triangulate_2_threads", part_tri2_ms, "ms",
               "PCL OrganizedFastMesh TRIANGLE_ADAPTIVE_CUT", part_pcl_ms,
               part_input + "; ours on 2 threads, PCL on 1"});
-  const std::size_t part_tri_bytes = part_mesh.triangles.size() * sizeof(part_mesh.triangles[0]);
   report.add(
       {"part_triangulate_vs_floor", part_tri_ms, "ms", "memory floor",
-       floorMs({bytesOf(part0.depth().data(), part0.depth().size())}, scratch, part_tri_bytes, 1),
-       format("read the depth and write the triangles (%.1f MB, %.2f per pixel; the "
-              "sphere-on-plane's %.2f) once, 1 thread",
-              part_tri_bytes / 1e6, double(part_mesh.triangles.size()) / double(pixels),
+       floorMs({bytesOf(part0.depth().data(), part0.depth().size())}, scratch,
+               part_cells.codes.size(), 1),
+       format("read the depth and write one byte a cell (%.1f MB) once, 1 thread; the index list "
+              "would be %.1f MB (%.2f triangles per pixel; the sphere-on-plane's %.2f)",
+              part_cells.codes.size() / 1e6,
+              part_mesh.triangles.size() * sizeof(part_mesh.triangles[0]) / 1e6,
+              double(part_mesh.triangles.size()) / double(pixels),
               double(mesh.triangles.size()) / double(pixels))});
   NormalMap part_normals;
   const double part_nrm_ms =
