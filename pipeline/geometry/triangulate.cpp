@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <vector>
 
 #include "pipeline/core/error.h"
 #include "pipeline/internal/branchless.h"
@@ -28,14 +29,21 @@ inline std::int32_t cellCode(T a, T b, T c, T d, T row, T column, T diagonal) {
   return first | second << 1 | (use_ad & (first | second)) << 2;  // 0 when empty
 }
 
-// The codes of the cells between rows `top` and `bottom` (thresholds by value: they stay in
-// registers).
+// The codes of the cells between rows `top` and `bottom`, in 32-bit lanes (thresholds by value:
+// they stay in registers).
 GRIDSCAN_ROW_LOOP
 void cellCodes(const float* top, const float* bottom, int cells, float row, float column,
-               float diagonal, std::uint8_t* __restrict code) {
+               float diagonal, std::int32_t* __restrict code) {
   for (int u = 0; u < cells; ++u)
-    code[u] =
-        std::uint8_t(cellCode(top[u], top[u + 1], bottom[u], bottom[u + 1], row, column, diagonal));
+    code[u] = cellCode(top[u], top[u + 1], bottom[u], bottom[u + 1], row, column, diagonal);
+}
+
+// The codes narrowed to a byte each. A pass of its own over a row in L1: storing bytes from the
+// cell loop made it fill a 32-byte store from four 8-lane code vectors at once, which spilled
+// registers (336 instructions per 32 cells, 24% slower than the two passes, measured).
+GRIDSCAN_ROW_LOOP
+void narrow(const std::int32_t* code, int cells, std::uint8_t* __restrict out) {
+  for (int u = 0; u < cells; ++u) out[u] = std::uint8_t(code[u]);
 }
 
 }  // namespace
@@ -54,9 +62,12 @@ void triangulate(const DepthPatch& patch, CellMesh& mesh, const ConnectivityOpti
   std::uint8_t* codes = mesh.codes.data();
   const std::ptrdiff_t w = patch.width();
   detail::forRowBands(rows, threads, [&](int v_begin, int v_end) {
-    for (int v = v_begin; v < v_end; ++v)
+    std::vector<std::int32_t> row_codes(static_cast<std::size_t>(cells));
+    for (int v = v_begin; v < v_end; ++v) {
       cellCodes(depth + v * w, depth + (v + 1) * w, cells, t.row, t.column, t.diagonal,
-                codes + std::ptrdiff_t(v) * cells);
+                row_codes.data());
+      narrow(row_codes.data(), cells, codes + std::ptrdiff_t(v) * cells);
+    }
   });
 }
 
