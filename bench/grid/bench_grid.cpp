@@ -36,8 +36,9 @@ namespace {
 // which this CPU runs; both give bit-identical results (checked on all three operations).
 constexpr const char* kTriangulateSimd =
     "SIMD: the cell-code loop is auto-vectorised (8 cells per AVX2 instruction, branch-free "
-    "connectivity tests), one byte per cell written straight into the CellMesh's uninitialised "
-    "storage (no zero-fill); each row band writes its own rows, with no counting pass";
+    "connectivity tests) into a row of 32-bit codes in L1, narrowed to one byte per cell into the "
+    "CellMesh's uninitialised storage (no zero-fill); each row band writes its own rows, with no "
+    "counting pass";
 constexpr const char* kNormalsSimd =
     "SIMD: the row loop is auto-vectorised, 8 pixels per iteration in the AVX2 clone (135 "
     "instructions); selects are bit masks and 1/sqrt is 3 Newton steps, because GCC's default "
