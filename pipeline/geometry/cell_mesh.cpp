@@ -146,6 +146,7 @@ void expand(const CellMesh& cells, GridMesh& mesh, int threads) {
       row_start[std::size_t(v) + 1] = rowTriangles(row(v), columns);
   });
   for (std::size_t v = 1; v < row_start.size(); ++v) row_start[v] += row_start[v - 1];
+  if (row_start.back() == 0) return;  // no list to copy rows into (its data() may be null)
   // Sized to the count, uninitialised (grid_mesh.h): each row's triangles are copied in once.
   mesh.triangles.resize(row_start.back());
   Triangle* const out = mesh.triangles.data();
