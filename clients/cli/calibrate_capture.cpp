@@ -4,7 +4,7 @@
 // detected on its white frame at once and the capture's coverage said: poses good so far, the
 // ninths of the image without a corner, and the depths the corners spanned against the working
 // range. At the end session.json is written; a capture short of the solver's poses says how many
-// more it needs and where.
+// more it needs and where, and one with enough is solved when --out names a rig file.
 #include <algorithm>
 #include <charconv>
 #include <chrono>
@@ -19,6 +19,7 @@
 
 #include "calib/board_observation.h"
 #include "calib/rig_calibration.h"
+#include "clients/cli/calibrate_solve.h"
 #include "clients/cli/commands.h"
 #include "clients/cli/daemon_endpoint.h"
 #include "pipeline/core/error.h"
@@ -37,6 +38,7 @@ struct CaptureOptions {
   bool no_prompt = false;
   double stage_step_deg = 0;
   std::string range = "340:460";
+  fs::path out;  // empty: no solve at the end
   DaemonOptions daemon;
 };
 
@@ -201,7 +203,8 @@ class Capture {
                 views_.size(), good_.size());
     const int more = calib::kMinimumViews - int(good_.size());
     if (more <= 0) {
-      std::printf("enough good poses for gridscan calibrate solve %s\n", o_.session.c_str());
+      if (o_.out.empty())
+        std::printf("enough good poses for gridscan calibrate solve %s\n", o_.session.c_str());
       return true;
     }
     std::fprintf(
@@ -265,7 +268,12 @@ int runCapture(const CaptureOptions& o) {
     if (!o.no_prompt && !promptForPose(pose)) break;
     capture.pose(daemon, sequence, pose);
   }
-  return capture.finish() ? 0 : 1;
+  if (!capture.finish()) return 1;
+  if (!o.out.empty()) {
+    std::printf("solving %s\n", o.session.c_str());
+    solveSession({.session = o.session, .out = o.out});
+  }
+  return 0;
 }
 
 }  // namespace
@@ -296,6 +304,9 @@ void addCalibrateCaptureCommand(CLI::App& calibrate) {
       ->add_option("--range", options.range,
                    "The working depth range, near:far in mm, that the poses should cover")
       ->capture_default_str();
+  capture->add_option("-o,--out", options.out,
+                      "Solve the session at the end, when it has enough good poses, into this rig "
+                      "file, with calibrate solve's report and images beside it");
   addEndpointOptions(capture, options.daemon);
   capture->callback([] {
     if (const int status = runCapture(options); status != 0) throw CLI::RuntimeError(status);

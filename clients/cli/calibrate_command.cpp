@@ -13,6 +13,7 @@
 #include "calib/calibration_report.h"
 #include "calib/report_images.h"
 #include "calib/rig_calibration.h"
+#include "clients/cli/calibrate_solve.h"
 #include "clients/cli/commands.h"
 #include "pipeline/core/error.h"
 #include "pipeline/io/board_session_file.h"
@@ -20,16 +21,8 @@
 #include "pipeline/io/file_io.h"
 
 namespace gridscan::cli {
-namespace {
 
-struct SolveOptions {
-  std::filesystem::path session;
-  std::filesystem::path out = "rig.json";
-  double working_distance_mm = 0;
-  bool quiet = false;
-};
-
-void runSolve(const SolveOptions& o) {
+void solveSession(const SolveOptions& o) {
   const BoardSessionIndex index = readBoardSessionIndex(o.session);
   std::vector<calib::BoardObservation> views;
   int camera_width = 0, camera_height = 0, projector_width = 0, projector_height = 0;
@@ -86,8 +79,6 @@ void runSolve(const SolveOptions& o) {
               projector.c_str());
 }
 
-}  // namespace
-
 void addCalibrateCommand(CLI::App& app) {
   auto* calibrate = app.add_subcommand("calibrate", "Calibrate the rig from board views");
   calibrate->require_subcommand(1);
@@ -102,7 +93,7 @@ void addCalibrateCommand(CLI::App& app) {
                    "Where the depth uncertainty is evaluated (0: the median board distance)")
       ->check(CLI::NonNegativeNumber);
   solve->add_flag("--quiet", options.quiet, "No line per solver iteration");
-  solve->callback([] { runSolve(options); });
+  solve->callback([] { solveSession(options); });
   addCalibrateCaptureCommand(*calibrate);
 }
 

@@ -1,13 +1,16 @@
 // `gridscan calibrate capture` through gridscand on the simulated rig: the board-session scene's
 // 12 poses stand on the simulated stage's 12 positions, so `--stage-step 30` presents one pose a
-// scan. The capture writes a session that `gridscan calibrate solve` solves to within 3 reported
-// sigmas of the simulator's truth in every parameter the honesty test checks (tests/calib).
+// scan. The capture writes a session and, with --out, solves it as `gridscan calibrate solve` does,
+// to within 3 reported sigmas of the simulator's truth in every parameter the honesty test checks
+// (tests/calib).
 // A capture short of poses says how many more it needs and where; bad options are errors.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "pipeline/io/board_session_file.h"
 #include "pipeline/io/calibration_file.h"
@@ -26,12 +29,22 @@ namespace {
 const std::string kBoardScene = "scene = \"board-session:poses=12\"\n";
 
 // `gridscan calibrate capture` of `poses` poses into <dir>/session, one scene pose a stage
-// position.
-RunResult capturePoses(const Daemon& daemon, const std::filesystem::path& dir, int poses) {
-  return runGridscan(
-      {"calibrate", "capture", "--session", (dir / "session").string(), "--poses",
-       std::to_string(poses), "--no-prompt", "--stage-step", "30", "--endpoint", daemon.control()},
-      dir / "capture");
+// position, and `extra` options.
+RunResult capturePoses(const Daemon& daemon, const std::filesystem::path& dir, int poses,
+                       std::vector<std::string> extra = {}) {
+  std::vector<std::string> args = {"calibrate",
+                                   "capture",
+                                   "--session",
+                                   (dir / "session").string(),
+                                   "--poses",
+                                   std::to_string(poses),
+                                   "--no-prompt",
+                                   "--stage-step",
+                                   "30",
+                                   "--endpoint",
+                                   daemon.control()};
+  args.insert(args.end(), extra.begin(), extra.end());
+  return runGridscan(args, dir / "capture");
 }
 
 TEST(GridscandCalibrate, CaptureTwelvePosesThenSolveNearTheTruth) {
@@ -39,7 +52,7 @@ TEST(GridscandCalibrate, CaptureTwelvePosesThenSolveNearTheTruth) {
   Daemon daemon(dir, "", 0, true, false, "", kBoardScene);
   ASSERT_TRUE(daemon.ready());
   const auto session = dir / "session";
-  const RunResult capture = capturePoses(daemon, dir, 12);
+  const RunResult capture = capturePoses(daemon, dir, 12, {"-o", (dir / "rig.json").string()});
   std::printf("%s", capture.out.c_str());
   ASSERT_EQ(capture.status, 0) << capture.out << capture.err;
   EXPECT_CONTAINS(capture.out, "pose 12 (view_11): board found");
@@ -60,10 +73,9 @@ TEST(GridscandCalibrate, CaptureTwelvePosesThenSolveNearTheTruth) {
   client::Client client(daemon.control());
   EXPECT_TRUE(client.list().empty());
 
-  const RunResult solve = runGridscan(
-      {"calibrate", "solve", session.string(), "-o", (dir / "rig.json").string(), "--quiet"},
-      dir / "solve");
-  ASSERT_EQ(solve.status, 0) << solve.out << solve.err;
+  // Solved at the end, with calibrate solve's report and images.
+  EXPECT_CONTAINS(capture.out, "solving " + session.string());
+  EXPECT_TRUE(std::filesystem::exists(dir / "rig.json.report.txt"));
   for (const char* image : {".residuals.png", ".depth-sigma.png", ".camera-projection-sigma.png",
                             ".projector-projection-sigma.png"})
     EXPECT_TRUE(std::filesystem::exists(dir / (std::string("rig.json") + image))) << image;
@@ -83,7 +95,7 @@ TEST(GridscandCalibrate, AShortCaptureSaysHowManyMorePosesAndWhere) {
   Daemon daemon(dir, "", 0, true, false, "", kBoardScene);
   ASSERT_TRUE(daemon.ready());
   const auto session = dir / "session";
-  const RunResult capture = capturePoses(daemon, dir, 2);
+  const RunResult capture = capturePoses(daemon, dir, 2, {"-o", (dir / "rig.json").string()});
   EXPECT_EQ(capture.status, 1) << capture.out << capture.err;
   EXPECT_CONTAINS(capture.out, "good poses: 2 (the solver needs 6: 4 more)");
   EXPECT_CONTAINS(capture.out, "of the working range 340..460 mm");
@@ -93,8 +105,9 @@ TEST(GridscandCalibrate, AShortCaptureSaysHowManyMorePosesAndWhere) {
   EXPECT_CONTAINS(capture.err,
                   "placed where corners are missing (every ninth of the image has "
                   "corners; depth: not yet ");
-  // The short session is still written whole.
+  // The short session is still written whole, and not solved.
   EXPECT_EQ(readBoardSessionIndex(session).views.size(), 2u);
+  EXPECT_FALSE(std::filesystem::exists(dir / "rig.json"));
 
   // The same directory again is refused rather than mixed with the first capture.
   const RunResult again =
