@@ -158,9 +158,12 @@ TEST(GpioInput, EdgesPulledOnTheSimSideAreSeenWithTimestamps) {
 
 // The projector played from the simulator's side: a sampler on the trigger line answers each
 // pulse on the input line, as a projector's trigger out would, except pulse `drop` (-1: none).
+// Pulses of 10 ms: the sampler shares the guest's one vCPU with the test's other threads, and a
+// 2 ms pulse was once missed by it (a scheduler time slice), which is the sampler's miss, not the
+// backend's.
 std::vector<int> unansweredWith(int drop) {
   auto projector =
-      sim::openProjector(sim::uri(0, "?width=2ms&period=5ms&input=" + sim::chipName() + ":6"));
+      sim::openProjector(sim::uri(0, "?width=10ms&period=20ms&input=" + sim::chipName() + ":6"));
   sim::pull(6, false);
   projector->load(PatternSequence());
   const int n = projector->patternCount();
@@ -172,7 +175,7 @@ std::vector<int> unansweredWith(int drop) {
       if (answering) sim::pull(6, t.rising);
     });
     projector->start();
-    projector->run({2ms, 5ms});
+    projector->run({10ms, 20ms});
     projector->waitRun();
     const int answered = drop < 0 ? n : n - 1;
     EXPECT_TRUE(waitFor([&] {
