@@ -140,7 +140,6 @@ std::uint64_t ScanEngine::startScan(const ScanRequest& request) {
   job.record = request.record;
   job.start_deg = request.start_deg;
   job.scanner = scanner_;
-  job.sequence = rig_.sequence.text();
   if (job.views > 1 && !rig_.stage)
     throw Failure(protocol::code::kBadArgument,
                   "scan: " + std::to_string(job.views) +
@@ -162,7 +161,6 @@ std::uint64_t ScanEngine::startScan(const ScanRequest& request) {
       checkFitsProjector(*request.sequence, rig_.model);
       job.scanner = std::make_shared<acquisition::ViewScanner>(
           *rig_.projector, *rig_.camera, rig_.model, *request.sequence, scanOptions(config_));
-      job.sequence = request.sequence->text();
     } catch (const Error& e) {
       throw Failure(protocol::code::kBadArgument,
                     "scan: 'sequence' \"" + request.sequence->text() + "\": " + e.what());
@@ -173,7 +171,10 @@ std::uint64_t ScanEngine::startScan(const ScanRequest& request) {
     std::lock_guard lock(mutex_);
     checkIdle();
     id = job.scan_id = next_scan_id_++;
-    scan_ = ScanState{.id = id, .views = job.views, .record = job.record, .sequence = job.sequence};
+    scan_ = ScanState{.id = id,
+                      .views = job.views,
+                      .record = job.record,
+                      .sequence = job.scanner->decoder().sequence().text()};
     job_ = job;
     ++scans_;
   }

@@ -50,7 +50,6 @@ class ScanEngine final : public Scanner {
     int views = 1;
     double exposure_us = 0;
     bool record = false;
-    std::string sequence;  // its text form
     double start_deg = 0;
     // The scan's sequence on the rig: the config's (scanner_), or the one the scan asked for.
     std::shared_ptr<acquisition::ViewScanner> scanner;

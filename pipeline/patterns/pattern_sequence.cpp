@@ -275,7 +275,6 @@ PatternSequence::PatternSequence(PatternSpec spec) : spec_(std::move(spec)) {
   if (spec_.white) {
     PatternInfo white;
     white.kind = PatternKind::kWhite;
-    white.period = 0;
     patterns_.push_back(white);
   }
 }
