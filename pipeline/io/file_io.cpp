@@ -94,35 +94,75 @@ std::string readFile(const std::filesystem::path& path, std::uint64_t max_bytes,
   return bytes;
 }
 
+StagedStream::StagedStream(std::filesystem::path path) : path_(std::move(path)) {
+  temp_ = createBeside(path_, "create a temporary file beside it", [this](const fs::path& temp) {
+    fd_ = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    return fd_ < 0 ? errno : 0;
+  });
+}
+
+StagedStream::~StagedStream() {
+  if (fd_ >= 0) ::close(fd_);
+  if (!committed_) ::unlink(temp_.c_str());
+}
+
+void StagedStream::fail(const char* action, int error) {
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+  failErrno(path_.string(), action, error);
+}
+
+// Big enough that a write() call costs little against the bytes it moves.
+constexpr std::size_t kStreamBuffer = std::size_t(1) << 20;
+
+void StagedStream::write(std::span<const std::uint8_t> bytes) {
+  if (fd_ < 0) throw Error(path_.string() + ": written after it was finished");
+  if (buffer_.size() + bytes.size() < kStreamBuffer) {
+    buffer_.append(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+    return;
+  }
+  // A large piece goes straight to the file, not through the buffer.
+  drain();
+  put(bytes.data(), bytes.size());
+}
+
+void StagedStream::drain() {
+  put(buffer_.data(), buffer_.size());
+  buffer_.clear();
+}
+
+void StagedStream::put(const void* data, std::size_t size) {
+  const auto* p = static_cast<const std::uint8_t*>(data);
+  while (size > 0) {
+    const ssize_t put = ::write(fd_, p, size);
+    if (put < 0 && errno == EINTR) continue;
+    if (put < 0) fail("write", errno);
+    p += put;
+    size -= std::size_t(put);
+  }
+}
+
+void StagedStream::finish() {
+  if (fd_ < 0) return;
+  drain();
+  if (::fsync(fd_) != 0) fail("sync", errno);
+  const int closed = ::close(fd_);
+  fd_ = -1;
+  if (closed != 0) failErrno(path_.string(), "write", errno);
+}
+
+void StagedStream::commit() {
+  finish();
+  if (::rename(temp_.c_str(), path_.c_str()) != 0) failErrno(path_.string(), "replace", errno);
+  committed_ = true;
+  syncDirectory(directoryOf(path_));
+}
+
 StagedFile::StagedFile(std::filesystem::path path,
                        std::span<const std::span<const std::uint8_t>> parts)
-    : path_(std::move(path)) {
-  const std::string name = path_.string();
-  int fd = -1;
-  temp_ = createBeside(path_, "create a temporary file beside it", [&fd](const fs::path& temp) {
-    fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-    return fd < 0 ? errno : 0;
-  });
-  auto fail = [&](const char* action, int error) {
-    if (fd >= 0) ::close(fd);
-    ::unlink(temp_.c_str());
-    failErrno(name, action, error);
-  };
-  for (const std::span<const std::uint8_t> part : parts) {
-    const std::uint8_t* p = part.data();
-    std::size_t left = part.size();
-    while (left > 0) {
-      const ssize_t put = ::write(fd, p, left);
-      if (put < 0 && errno == EINTR) continue;
-      if (put < 0) fail("write", errno);
-      p += put;
-      left -= std::size_t(put);
-    }
-  }
-  if (::fsync(fd) != 0) fail("sync", errno);
-  const int closed = ::close(fd);
-  fd = -1;
-  if (closed != 0) fail("write", errno);
+    : stream_(std::move(path)) {
+  for (const std::span<const std::uint8_t> part : parts) stream_.write(part);
+  stream_.finish();
 }
 
 StagedFile::StagedFile(std::filesystem::path path, std::span<const std::uint8_t> bytes)
@@ -130,16 +170,6 @@ StagedFile::StagedFile(std::filesystem::path path, std::span<const std::uint8_t>
 
 StagedFile::StagedFile(std::filesystem::path path, std::string_view text)
     : StagedFile(std::move(path), asBytes(text)) {}
-
-StagedFile::~StagedFile() {
-  if (!committed_) ::unlink(temp_.c_str());
-}
-
-void StagedFile::commit() {
-  if (::rename(temp_.c_str(), path_.c_str()) != 0) failErrno(path_.string(), "replace", errno);
-  committed_ = true;
-  syncDirectory(directoryOf(path_));
-}
 
 void writeFileAtomically(const std::filesystem::path& path,
                          std::span<const std::span<const std::uint8_t>> parts) {

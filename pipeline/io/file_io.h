@@ -44,28 +44,48 @@ std::string readFile(const std::filesystem::path& path);
 std::string readFile(const std::filesystem::path& path, std::uint64_t max_bytes,
                      std::string_view kind);
 
-// A file written in full under a hidden temporary name beside `path` (.<name>.tmp-<pid>-<n>,
+// A file written piece by piece under a hidden temporary name beside `path` (.<name>.tmp-<pid>-<n>,
 // unique per process and call, in the same directory so that the rename stays on one file
-// system), then renamed over `path` by commit(): a reader sees the old file or the whole new one,
-// never part of one. The constructor writes the concatenation of `parts` and fsyncs it; commit()
-// renames and fsyncs the directory. Destroyed uncommitted (an exception, a failed commit), it
-// removes the temporary file and `path` stays as it was; so files that must change together are
-// all staged before the first commit.
+// system), for output too large to hold whole in memory (a merged mesh). write() buffers;
+// finish() writes the rest and fsyncs; commit() finishes if need be, renames over `path` and
+// fsyncs the directory: a reader sees the old file or the whole new one, never part of one.
+// Destroyed uncommitted (an exception, a failed commit), it removes the temporary file and `path`
+// stays as it was.
+class StagedStream {
+ public:
+  explicit StagedStream(std::filesystem::path path);
+  ~StagedStream();
+  StagedStream(const StagedStream&) = delete;
+  StagedStream& operator=(const StagedStream&) = delete;
+  void write(std::span<const std::uint8_t> bytes);
+  void write(std::string_view text) { write(asBytes(text)); }
+  void finish();
+  void commit();
+
+ private:
+  void drain();
+  void put(const void* data, std::size_t size);
+  [[noreturn]] void fail(const char* action, int error);
+
+  std::filesystem::path path_;
+  std::filesystem::path temp_;
+  int fd_ = -1;
+  std::string buffer_;
+  bool committed_ = false;
+};
+
+// A file written in full by the constructor (the concatenation of `parts`, fsynced) under a
+// StagedStream's temporary name, renamed over `path` by commit(); so files that must change
+// together are all staged before the first commit.
 class StagedFile {
  public:
   StagedFile(std::filesystem::path path, std::span<const std::span<const std::uint8_t>> parts);
   StagedFile(std::filesystem::path path, std::span<const std::uint8_t> bytes);
   StagedFile(std::filesystem::path path, std::string_view text);
-  ~StagedFile();
-  StagedFile(const StagedFile&) = delete;
-  StagedFile& operator=(const StagedFile&) = delete;
-
-  void commit();
+  void commit() { stream_.commit(); }
 
  private:
-  std::filesystem::path path_;
-  std::filesystem::path temp_;
-  bool committed_ = false;
+  StagedStream stream_;
 };
 
 // StagedFile(path, ...).commit(): the one-call atomic write, of parts, bytes or text.

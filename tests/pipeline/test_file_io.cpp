@@ -1,5 +1,6 @@
 // The atomic writer: a write that fails at any step leaves the target as it was and no temporary
-// file behind; staged files appear only on commit. Reading whole files with a size limit.
+// file behind; staged files and streams appear only on commit. Reading whole files with a size
+// limit.
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 
@@ -106,6 +107,36 @@ TEST_F(FileIo, StagedFilesAppearOnlyOnCommit) {
   }
   EXPECT_EQ(readFile(dir / "a"), "new a");
   EXPECT_EQ(names(), (std::vector<std::string>{"a", "b"}));
+}
+
+TEST_F(FileIo, AStreamIsWrittenPieceByPieceAndAppearsOnCommit) {
+  writeFileAtomically(dir / "mesh", "old");
+  std::string expected;
+  {
+    StagedStream stream(dir / "mesh");
+    // Small pieces through the buffer and a large one past it, more than the buffer in all.
+    for (int i = 0; i < 100000; ++i) {
+      const std::string piece = std::to_string(i) + ",";
+      stream.write(piece);
+      expected += piece;
+    }
+    const std::string large(3u << 20, 'x');
+    stream.write(large);
+    expected += large;
+    stream.write("end");
+    expected += "end";
+    EXPECT_EQ(readFile(dir / "mesh"), "old");
+    stream.commit();
+    EXPECT_THROW(stream.write("late"), Error);
+  }
+  EXPECT_EQ(readFile(dir / "mesh"), expected);
+  EXPECT_EQ(names(), (std::vector<std::string>{"mesh"}));
+  {
+    StagedStream abandoned(dir / "mesh");
+    abandoned.write("half a mesh");
+  }
+  EXPECT_EQ(readFile(dir / "mesh"), expected);
+  EXPECT_EQ(names(), (std::vector<std::string>{"mesh"}));
 }
 
 TEST_F(FileIo, StagingDirectoriesAreNewAndHidden) {

@@ -1,0 +1,93 @@
+#include "pipeline/merge/internal/triangle_crossing.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gridscan::detail {
+
+bool crossSurface(const CrossedSurface& surface, const Eigen::Vector3f& o, const Eigen::Vector3f& d,
+                  float z, const Eigen::Vector3f& normal, const SameSpot& spot, Crossing& out) {
+  const Eigen::Vector3f p = o + z * d;
+  if (!(p.z() > 0)) return false;
+  const DepthPatch& patch = *surface.patch;
+  const CameraIntrinsics& in = patch.camera().intrinsics();
+  const Eigen::Vector2d n(p.x() / p.z(), p.y() / p.z());
+  const Eigen::Vector2d distorted = in.distort(n);
+  const double pu = in.fx * distorted.x() + in.cx, pv = in.fy * distorted.y() + in.cy;
+  const int w = patch.width(), h = patch.height();
+  if (!(pu >= 0 && pu < w - 1 && pv >= 0 && pv < h - 1)) return false;
+  const int u0 = int(pu), v0 = int(pv);
+  // Far off axis a distortion polynomial turns back and maps points into the image that are not
+  // there: the cell's own ray must point where p is.
+  if (std::abs(patch.camera().rayX()(u0, v0) - n.x()) * in.fx +
+          std::abs(patch.camera().rayY()(u0, v0) - n.y()) * in.fy >
+      4)
+    return false;
+  const std::int32_t cell = v0 * (w - 1) + u0;
+  const std::uint8_t code = surface.cells->codes[std::size_t(cell)];
+  const double fu = pu - u0, fv = pv - v0;
+  // The triangle of the cell that holds (fu, fv), as corner offsets a = 0, b = 1, c = 2, d = 3
+  // (cell_mesh.h's corners and triangle order).
+  int corner[3];
+  bool first;
+  if (code & kDiagonalAD) {
+    first = fu >= fv;
+    if (first)
+      corner[0] = 0, corner[1] = 3, corner[2] = 1;
+    else
+      corner[0] = 0, corner[1] = 2, corner[2] = 3;
+  } else {
+    first = fu + fv <= 1;
+    if (first)
+      corner[0] = 0, corner[1] = 2, corner[2] = 1;
+    else
+      corner[0] = 1, corner[1] = 2, corner[2] = 3;
+  }
+  const std::uint8_t triangle = first ? kFirstTriangle : kSecondTriangle;
+  if (!(code & triangle)) return false;
+  Eigen::Vector3f vertex[3];
+  for (int k = 0; k < 3; ++k) {
+    const int u = u0 + (corner[k] & 1), v = v0 + (corner[k] >> 1);
+    vertex[k] = patch.point(u, v);
+    out.vertex[k] = v * w + u;
+  }
+  // Moller-Trumbore: o + t d = vertex 0 + b1 e1 + b2 e2.
+  const Eigen::Vector3f e1 = vertex[1] - vertex[0], e2 = vertex[2] - vertex[0];
+  const Eigen::Vector3f pvec = d.cross(e2);
+  const float det = e1.dot(pvec);
+  if (!(std::abs(det) > 0)) return false;
+  const Eigen::Vector3f tvec = o - vertex[0];
+  const float b1 = tvec.dot(pvec) / det;
+  const Eigen::Vector3f qvec = tvec.cross(e1);
+  const float b2 = d.dot(qvec) / det;
+  const float t = e2.dot(qvec) / det;
+  const float b0 = 1 - b1 - b2;
+  // The point projects into the triangle, but its distance from the surface moves the crossing a
+  // little: half a triangle outside is still this triangle's plane, farther is another's.
+  constexpr float kMargin = -0.5f;
+  if (!(b0 >= kMargin && b1 >= kMargin && b2 >= kMargin)) return false;
+  Eigen::Vector3f face = e1.cross(e2).normalized();
+  if (face.dot(vertex[0]) > 0) face = -face;
+  if (!(std::abs(t - z) * std::abs(d.dot(face)) <= spot.max_distance)) return false;
+  if (!std::isnan(normal.x())) {
+    if (!(normal.dot(face) >= spot.cos_max_angle)) return false;
+    // A triangle across a crease can lie flat to the point and still join two faces: its
+    // vertices' normals say so (a vertex without a normal says nothing).
+    const NormalMap& normals = *surface.normals;
+    for (int k = 0; k < 3; ++k) {
+      const auto i = std::size_t(out.vertex[k]);
+      if (Eigen::Vector3f(normals.x[i], normals.y[i], normals.z[i]).dot(normal) <
+          spot.cos_max_angle)
+        return false;
+    }
+  }
+  const float c0 = std::clamp(b0, 0.0f, 1.0f), c1 = std::clamp(b1, 0.0f, 1.0f),
+              c2 = std::clamp(b2, 0.0f, 1.0f), sum = c0 + c1 + c2;
+  out.depth = t;
+  out.barycentric[0] = c0 / sum, out.barycentric[1] = c1 / sum, out.barycentric[2] = c2 / sum;
+  out.cell = cell;
+  out.triangle = triangle;
+  return true;
+}
+
+}  // namespace gridscan::detail

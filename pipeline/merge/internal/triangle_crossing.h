@@ -1,0 +1,44 @@
+// Where a ray of one patch crosses another patch's surface, through the triangle of its cell mesh
+// that the ray's point projects into (paper 4.3's projection, at the triangle rather than the
+// nearest pixel). Internal to pipeline/merge: overlap removal and the merge share it.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+
+#include "pipeline/core/depth_patch.h"
+#include "pipeline/geometry/cell_mesh.h"
+#include "pipeline/geometry/normals.h"
+
+namespace gridscan::detail {
+
+// A patch as the crossing reads it. Borrowed: the three must outlive the surface and belong to one
+// patch (same size).
+struct CrossedSurface {
+  const DepthPatch* patch = nullptr;
+  const NormalMap* normals = nullptr;
+  const CellMesh* cells = nullptr;
+};
+
+struct Crossing {
+  float depth = 0;              // along the ray, in its own patch's depth (ray z = 1)
+  std::int32_t vertex[3] = {};  // the triangle's pixels, v * width + u
+  float barycentric[3] = {};    // of the crossing, clamped to the triangle and summing to 1
+  std::int32_t cell = 0;        // v * (width - 1) + u
+  std::uint8_t triangle = 0;    // kFirstTriangle or kSecondTriangle
+};
+
+// What makes a crossing the same spot as the ray's point.
+struct SameSpot {
+  float max_distance = 0;   // mm along the triangle's normal
+  float cos_max_angle = 0;  // least cosine between the point's normal and the triangle's and its
+                            // vertices' normals
+};
+
+// The ray o + z d (o and d in the surface's camera frame; d is the ray's own (x, y, 1) rotated)
+// at depth z, with unit normal `normal` (NaN when it has none: then no normal test), against
+// `surface`: true and `out` when it crosses the triangle that o + z d projects into within `spot`.
+bool crossSurface(const CrossedSurface& surface, const Eigen::Vector3f& o, const Eigen::Vector3f& d,
+                  float z, const Eigen::Vector3f& normal, const SameSpot& spot, Crossing& out);
+
+}  // namespace gridscan::detail
