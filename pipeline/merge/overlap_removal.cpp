@@ -19,16 +19,6 @@
 namespace gridscan {
 namespace {
 
-void validate(const OverlapOptions& options) {
-  if (!(options.max_distance > 0) || !std::isfinite(options.max_distance))
-    throw Error("overlap removal: max_distance must be a positive number of mm");
-  if (!(options.max_normal_angle_deg >= 0 && options.max_normal_angle_deg <= 180))
-    throw Error("overlap removal: max_normal_angle_deg must be 0 to 180");
-  if (!(options.connectivity.max_slope > 0))
-    throw Error("overlap removal: connectivity max_slope must be a positive number");
-  if (options.threads < 0) throw Error("overlap removal: threads must not be negative");
-}
-
 // What the matching reads of one patch, made once from its input data.
 struct PatchView {
   const DepthPatch* patch = nullptr;
@@ -72,9 +62,18 @@ Relative relative(const DepthPatch& j, const DepthPatch& i) {
   return {j_to_i.rotation.cast<float>(), j_to_i.translation.cast<float>()};
 }
 
-// Whether i's measurement beats j's point: a larger weight, or an equal one from an earlier patch.
+// Whether i's measurement beats j's point. Where two patches see a surface alike (a turntable's
+// table, every view at one elevation) their weights are equal but for rounding, and a plain
+// comparison would scatter the spot between them pixel by pixel, leaving neither a triangle. So
+// weights are compared in steps of a factor 2^(1/4), and within a step the earlier patch wins: a
+// total order still (a factor of tolerance without the steps would not be transitive, and three
+// patches could each beat the next and all keep the spot).
+int weightStep(float weight) {
+  return weight > 0 ? int(std::floor(4 * std::log2(weight))) : std::numeric_limits<int>::min();
+}
 bool beats(float weight_i, std::size_t i, float weight_j, std::size_t j) {
-  return weight_i > weight_j || (weight_i == weight_j && i < j);
+  const int step_i = weightStep(weight_i), step_j = weightStep(weight_j);
+  return step_i > step_j || (step_i == step_j && i < j);
 }
 
 // Patch i's measurement along one ray of patch j.
@@ -114,13 +113,13 @@ void forEachHit(std::span<const PatchView> views, std::span<const Relative> to, 
 }  // namespace
 
 OverlapReport removeOverlaps(std::span<DepthPatch> patches, const OverlapOptions& options) {
-  validate(options);
+  const detail::SameSpot spot =
+      detail::sameSpot("overlap removal", options.max_distance, options.max_normal_angle_deg,
+                       options.connectivity, options.threads);
   const std::size_t count = patches.size();
   std::vector<PatchView> views;
   views.reserve(count);
   for (const DepthPatch& patch : patches) views.push_back(viewOf(patch, options));
-  const detail::SameSpot spot{
-      options.max_distance, float(std::cos(options.max_normal_angle_deg * std::numbers::pi / 180))};
 
   // relatives[j][i]: patch j's frame in patch i's.
   std::vector<std::vector<Relative>> relatives(count, std::vector<Relative>(count));

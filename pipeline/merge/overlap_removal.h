@@ -15,8 +15,10 @@
 // phase noise goes as 1/B, and a surface seen obliquely is sampled sparsely and with mixed pixels.
 // A point without a normal (no connected neighbour) weighs 0. Then, on the input data, so that the
 // result does not depend on the order of the patches:
-//   1. p is masked when some patch i measures its spot with a larger weight (the interpolation of
-//      the triangle's vertex weights), or an equal one and i comes first;
+//   1. p is masked when some patch i measures its spot with a larger weight (the interpolation
+//      of the triangle's vertex weights), compared in steps of a factor 2^(1/4), or an equal one
+//      and i comes first: where patches see a surface alike, it stays whole in the first of them
+//      instead of scattering between them pixel by pixel;
 //   2. a masked p comes back when no vertex of the triangles that beat it stays: a spot that two
 //      patches each yield to the other stays in both, never in neither, so removal makes no hole;
 //   3. a kept p takes the weighted mean of its own depth and every patch's depth at p; a point

@@ -11,9 +11,7 @@
 #include "pipeline/core/error.h"
 #include "pipeline/geometry/nearest_point.h"
 #include "pipeline/merge/overlap_removal.h"
-#include "sim/rig_spec.h"
-#include "sim/scene/named_scenes.h"
-#include "sim/view_renderer.h"
+#include "tests/pipeline/part_views.h"
 
 namespace gridscan {
 namespace {
@@ -24,11 +22,7 @@ class OverlapRemoval : public ::testing::Test {
   // The truth depth of every view, cast once for the suite, and its overlaps removed on two
   // threads.
   static void SetUpTestSuite() {
-    const sim::RigSpec rig;
-    const sim::Scene part = sim::namedScene("part");
-    truth_ = new std::vector<DepthPatch>;
-    for (int view = 0; view < int(part.views.size()); ++view)
-      truth_->push_back(sim::ViewRenderer(rig, part, view).truth().depth);
+    truth_ = new std::vector<DepthPatch>(testing::partTruthViews());
     removed_ = new std::vector<DepthPatch>(*truth_);
     OverlapOptions options;
     options.threads = 2;
@@ -73,8 +67,8 @@ std::size_t pointsNearAnother(const std::vector<DepthPatch>& patches, float dist
   return near;
 }
 
-TEST_F(OverlapRemoval, RejectsBadOptionsAndChangesNothing) {
-  std::vector<DepthPatch> patches = *truth_;
+TEST(OverlapRemovalOptions, AreCheckedBeforeAnythingChanges) {
+  std::vector<DepthPatch> patches = testing::partTruthViews(2);
   const std::size_t before = validCount(patches);
   OverlapOptions bad;
   bad.max_distance = 0;
@@ -91,7 +85,7 @@ TEST_F(OverlapRemoval, RejectsBadOptionsAndChangesNothing) {
   EXPECT_EQ(validCount(patches), before);
 }
 
-TEST_F(OverlapRemoval, RemovesTheDoublesAndLeavesNoHole) {
+TEST_F(OverlapRemoval, RemovesTheDoublesLeavesNoHoleAndKeepsExactPointsOnTheSurface) {
   const std::vector<DepthPatch>& patches = *removed_;
   const std::vector<DepthPatch>& truth = *truth_;
   const OverlapReport& report = *report_;
@@ -143,10 +137,7 @@ TEST_F(OverlapRemoval, RemovesTheDoublesAndLeavesNoHole) {
   std::printf("masked points with no kept point near: %zu of %zu\n", uncovered, checked);
   EXPECT_EQ(checked, masked);
   EXPECT_EQ(uncovered, 0u);
-}
 
-TEST_F(OverlapRemoval, TheMeanOfExactPointsStaysOnTheSurface) {
-  const std::vector<DepthPatch>& patches = *removed_;
   // Noise-free, a point's mean is its own depth and the depths that other patches' triangles give
   // along its ray: those differ from the surface by the triangles' chord error, none on the part's
   // planes and s^2 / 8R on its holes' walls (a few micrometres at most for 0.2 to 0.5 mm sampling
@@ -172,8 +163,9 @@ TEST_F(OverlapRemoval, TheMeanOfExactPointsStaysOnTheSurface) {
   EXPECT_LT(over_10um, n / 1000);
 }
 
-TEST_F(OverlapRemoval, AveragingTakesTheNoiseDown) {
-  std::vector<DepthPatch> patches = *truth_;
+TEST(OverlapRemovalNoise, AveragingTakesItDown) {
+  const std::vector<DepthPatch> truth = testing::partTruthViews();
+  std::vector<DepthPatch> patches = truth;
   const float sigma = 0.02f;  // mm, about the decoder's floor on this rig
   std::mt19937 rng(7);
   std::normal_distribution<float> noise(0.0f, sigma);
@@ -192,9 +184,9 @@ TEST_F(OverlapRemoval, AveragingTakesTheNoiseDown) {
     for (std::size_t k = 0; k < patches[j].depth().size(); ++k) {
       const float z = patches[j].depth()[k];
       if (std::isnan(z) || z == noisy[j].depth()[k]) continue;
-      const double truth = (*truth_)[j].depth()[k];
-      before2 += std::pow(noisy[j].depth()[k] - truth, 2);
-      after2 += std::pow(z - truth, 2);
+      const double exact = truth[j].depth()[k];
+      before2 += std::pow(noisy[j].depth()[k] - exact, 2);
+      after2 += std::pow(z - exact, 2);
       ++n;
     }
   std::size_t averaged = 0;
@@ -207,9 +199,9 @@ TEST_F(OverlapRemoval, AveragingTakesTheNoiseDown) {
   EXPECT_LT(after, 0.8 * sigma);
 }
 
-TEST_F(OverlapRemoval, AnyThreadCountGivesTheSameDepths) {
+TEST(OverlapRemovalThreads, AnyCountGivesTheSameDepths) {
   // Two neighbouring views (cheaper than eight), on one thread and on three.
-  std::vector<DepthPatch> one((*truth_).begin(), (*truth_).begin() + 2), two = one;
+  std::vector<DepthPatch> one = testing::partTruthViews(2), two = one;
   OverlapOptions options;
   options.threads = 1;
   removeOverlaps(one, options);

@@ -2,8 +2,69 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
+#include <string>
+
+#include "pipeline/core/error.h"
 
 namespace gridscan::detail {
+
+SameSpot sameSpot(const char* what, float max_distance, float max_normal_angle_deg,
+                  const ConnectivityOptions& connectivity, int threads) {
+  const std::string name(what);
+  if (!(max_distance > 0) || !std::isfinite(max_distance))
+    throw Error(name + ": max_distance must be a positive number of mm");
+  if (!(max_normal_angle_deg >= 0 && max_normal_angle_deg <= 180))
+    throw Error(name + ": max_normal_angle_deg must be 0 to 180");
+  if (!(connectivity.max_slope > 0))
+    throw Error(name + ": connectivity max_slope must be a positive number");
+  if (threads < 0) throw Error(name + ": threads must not be negative");
+  return {max_distance, float(std::cos(max_normal_angle_deg * std::numbers::pi / 180))};
+}
+
+namespace {
+
+// The ray against one triangle (vertices in the surface's frame, out.vertex their pixels): the
+// crossing's depth and barycentric coordinates into `out` when it is the same spot.
+bool crossTriangle(const Eigen::Vector3f (&vertex)[3], const NormalMap& normals,
+                   const Eigen::Vector3f& o, const Eigen::Vector3f& d, float z,
+                   const Eigen::Vector3f& normal, const SameSpot& spot, Crossing& out) {
+  // Moller-Trumbore: o + t d = vertex 0 + b1 e1 + b2 e2.
+  const Eigen::Vector3f e1 = vertex[1] - vertex[0], e2 = vertex[2] - vertex[0];
+  const Eigen::Vector3f pvec = d.cross(e2);
+  const float det = e1.dot(pvec);
+  if (!(std::abs(det) > 0)) return false;
+  const Eigen::Vector3f tvec = o - vertex[0];
+  const float b1 = tvec.dot(pvec) / det;
+  const Eigen::Vector3f qvec = tvec.cross(e1);
+  const float b2 = d.dot(qvec) / det;
+  const float t = e2.dot(qvec) / det;
+  const float b0 = 1 - b1 - b2;
+  // The point projects into the cell, but its distance from the surface moves the crossing a
+  // little: half a triangle outside is still this triangle's plane, farther is another's.
+  constexpr float kMargin = -0.5f;
+  if (!(b0 >= kMargin && b1 >= kMargin && b2 >= kMargin)) return false;
+  Eigen::Vector3f face = e1.cross(e2).normalized();
+  if (face.dot(vertex[0]) > 0) face = -face;
+  if (!(std::abs(t - z) * std::abs(d.dot(face)) <= spot.max_distance)) return false;
+  if (!std::isnan(normal.x())) {
+    if (!(normal.dot(face) >= spot.cos_max_angle)) return false;
+    // A vertex without a normal says nothing.
+    for (int k = 0; k < 3 && spot.vertex_normals; ++k) {
+      const auto i = std::size_t(out.vertex[k]);
+      if (Eigen::Vector3f(normals.x[i], normals.y[i], normals.z[i]).dot(normal) <
+          spot.cos_max_angle)
+        return false;
+    }
+  }
+  const float c0 = std::clamp(b0, 0.0f, 1.0f), c1 = std::clamp(b1, 0.0f, 1.0f),
+              c2 = std::clamp(b2, 0.0f, 1.0f), sum = c0 + c1 + c2;
+  out.depth = t;
+  out.barycentric[0] = c0 / sum, out.barycentric[1] = c1 / sum, out.barycentric[2] = c2 / sum;
+  return true;
+}
+
+}  // namespace
 
 bool crossSurface(const CrossedSurface& surface, const Eigen::Vector3f& o, const Eigen::Vector3f& d,
                   float z, const Eigen::Vector3f& normal, const SameSpot& spot, Crossing& out) {
@@ -26,68 +87,30 @@ bool crossSurface(const CrossedSurface& surface, const Eigen::Vector3f& o, const
   const std::int32_t cell = v0 * (w - 1) + u0;
   const std::uint8_t code = surface.cells->codes[std::size_t(cell)];
   const double fu = pu - u0, fv = pv - v0;
-  // The triangle of the cell that holds (fu, fv), as corner offsets a = 0, b = 1, c = 2, d = 3
-  // (cell_mesh.h's corners and triangle order).
-  int corner[3];
-  bool first;
-  if (code & kDiagonalAD) {
-    first = fu >= fv;
-    if (first)
-      corner[0] = 0, corner[1] = 3, corner[2] = 1;
-    else
-      corner[0] = 0, corner[1] = 2, corner[2] = 3;
-  } else {
-    first = fu + fv <= 1;
-    if (first)
-      corner[0] = 0, corner[1] = 2, corner[2] = 1;
-    else
-      corner[0] = 1, corner[1] = 2, corner[2] = 3;
-  }
-  const std::uint8_t triangle = first ? kFirstTriangle : kSecondTriangle;
-  if (!(code & triangle)) return false;
-  Eigen::Vector3f vertex[3];
-  for (int k = 0; k < 3; ++k) {
-    const int u = u0 + (corner[k] & 1), v = v0 + (corner[k] >> 1);
-    vertex[k] = patch.point(u, v);
-    out.vertex[k] = v * w + u;
-  }
-  // Moller-Trumbore: o + t d = vertex 0 + b1 e1 + b2 e2.
-  const Eigen::Vector3f e1 = vertex[1] - vertex[0], e2 = vertex[2] - vertex[0];
-  const Eigen::Vector3f pvec = d.cross(e2);
-  const float det = e1.dot(pvec);
-  if (!(std::abs(det) > 0)) return false;
-  const Eigen::Vector3f tvec = o - vertex[0];
-  const float b1 = tvec.dot(pvec) / det;
-  const Eigen::Vector3f qvec = tvec.cross(e1);
-  const float b2 = d.dot(qvec) / det;
-  const float t = e2.dot(qvec) / det;
-  const float b0 = 1 - b1 - b2;
-  // The point projects into the triangle, but its distance from the surface moves the crossing a
-  // little: half a triangle outside is still this triangle's plane, farther is another's.
-  constexpr float kMargin = -0.5f;
-  if (!(b0 >= kMargin && b1 >= kMargin && b2 >= kMargin)) return false;
-  Eigen::Vector3f face = e1.cross(e2).normalized();
-  if (face.dot(vertex[0]) > 0) face = -face;
-  if (!(std::abs(t - z) * std::abs(d.dot(face)) <= spot.max_distance)) return false;
-  if (!std::isnan(normal.x())) {
-    if (!(normal.dot(face) >= spot.cos_max_angle)) return false;
-    // A triangle across a crease can lie flat to the point and still join two faces: its
-    // vertices' normals say so (a vertex without a normal says nothing).
-    const NormalMap& normals = *surface.normals;
+  // The triangle of the cell that holds (fu, fv) first, then the cell's other one: the point
+  // lies off the surface a little, and where the first is missing the other may hold it.
+  const bool ad = code & kDiagonalAD;
+  const bool first_holds = ad ? fu >= fv : fu + fv <= 1;
+  const std::uint8_t order[2] = {first_holds ? kFirstTriangle : kSecondTriangle,
+                                 first_holds ? kSecondTriangle : kFirstTriangle};
+  for (const std::uint8_t triangle : order) {
+    if (!(code & triangle)) continue;
+    // Corner offsets a = 0, b = 1, c = 2, d = 3 (cell_mesh.h's corners and triangle order).
+    static constexpr int kCorners[2][2][3] = {{{0, 2, 1}, {1, 2, 3}}, {{0, 3, 1}, {0, 2, 3}}};
+    const int* corner = kCorners[ad][triangle == kSecondTriangle];
+    Eigen::Vector3f vertex[3];
     for (int k = 0; k < 3; ++k) {
-      const auto i = std::size_t(out.vertex[k]);
-      if (Eigen::Vector3f(normals.x[i], normals.y[i], normals.z[i]).dot(normal) <
-          spot.cos_max_angle)
-        return false;
+      const int u = u0 + (corner[k] & 1), v = v0 + (corner[k] >> 1);
+      vertex[k] = patch.point(u, v);
+      out.vertex[k] = v * w + u;
+    }
+    if (crossTriangle(vertex, *surface.normals, o, d, z, normal, spot, out)) {
+      out.cell = cell;
+      out.triangle = triangle;
+      return true;
     }
   }
-  const float c0 = std::clamp(b0, 0.0f, 1.0f), c1 = std::clamp(b1, 0.0f, 1.0f),
-              c2 = std::clamp(b2, 0.0f, 1.0f), sum = c0 + c1 + c2;
-  out.depth = t;
-  out.barycentric[0] = c0 / sum, out.barycentric[1] = c1 / sum, out.barycentric[2] = c2 / sum;
-  out.cell = cell;
-  out.triangle = triangle;
-  return true;
+  return false;
 }
 
 }  // namespace gridscan::detail

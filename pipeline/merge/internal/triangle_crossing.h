@@ -8,6 +8,7 @@
 
 #include "pipeline/core/depth_patch.h"
 #include "pipeline/geometry/cell_mesh.h"
+#include "pipeline/geometry/connectivity.h"
 #include "pipeline/geometry/normals.h"
 
 namespace gridscan::detail {
@@ -31,9 +32,18 @@ struct Crossing {
 // What makes a crossing the same spot as the ray's point.
 struct SameSpot {
   float max_distance = 0;   // mm along the triangle's normal
-  float cos_max_angle = 0;  // least cosine between the point's normal and the triangle's and its
-                            // vertices' normals
+  float cos_max_angle = 0;  // least cosine between the point's normal and the triangle's
+  // Also between the point's normal and the triangle's vertices' normals: a triangle that
+  // bridges a crease lies flat to the point and still joins two faces, which an average must
+  // not take (overlap removal); for the merge's overlap of triangles it is still an overlap.
+  bool vertex_normals = true;
 };
+
+// The rule from options: throws gridscan::Error, the message beginning with `what`, unless
+// max_distance is a positive number of mm, the angle 0 to 180 degrees, max_slope positive and
+// threads not negative.
+SameSpot sameSpot(const char* what, float max_distance, float max_normal_angle_deg,
+                  const ConnectivityOptions& connectivity, int threads);
 
 // The ray o + z d (o and d in the surface's camera frame; d is the ray's own (x, y, 1) rotated)
 // at depth z, with unit normal `normal` (NaN when it has none: then no normal test), against
