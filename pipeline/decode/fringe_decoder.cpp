@@ -161,9 +161,8 @@ FringeDecoder::FringeDecoder(const RigModel& rig, const PatternSequence& sequenc
   }
   const AxisFrames& first = state_->axes.front();
   // The kernel always tests the depth.
-  state_->fast = options.require_depth && state_->axes.size() == 1 && first.gray.empty() &&
-                 first.unwrap.codec() == PatternCodec::kHeterodyne &&
-                 detail::kernelSupports(steps, first.unwrap.frequencies());
+  state_->fast = options.require_depth && state_->axes.size() == 1 &&
+                 detail::kernelSupports(first.unwrap.codec(), steps, first.unwrap.frequencies());
   state_->target = detail::resolveKernelTarget(options.target, "decode options: target");
 }
 
@@ -197,10 +196,9 @@ void FringeDecoder::State::decodeRowsFast(const std::vector<const Grid<T>*>& fra
                                           DecodeCounts* counts) const {
   const int width = patch.width();
   const AxisFrames& axis = axes.front();
-  const detail::KernelPlan f{&axis.unwrap.heterodynePlan(), &triangulation.constants(),
-                             triangulation.columnSteps(),   thresholds.mask,
-                             thresholds.extent_u,           sequence.spec().steps,
-                             axis.unwrap.frequencies()};
+  const detail::KernelPlan f{
+      &axis.unwrap,        &triangulation.constants(), triangulation.columnSteps(), thresholds.mask,
+      thresholds.extent_u, sequence.spec().steps,      axis.unwrap.frequencies()};
   const CameraModel& camera = *rig.camera;
   std::vector<const T*> samples;  // frequency-major, step order
   for (int v = v0; v < v1; ++v) {

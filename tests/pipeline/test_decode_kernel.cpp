@@ -159,6 +159,11 @@ TEST(DecodeKernel, MatchesTheRowPassesForEightBitsAndARowThatIsNotWholeVectors) 
   expectKernelMatchesRowPasses(rigOfWidth(1016, 8), "het:steps=4;periods=20,22,24");
 }
 
+TEST(DecodeKernel, MatchesTheRowPassesForNumberTheoretic) {
+  expectKernelMatchesRowPasses(rigOfWidth(1016, 8), "nt:steps=4;periods=9,11,13");
+  expectKernelMatchesRowPasses(rigOfWidth(1000, 12), "nt:steps=5;periods=31,32");
+}
+
 // Samples over the whole 8-bit range at the most frequencies the kernel takes, a third of them 0
 // and a third 255, so that many pixels reach |S| or |C| = 255: the integer sums must be the float
 // sums' to the bit there too. (Their largest possible values, A summed over 16 frames 4080 and B^2

@@ -51,20 +51,35 @@ HWY_INLINE HwyFloats loadFloats(const float* p) {
   return {hn::LoadU(FloatTag(), p)};
 }
 
+// A row is decoded a span of kSpan pixels at a time in two passes: the phase pass over every vector
+// (the sums, A, B and the peak, all that the masks need), then the unwrapping pass, which does the
+// atan2s, the codec's unwrapping and the triangulation for the vectors the masks leave a pixel in.
+// Split so, each pass is compiled once per step count or once per codec, not once per pair of
+// them; what the phase pass leaves for the other stays in L1.
+constexpr int kSpan = 128;     // pixels, a multiple of every target's lanes
+constexpr int kMaxGroups = 4;  // phase frequencies
+
+struct Span {
+  alignas(64) float s[kMaxGroups][kSpan];
+  alignas(64) float c[kMaxGroups][kSpan];
+  alignas(64) float a[kSpan];
+  alignas(64) float b[kSpan];
+  alignas(64) float peak[kSpan];
+  bool live[kSpan];  // per vector: a pixel the masks leave
+};
+
 // 8-bit frames in 4 steps, the usual case, in 32-bit integer lanes: S = I1 - I3 and C = I0 - I2
 // are differences of samples, A and B^2 sums of them and of their squares, all integers that the
 // lanes and float hold exactly (|S|, |C| <= 255, B^2 over four frequencies below 2^24), so these
 // are the float sums' values to the bit; (x * 0.25) * scale rounds as x * (0.25 * scale), 0.25
 // being a power of two. The integer adds and maxima replace a conversion of every sample to float.
-template <int F>
-HWY_INLINE void integerSums(const std::uint8_t* const* samples, int u, HwyFloats (&s)[F],
-                            HwyFloats (&c)[F], HwyFloats& a, HwyFloats& b, HwyFloats& peak) {
+HWY_INLINE void integerSums(const std::uint8_t* const* samples, int groups, int u, int o,
+                            Span& span, HwyFloats& a, HwyFloats& b, HwyFloats& peak) {
   const FloatTag d;
   const hn::RebindToSigned<FloatTag> di;
   const hn::Rebind<std::uint8_t, FloatTag> d8;
   auto total = hn::Zero(di), squares = hn::Zero(di), top = hn::Zero(di);
-#pragma GCC unroll 4
-  for (int k = 0; k < F; ++k) {
+  for (int k = 0; k < groups; ++k) {
     decltype(total) x[4];
 #pragma GCC unroll 4
     for (int n = 0; n < 4; ++n) x[n] = hn::PromoteTo(di, hn::LoadU(d8, samples[k * 4 + n] + u));
@@ -72,169 +87,204 @@ HWY_INLINE void integerSums(const std::uint8_t* const* samples, int u, HwyFloats
     total = hn::Add(total, hn::Add(hn::Add(x[0], x[1]), hn::Add(x[2], x[3])));
     squares = hn::Add(squares, hn::Add(hn::Mul(sk, sk), hn::Mul(ck, ck)));
     top = hn::Max(top, hn::Max(hn::Max(x[0], x[1]), hn::Max(x[2], x[3])));
-    s[k] = hn::ConvertTo(d, sk);
-    c[k] = hn::ConvertTo(d, ck);
+    hn::Store(hn::ConvertTo(d, sk), d, span.s[k] + o);
+    hn::Store(hn::ConvertTo(d, ck), d, span.c[k] + o);
   }
-  const float quarter_scale = 0.25f * (1.0f / float(F));
+  const float quarter_scale = 0.25f * (1.0f / float(groups));
   a = HwyFloats(hn::ConvertTo(d, total)) * quarter_scale;
   b = sqrtValue(HwyFloats(hn::ConvertTo(d, squares)) * quarter_scale);
   peak = hn::ConvertTo(d, top);
 }
 
+// The phase pass over `vectors` vectors from u: S and C of each of the `groups` phase frequencies
+// (samples[k * N + n]: frequency k, step n), A, B and the peak into `span`, and which vectors the
+// masks leave a pixel in. The expressions are the row passes' (phase_pixel.inc), in their order.
+template <int N, typename T>
+void phaseSpan(const KernelPlan& f, const T* const* samples, int u, int vectors, Span& span) {
+  const int lanes = int(hn::Lanes(FloatTag()));
+  const int groups = f.frequencies;
+  const float scale = 1.0f / float(groups);
+  for (int i = 0; i < vectors; ++i, u += lanes) {
+    const int o = i * lanes;
+    HwyFloats a, b, peak;
+    if constexpr (N == 4 && sizeof(T) == 1) {
+      integerSums(samples, groups, u, o, span, a, b, peak);
+    } else {
+      HwyFloats background, modulation;
+      for (int k = 0; k < groups; ++k) {
+        HwyFloats x[N], s, c, sum;
+#pragma GCC unroll 8
+        for (int n = 0; n < N; ++n) x[n] = loadSamples(samples[k * N + n] + u);
+        phaseSums<N>([&](int n) HWY_ATTR { return x[n]; }, s, c, sum, peak);
+        addModulation(s, c, sum, 1.0f / N, background, modulation);
+        hn::Store(s.v, FloatTag(), span.s[k] + o);
+        hn::Store(c.v, FloatTag(), span.c[k] + o);
+      }
+      a = background * scale;
+      b = sqrtValue(modulation * scale);
+    }
+    hn::Store(a.v, FloatTag(), span.a + o);
+    hn::Store(b.v, FloatTag(), span.b + o);
+    hn::Store(peak.v, FloatTag(), span.peak + o);
+    span.live[i] = anySet(HwyFloats() < unmaskedFlag(f.mask, a, b, peak));
+  }
+}
+
 // Adds the pixels of the lanes `in_row` per DecodeStatus to counts[status], by the tests and in
 // the order of FringeDecoder's last pass: each count is of a union of masks less the union before.
-// cu and z are NaN when the lanes are masked; z is the in-range depth. kWhole: every lane is in
-// the row, and in_row goes unused.
-template <bool kWhole>
+// `undecoded`: the lanes whose coordinate is NaN; z is the in-range depth, NaN where masked.
 HWY_INLINE void countStatus(const KernelPlan& f, HwyMask in_row, HwyFloats a, HwyFloats b,
-                            HwyFloats peak, HwyFloats cu, HwyFloats z, std::size_t* counts) {
-  const auto lanes = [&](HwyMask m) HWY_ATTR {
-    if constexpr (kWhole)
-      return m;
-    else
-      return in_row & m;
-  };
-  const HwyMask saturated = lanes(peak >= splatFloats(f.mask.saturation));
-  const HwyMask dark = saturated | lanes(a < splatFloats(f.mask.dark));
-  const HwyMask masked = dark | lanes(b < splatFloats(f.mask.modulation));
-  const HwyMask inconsistent = masked | lanes(isNaN(cu));
-  const HwyMask invalid = inconsistent | lanes(isNaN(z));
+                            HwyFloats peak, HwyMask undecoded, HwyFloats z, std::size_t* counts) {
+  const HwyMask saturated = in_row & (peak >= splatFloats(f.mask.saturation));
+  const HwyMask dark = saturated | (in_row & (a < splatFloats(f.mask.dark)));
+  const HwyMask masked = dark | (in_row & (b < splatFloats(f.mask.modulation)));
+  const HwyMask inconsistent = masked | (in_row & undecoded);
+  const HwyMask invalid = inconsistent | (in_row & isNaN(z));
   const std::size_t n[5] = {countSet(saturated), countSet(dark), countSet(masked),
                             countSet(inconsistent), countSet(invalid)};
-  counts[std::size_t(DecodeStatus::kValid)] +=
-      (kWhole ? hn::Lanes(FloatTag()) : countSet(in_row)) - n[4];
+  counts[std::size_t(DecodeStatus::kValid)] += countSet(in_row) - n[4];
   counts[1] += n[0];
   for (std::size_t k = 1; k < 5; ++k) counts[k + 1] += n[k] - n[k - 1];
 }
 
-// One vector of pixels from u: every expression is the row passes' own (phase_shift.h,
-// temporal_unwrap.h, projector_triangulation.h through the *.inc files, and FringeDecoder's last
-// pass), in their order. `counts`, when not null, gets the lanes `in_row` per status (kWhole: all).
-template <int N, int F, bool kWhole, typename T>
-HWY_INLINE void decodeBlock(const KernelPlan& f, const T* const* samples, int u, const float* rx,
-                            const float* ry, float* depth, float* texture, float* confidence,
-                            HwyMask in_row, std::size_t* counts) {
-  HwyFloats s[F], c[F], a, b, peak;
-  if constexpr (N == 4 && sizeof(T) == 1) {
-    integerSums<F>(samples, u, s, c, a, b, peak);
-  } else {
-    const float scale = 1.0f / float(F);
-    HwyFloats background, modulation;
+// The projector coordinate of a vector by the codec, from the phase pass's S and C.
+template <PatternCodec kCodec, int F>
+HWY_INLINE HwyFloats coordinate(const KernelPlan& f, const Span& span, int o) {
+  HwyFloats phase[F];
 #pragma GCC unroll 4
-    for (int k = 0; k < F; ++k) {
-      HwyFloats x[N], sum;
-#pragma GCC unroll 8
-      for (int n = 0; n < N; ++n) x[n] = loadSamples(samples[k * N + n] + u);
-      phaseSums<N>([&](int n) HWY_ATTR { return x[n]; }, s[k], c[k], sum, peak);
-      addModulation(s[k], c[k], sum, 1.0f / N, background, modulation);
-    }
-    a = background * scale;
-    b = sqrtValue(modulation * scale);
-  }
-  const HwyFloats zero{}, nan = splatFloats(std::numeric_limits<float>::quiet_NaN());
-  const HwyFloats unmasked = unmaskedFlag(f.mask, a, b, peak);
-  HwyFloats z = nan, cu = nan;
-  if (anySet(zero < unmasked)) {
-    HwyFloats phase[F];
-#pragma GCC unroll 4
-    for (int k = 0; k < F; ++k) phase[k] = atan2Approx(s[k], c[k]);
-    cu = heterodynePixel<F>(*f.plan, phase);
-    const HwyFloats column =
-        columnPixel(*f.triangulation, loadFloats(rx), loadFloats(ry), cu, f.newton_steps);
-    // The last pass's depth > 0 is columnPixel's own: its depth is positive or NaN.
-    const HwyFloats in_range = ifLessEqual(
-        splatFloats(-0.5f), cu, ifLessEqual(cu, splatFloats(f.extent_u - 0.5f), column, nan), nan);
-    z = ifLess(zero, unmasked, in_range, nan);
-  }
-  if (counts) countStatus<kWhole>(f, in_row, a, b, peak, cu, z, counts);
-  hn::StoreU(z.v, FloatTag(), depth);
-  hn::StoreU(a.v, FloatTag(), texture);
-  hn::StoreU(b.v, FloatTag(), confidence);
+  for (int k = 0; k < F; ++k)
+    phase[k] = atan2Approx(loadFloats(span.s[k] + o), loadFloats(span.c[k] + o));
+  if constexpr (kCodec == PatternCodec::kHeterodyne)
+    return heterodynePixel<F>(f.unwrap->heterodynePlan(), phase);
+  else
+    return numberTheoreticPixel<F>(f.unwrap->numberTheoreticPlan(), phase);
 }
 
-template <typename T, int N, int F>
-void rowOf(const KernelPlan& f, const T* const* samples, const float* rx, const float* ry,
-           int width, float* depth, float* texture, float* confidence, std::size_t* counts) {
+// The unwrapping pass over the phase pass's `vectors` vectors: depth, texture and confidence from
+// u; `counts`, when not null, gets the lanes `in_row` of each vector per status. Every expression
+// is the row passes' own (temporal_unwrap.h, projector_triangulation.h through the *.inc files,
+// and FringeDecoder's last pass), in their order.
+template <PatternCodec kCodec, int F>
+void unwrapSpan(const KernelPlan& f, const Span& span, int vectors, const float* rx,
+                const float* ry, float* depth, float* texture, float* confidence, int in_row_lanes,
+                std::size_t* counts) {
   const int lanes = int(hn::Lanes(FloatTag()));
-  const HwyMask all = firstLanes(lanes);
-  // Counted here, in registers, and added once.
-  std::size_t row_counts[6] = {};
-  std::size_t* const tally = counts ? row_counts : nullptr;
-  const auto add = [&] {
-    if (counts)
-      for (int k = 0; k < 6; ++k) counts[k] += row_counts[k];
-  };
-  int u = 0;
-  for (; u + lanes <= width; u += lanes)
-    decodeBlock<N, F, true>(f, samples, u, rx + u, ry + u, depth + u, texture + u, confidence + u,
-                            all, tally);
-  if (u >= width) return add();
-  // The last pixels through copies a vector long, zero beyond the row (dark, so without depth).
-  constexpr int kMaxLanes = int(HWY_LANES(float));
-  const int n = std::min(width - u, kMaxLanes);  // less than a vector, as GCC cannot tell
-  T staged[N * F][kMaxLanes] = {};
-  const T* rows[N * F];
-  for (int i = 0; i < N * F; ++i) {
-    std::copy_n(samples[i] + u, n, staged[i]);
-    rows[i] = staged[i];
-  }
-  float x[kMaxLanes] = {}, y[kMaxLanes] = {}, d[kMaxLanes], t[kMaxLanes], c[kMaxLanes];
-  std::copy_n(rx + u, n, x);
-  std::copy_n(ry + u, n, y);
-  decodeBlock<N, F, false>(f, rows, 0, x, y, d, t, c, firstLanes(n), tally);
-  std::copy_n(d, n, depth + u);
-  std::copy_n(t, n, texture + u);
-  std::copy_n(c, n, confidence + u);
-  add();
-}
-
-template <typename T>
-using RowFunction = void (*)(const KernelPlan&, const T* const*, const float*, const float*, int,
-                             float*, float*, float*, std::size_t*);
-
-template <typename T, int N>
-RowFunction<T> rowOfSteps(int frequencies) {
-  switch (frequencies) {
-    case 2:
-      return &rowOf<T, N, 2>;
-    case 3:
-      return &rowOf<T, N, 3>;
-    default:
-      return &rowOf<T, N, 4>;
+  const HwyMask in_row = firstLanes(in_row_lanes);
+  const HwyFloats zero{}, nan = splatFloats(std::numeric_limits<float>::quiet_NaN());
+  for (int i = 0; i < vectors; ++i) {
+    const int o = i * lanes;
+    const HwyFloats a = loadFloats(span.a + o), b = loadFloats(span.b + o);
+    const HwyFloats peak = loadFloats(span.peak + o);
+    HwyFloats z = nan, cu = nan;
+    if (span.live[i]) {
+      cu = coordinate<kCodec, F>(f, span, o);
+      const HwyFloats column =
+          columnPixel(*f.triangulation, loadFloats(rx + o), loadFloats(ry + o), cu, f.newton_steps);
+      // The last pass's depth > 0 is columnPixel's own: its depth is positive or NaN.
+      const HwyFloats in_range =
+          ifLessEqual(splatFloats(-0.5f), cu,
+                      ifLessEqual(cu, splatFloats(f.extent_u - 0.5f), column, nan), nan);
+      z = ifLess(zero, unmaskedFlag(f.mask, a, b, peak), in_range, nan);
+    }
+    if (counts) countStatus(f, in_row, a, b, peak, isNaN(cu), z, counts);
+    hn::StoreU(z.v, FloatTag(), depth + o);
+    hn::StoreU(a.v, FloatTag(), texture + o);
+    hn::StoreU(b.v, FloatTag(), confidence + o);
   }
 }
 
 template <typename T>
-RowFunction<T> rowFunction(int steps, int frequencies) {
+using PhaseFunction = void (*)(const KernelPlan&, const T* const*, int, int, Span&);
+using UnwrapFunction = void (*)(const KernelPlan&, const Span&, int, const float*, const float*,
+                                float*, float*, float*, int, std::size_t*);
+
+template <typename T>
+PhaseFunction<T> phaseFunction(int steps) {
   switch (steps) {
     case 3:
-      return rowOfSteps<T, 3>(frequencies);
+      return &phaseSpan<3, T>;
     case 4:
-      return rowOfSteps<T, 4>(frequencies);
+      return &phaseSpan<4, T>;
     case 5:
-      return rowOfSteps<T, 5>(frequencies);
+      return &phaseSpan<5, T>;
     case 6:
-      return rowOfSteps<T, 6>(frequencies);
+      return &phaseSpan<6, T>;
     case 7:
-      return rowOfSteps<T, 7>(frequencies);
+      return &phaseSpan<7, T>;
     default:
-      return rowOfSteps<T, 8>(frequencies);
+      return &phaseSpan<8, T>;
   }
+}
+
+template <PatternCodec kCodec>
+UnwrapFunction unwrapOfCodec(int frequencies) {
+  switch (frequencies) {
+    case 2:
+      return &unwrapSpan<kCodec, 2>;
+    case 3:
+      return &unwrapSpan<kCodec, 3>;
+    default:
+      return &unwrapSpan<kCodec, 4>;
+  }
+}
+
+UnwrapFunction unwrapFunction(const KernelPlan& f) {
+  return f.unwrap->codec() == PatternCodec::kHeterodyne
+             ? unwrapOfCodec<PatternCodec::kHeterodyne>(f.frequencies)
+             : unwrapOfCodec<PatternCodec::kNumberTheoretic>(f.frequencies);
+}
+
+template <typename T>
+void decodeRow(const KernelPlan& f, const T* const* samples, const float* rx, const float* ry,
+               int width, float* depth, float* texture, float* confidence, std::size_t* counts) {
+  const PhaseFunction<T> phase = phaseFunction<T>(f.steps);
+  const UnwrapFunction unwrap = unwrapFunction(f);
+  const int lanes = int(hn::Lanes(FloatTag()));
+  // Counted here and added once.
+  std::size_t row_counts[6] = {};
+  std::size_t* const tally = counts ? row_counts : nullptr;
+  Span span;
+  const int whole = width - width % lanes;
+  for (int u = 0; u < whole; u += kSpan) {
+    const int vectors = std::min(kSpan, whole - u) / lanes;
+    phase(f, samples, u, vectors, span);
+    unwrap(f, span, vectors, rx + u, ry + u, depth + u, texture + u, confidence + u, lanes, tally);
+  }
+  if (whole < width) {
+    // The last pixels through copies a vector long, zero beyond the row (dark, so without depth).
+    constexpr int kMaxLanes = int(HWY_LANES(float));
+    const int n = std::min(width - whole, kMaxLanes);  // less than a vector, as GCC cannot tell
+    const int rows = f.steps * f.frequencies;
+    T staged[kMaxFusedSteps * kMaxGroups][kMaxLanes] = {};
+    const T* staged_rows[kMaxFusedSteps * kMaxGroups];
+    for (int i = 0; i < rows; ++i) {
+      std::copy_n(samples[i] + whole, n, staged[i]);
+      staged_rows[i] = staged[i];
+    }
+    float x[kMaxLanes] = {}, y[kMaxLanes] = {}, d[kMaxLanes], t[kMaxLanes], c[kMaxLanes];
+    std::copy_n(rx + whole, n, x);
+    std::copy_n(ry + whole, n, y);
+    phase(f, staged_rows, 0, 1, span);
+    unwrap(f, span, 1, x, y, d, t, c, n, tally);
+    std::copy_n(d, n, depth + whole);
+    std::copy_n(t, n, texture + whole);
+    std::copy_n(c, n, confidence + whole);
+  }
+  if (counts)
+    for (int k = 0; k < 6; ++k) counts[k] += row_counts[k];
 }
 
 #pragma GCC diagnostic pop
 
 void Row8(const KernelPlan& f, const std::uint8_t* const* samples, const float* rx, const float* ry,
           int width, float* depth, float* texture, float* confidence, std::size_t* counts) {
-  rowFunction<std::uint8_t>(f.steps, f.frequencies)(f, samples, rx, ry, width, depth, texture,
-                                                    confidence, counts);
+  decodeRow(f, samples, rx, ry, width, depth, texture, confidence, counts);
 }
 
 void Row16(const KernelPlan& f, const std::uint16_t* const* samples, const float* rx,
            const float* ry, int width, float* depth, float* texture, float* confidence,
            std::size_t* counts) {
-  rowFunction<std::uint16_t>(f.steps, f.frequencies)(f, samples, rx, ry, width, depth, texture,
-                                                     confidence, counts);
+  decodeRow(f, samples, rx, ry, width, depth, texture, confidence, counts);
 }
 
 std::int64_t Target() {
@@ -290,8 +340,9 @@ std::string joinedNames(const std::vector<std::int64_t>& list) {
 
 }  // namespace
 
-bool kernelSupports(int steps, int frequencies) {
-  return steps >= 3 && steps <= kMaxFusedSteps && frequencies >= 2 && frequencies <= 4;
+bool kernelSupports(PatternCodec codec, int steps, int frequencies) {
+  return codec != PatternCodec::kGrayPhase && steps >= 3 && steps <= kMaxFusedSteps &&
+         frequencies >= 2 && frequencies <= 4;
 }
 
 std::vector<std::string> compiledKernelTargets() {

@@ -1,8 +1,8 @@
-// The decoder's one-pass kernel (internal to pipeline/decode), one Highway source for every SIMD
-// target, chosen at run time: heterodyne unwrapping of vertical fringes, 3 to 8 steps at 2 to 4
-// frequencies, 8- or 16-bit samples. A camera row's frame rows go straight to the patch's depth,
-// texture and confidence rows, through the per-pixel templates that the row passes use
-// (*.inc), so it gives their results. docs/decoding.md says how it works.
+// The decoder's kernel (internal to pipeline/decode), one Highway source for every SIMD target,
+// chosen at run time: heterodyne and number-theoretic unwrapping of vertical fringes, 3 to 8 steps
+// at 2 to 4 frequencies, 8- or 16-bit samples. A camera row's frame rows go straight to the
+// patch's depth, texture and confidence rows, through the per-pixel templates that the row passes
+// use (*.inc), so it gives their results. docs/decoding.md says how it works.
 #pragma once
 
 #include <cstddef>
@@ -20,7 +20,7 @@ namespace gridscan::detail {
 // What a row needs besides its samples; the pointers are borrowed from the decoder, which outlives
 // the calls.
 struct KernelPlan {
-  const HeterodynePlan* plan;
+  const TemporalUnwrap* unwrap;
   const ProjectorTriangulation::Constants* triangulation;
   int newton_steps;  // ProjectorTriangulation::columnSteps()
   MaskThresholds mask;
@@ -28,8 +28,8 @@ struct KernelPlan {
   int steps, frequencies;
 };
 
-// Whether the kernel takes N steps at F frequencies.
-bool kernelSupports(int steps, int frequencies);
+// Whether the kernel takes the codec with N steps at F frequencies.
+bool kernelSupports(PatternCodec codec, int steps, int frequencies);
 
 // A kernel target: its index in the dispatch tables, or kBestTarget for Highway's own choice.
 constexpr int kBestTarget = -1;
@@ -47,8 +47,8 @@ std::string kernelTargetName(int target);
 // One camera row of `width` pixels: `samples` holds its F * N frame rows (frequency-major, step
 // order), `rx` and `ry` the row of the camera's ray table; writes depth (mm, NaN where the pixel
 // has none), texture (A) and confidence (B) for every pixel, and when `counts` is not null adds
-// the row's pixels per DecodeStatus to counts[status]. Call only when
-// kernelSupports(f.steps, f.frequencies).
+// the row's pixels per DecodeStatus to counts[status]. Call only when kernelSupports(the codec,
+// f.steps, f.frequencies).
 void kernelRow(int target, const KernelPlan& f, const std::uint8_t* const* samples, const float* rx,
                const float* ry, int width, float* depth, float* texture, float* confidence,
                std::size_t* counts);

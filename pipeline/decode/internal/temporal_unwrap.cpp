@@ -47,33 +47,10 @@ GRIDSCAN_DECODE_INLINE void numberTheoretic(const NumberTheoreticPlan& p,
                                             const float* const* phases, int u0, Count n,
                                             float* __restrict out) {
   for (int u = u0; u < u0 + n; ++u) {
-    float x[F];
+    float phase[F];
 #pragma GCC unroll 8
-    for (int i = 0; i < F; ++i) {
-      const float f = cycles(phases[i][u]);
-      x[i] = p.period[i] * (f < 0 ? f + 1 : f);
-    }
-    float c = x[0];
-    bool ok = true;
-#pragma GCC unroll 8
-    for (int i = 1; i < F; ++i) {
-      const float d = x[i] - c, rounded = roundNearest(d);
-      ok &= std::fabs(d - rounded) <= p.order_tolerance;
-      float index = rounded + p.modulus[i];
-      index = index > 0 ? index : 0;  // NaN goes to 0 too; `ok` is false for it already
-      index = index < p.table_last[i] ? index : p.table_last[i];
-      c += p.modulus[i] * p.table[i][int(index)];
-    }
-    c = c > p.wrap_above ? c - p.range : c;
-    float mean = 0, unwrapped[F];
-#pragma GCC unroll 8
-    for (int i = 0; i < F; ++i) {
-      unwrapped[i] = x[i] + p.period[i] * roundNearest((c - x[i]) * p.inverse_period[i]);
-      mean += p.weight[i] * unwrapped[i];
-    }
-#pragma GCC unroll 8
-    for (int i = 0; i < F; ++i) ok &= std::fabs(unwrapped[i] - mean) <= p.tolerance[i];
-    out[u] = ok ? mean : kNaN;
+    for (int i = 0; i < F; ++i) phase[i] = phases[i][u];
+    out[u] = numberTheoreticPixel<F>(p, phase);
   }
 }
 
@@ -207,21 +184,15 @@ TemporalUnwrap::TemporalUnwrap(const PatternSequence& sequence, PatternAxis axis
     return;
   }
   if (codec_ != PatternCodec::kNumberTheoretic) return;
-  // Step i joins period P_i to the modulus M of the periods before it. For every integer
-  // coordinate c in [0, M P_i) the difference (c mod P_i) - (c mod M) is a distinct integer in
-  // (-M, P_i) for coprime M and P_i, which gives floor(c / M).
+  // Step i joins period P_i to the modulus M of the periods before it (numberTheoreticPixel).
   NumberTheoreticPlan& plan = number_theoretic_;
-  order_tables_.resize(periods_.size());
   long modulus = long(periods_[0]);
   for (std::size_t i = 1; i < periods_.size(); ++i) {
     const long p = long(periods_[i]);
-    std::vector<float>& table = order_tables_[i];
-    table.assign(std::size_t(modulus + p), std::numeric_limits<float>::quiet_NaN());
-    for (long c = 0; c < modulus * p; ++c)
-      table[std::size_t(c % p - c % modulus + modulus)] = float(c / modulus);
+    long inverse = 1;
+    while (inverse * modulus % p != 1) ++inverse;  // coprime: one of 1..p-1 (p >= 2)
     plan.modulus[i] = float(modulus);
-    plan.table[i] = table.data();
-    plan.table_last[i] = float(table.size() - 1);
+    plan.inverse_modulus[i] = float(inverse);
     modulus *= p;
   }
   double total = 0;

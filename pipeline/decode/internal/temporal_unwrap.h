@@ -27,11 +27,12 @@ struct HeterodynePlan {
   float top_shift = 0;
 };
 
+// Step i (i >= 1) joins period i to the modulus M, the product of the periods before it;
+// inverse_modulus is M^-1 mod P_i.
 struct NumberTheoreticPlan {
-  std::array<float, kMaxFrequencies> period{}, inverse_period{}, weight{}, tolerance{}, modulus{};
-  std::array<const float*, kMaxFrequencies> table{};  // step i's order table (i >= 1)
-  std::array<float, kMaxFrequencies> table_last{};    // its last index
-  float range = 0;                                    // product of all periods
+  std::array<float, kMaxFrequencies> period{}, inverse_period{}, weight{}, tolerance{}, modulus{},
+      inverse_modulus{};
+  float range = 0;       // product of all periods
   float wrap_above = 0;  // coordinates above this are below zero by one range
   float order_tolerance = 0;
 };
@@ -47,12 +48,6 @@ class TemporalUnwrap {
   // the fringe positions must lie within this many projector pixels of an integer.
   TemporalUnwrap(const PatternSequence& sequence, PatternAxis axis, float max_period_residual,
                  float max_order_residual);
-  // number_theoretic_ points into order_tables_: a move keeps the tables, a copy would not.
-  TemporalUnwrap(TemporalUnwrap&&) noexcept = default;
-  TemporalUnwrap& operator=(TemporalUnwrap&&) noexcept = default;
-  TemporalUnwrap(const TemporalUnwrap&) = delete;
-  TemporalUnwrap& operator=(const TemporalUnwrap&) = delete;
-
   // Heterodyne and number-theoretic: `phases` holds the axis' F wrapped-phase rows (in
   // [-pi, pi], the sequence's order); writes the coordinate to `coordinate`, NaN in the chunks
   // `live` marks dead (see simd.h; nullptr: none is).
@@ -72,6 +67,7 @@ class TemporalUnwrap {
 
   PatternCodec codec() const { return codec_; }
   const HeterodynePlan& heterodynePlan() const { return heterodyne_; }
+  const NumberTheoreticPlan& numberTheoreticPlan() const { return number_theoretic_; }
   int frequencies() const { return int(periods_.size()); }
   int grayBits() const { return gray_bits_; }
 
@@ -84,9 +80,6 @@ class TemporalUnwrap {
   int gray_bits_ = 0;
   HeterodynePlan heterodyne_;
   NumberTheoreticPlan number_theoretic_;
-  // Number-theoretic: for step i (1..F-1), the fringe order table indexed by the rounded
-  // difference plus the modulus so far; number_theoretic_ points into them.
-  std::vector<std::vector<float>> order_tables_;
 };
 
 }  // namespace gridscan::detail

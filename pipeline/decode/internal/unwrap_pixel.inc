@@ -1,8 +1,8 @@
-// Heterodyne unwrapping of one pixel (or of a vector of pixels): for V = float where
-// temporal_unwrap.h includes this into namespace gridscan::detail (the row passes), and for V =
-// HwyFloats where decode_kernel.cpp includes it into each Highway target's namespace. A template
-// defined outside a target's namespace is not compiled for that target, and GCC inlines none of its
-// code into one; hence no include guard.
+// Heterodyne and number-theoretic unwrapping of one pixel (or of a vector of pixels): for V =
+// float where temporal_unwrap.h includes this into namespace gridscan::detail (the row passes),
+// and for V = HwyFloats where decode_kernel.cpp includes it into each Highway target's namespace.
+// A template defined outside a target's namespace is not compiled for that target, and GCC
+// inlines none of its code into one; hence no include guard.
 
 // Fraction of a cycle in [-0.5, 0.5] from a phase in [-pi, pi], of one pixel or of a vector.
 template <typename V>
@@ -46,4 +46,46 @@ GRIDSCAN_DECODE_INLINE V heterodynePixel(const HeterodynePlan& p, const V (&phas
     estimate = mean;
   }
   return select(ok, estimate, splat<V>(std::numeric_limits<float>::quiet_NaN()));
+}
+
+// The number-theoretic coordinate of one pixel, or of a vector, from its F wrapped phases in
+// [-pi, pi]; NaN where the orders disagree. Step i joins period P_i to the modulus M of the
+// periods before it: the rounded difference d of the fringe positions x_i - c is congruent to
+// k M mod P_i, k the order of c in M (Chinese remainder), so k = d M^-1 mod P_i, computed rather
+// than looked up: the same integers as a table indexed by d, without a gather, exact in float
+// while the range (the product of the periods) is below 2^22, as the coordinates need anyway.
+template <int F, typename V>
+GRIDSCAN_DECODE_INLINE V numberTheoreticPixel(const NumberTheoreticPlan& p, const V (&phase)[F]) {
+  const V zero{}, nan = splat<V>(std::numeric_limits<float>::quiet_NaN());
+  V x[F];
+#pragma GCC unroll 8
+  for (int i = 0; i < F; ++i) {
+    const V f = cycles(phase[i]);
+    x[i] = p.period[i] * ifLess(f, zero, f + 1, f);
+  }
+  V c = x[0];
+  MaskOf<V> ok = V{} == V{};
+#pragma GCC unroll 8
+  for (int i = 1; i < F; ++i) {
+    const float period = p.period[i];
+    const V d = x[i] - c, rounded = roundNearest(d);
+    ok = ok & (absValue(d - rounded) <= splat<V>(p.order_tolerance));
+    // d lies in (-M, P_i) for every coordinate; a rounded d of P_i or more (x_i a hair below P_i
+    // read as P_i) is taken as P_i - 1, and one of -M or less (or NaN) has no order.
+    const V product = smaller(rounded, splat<V>(period - 1)) * p.inverse_modulus[i];
+    // product mod P_i, by a rounding that is half a unit from a tie for every integer product.
+    const V order =
+        product - period * roundNearest((product - 0.5f * (period - 1)) * p.inverse_period[i]);
+    c += p.modulus[i] * ifLess(splat<V>(-p.modulus[i]), rounded, order, nan);
+  }
+  c = ifLess(splat<V>(p.wrap_above), c, c - p.range, c);
+  V mean{}, unwrapped[F];
+#pragma GCC unroll 8
+  for (int i = 0; i < F; ++i) {
+    unwrapped[i] = x[i] + p.period[i] * roundNearest((c - x[i]) * p.inverse_period[i]);
+    mean += p.weight[i] * unwrapped[i];
+  }
+#pragma GCC unroll 8
+  for (int i = 0; i < F; ++i) ok = ok & (absValue(unwrapped[i] - mean) <= splat<V>(p.tolerance[i]));
+  return select(ok, mean, nan);
 }
