@@ -62,7 +62,7 @@ struct RowBuffers {
   std::vector<std::vector<float>> coordinate;
   std::vector<float> peak;
   std::vector<float> gray_background, gray_modulation;  // this row's A and B for the Gray frames
-  std::vector<std::int32_t> gray_scratch;
+  std::vector<float> gray_scratch;
   std::vector<DecodeStatus> status;  // when no DecodeMaps takes it
   std::vector<std::uint8_t> live;    // per chunk: has a pixel the masks leave (simd.h)
 };
@@ -162,7 +162,7 @@ FringeDecoder::FringeDecoder(const RigModel& rig, const PatternSequence& sequenc
   const AxisFrames& first = state_->axes.front();
   // The kernel always tests the depth.
   state_->fast = options.require_depth && state_->axes.size() == 1 &&
-                 detail::kernelSupports(first.unwrap.codec(), steps, first.unwrap.frequencies());
+                 detail::kernelSupports(first.unwrap, steps);
   state_->target = detail::resolveKernelTarget(options.target, "decode options: target");
 }
 
@@ -196,15 +196,21 @@ void FringeDecoder::State::decodeRowsFast(const std::vector<const Grid<T>*>& fra
                                           DecodeCounts* counts) const {
   const int width = patch.width();
   const AxisFrames& axis = axes.front();
-  const detail::KernelPlan f{
-      &axis.unwrap,        &triangulation.constants(), triangulation.columnSteps(), thresholds.mask,
-      thresholds.extent_u, sequence.spec().steps,      axis.unwrap.frequencies()};
+  const detail::KernelPlan f{&axis.unwrap,
+                             &triangulation.constants(),
+                             triangulation.columnSteps(),
+                             thresholds.mask,
+                             thresholds.extent_u,
+                             sequence.spec().steps,
+                             axis.unwrap.frequencies(),
+                             int(axis.gray.size())};
   const CameraModel& camera = *rig.camera;
-  std::vector<const T*> samples;  // frequency-major, step order
+  std::vector<const T*> samples;  // phase frequency-major, step order, then Gray
   for (int v = v0; v < v1; ++v) {
     samples.clear();
     for (const std::vector<int>& steps : axis.phase)
       for (int k : steps) samples.push_back(frames[std::size_t(k)]->row(v));
+    for (int k : axis.gray) samples.push_back(frames[std::size_t(k)]->row(v));
     detail::kernelRow(target, f, samples.data(), camera.rayX().row(v), camera.rayY().row(v), width,
                       patch.depth().row(v), patch.texture()->row(v), patch.confidence()->row(v),
                       counts ? counts->pixels.data() : nullptr);

@@ -164,6 +164,11 @@ TEST(DecodeKernel, MatchesTheRowPassesForNumberTheoretic) {
   expectKernelMatchesRowPasses(rigOfWidth(1000, 12), "nt:steps=5;periods=31,32");
 }
 
+TEST(DecodeKernel, MatchesTheRowPassesForGrayCode) {
+  expectKernelMatchesRowPasses(rigOfWidth(1016, 8), "gray:steps=4;periods=16");
+  expectKernelMatchesRowPasses(rigOfWidth(1000, 12), "gray:steps=3;periods=24");
+}
+
 // Samples over the whole 8-bit range at the most frequencies the kernel takes, a third of them 0
 // and a third 255, so that many pixels reach |S| or |C| = 255: the integer sums must be the float
 // sums' to the bit there too. (Their largest possible values, A summed over 16 frames 4080 and B^2

@@ -56,12 +56,12 @@ HWY_INLINE HwyFloats loadFloats(const float* p) {
 // atan2s, the codec's unwrapping and the triangulation for the vectors the masks leave a pixel in.
 // Split so, each pass is compiled once per step count or once per codec, not once per pair of
 // them; what the phase pass leaves for the other stays in L1.
-constexpr int kSpan = 128;     // pixels, a multiple of every target's lanes
-constexpr int kMaxGroups = 4;  // phase frequencies
+constexpr int kSpan = 128;  // pixels, a multiple of every target's lanes
+constexpr int kMaxRows = kMaxFusedSteps * kMaxKernelGroups + kMaxKernelGrayBits + 1;
 
 struct Span {
-  alignas(64) float s[kMaxGroups][kSpan];
-  alignas(64) float c[kMaxGroups][kSpan];
+  alignas(64) float s[kMaxKernelGroups][kSpan];
+  alignas(64) float c[kMaxKernelGroups][kSpan];
   alignas(64) float a[kSpan];
   alignas(64) float b[kSpan];
   alignas(64) float peak[kSpan];
@@ -97,12 +97,14 @@ HWY_INLINE void integerSums(const std::uint8_t* const* samples, int groups, int 
 }
 
 // The phase pass over `vectors` vectors from u: S and C of each of the `groups` phase frequencies
-// (samples[k * N + n]: frequency k, step n), A, B and the peak into `span`, and which vectors the
-// masks leave a pixel in. The expressions are the row passes' (phase_pixel.inc), in their order.
+// (samples[k * N + n]: frequency k, step n), A, B and the peak (of the Gray frames after them
+// too) into `span`, and which vectors the masks leave a pixel in. The expressions are the row
+// passes' (phase_pixel.inc), in their order.
 template <int N, typename T>
 void phaseSpan(const KernelPlan& f, const T* const* samples, int u, int vectors, Span& span) {
   const int lanes = int(hn::Lanes(FloatTag()));
   const int groups = f.frequencies;
+  const T* const* gray = samples + N * groups;
   const float scale = 1.0f / float(groups);
   for (int i = 0; i < vectors; ++i, u += lanes) {
     const int o = i * lanes;
@@ -122,6 +124,10 @@ void phaseSpan(const KernelPlan& f, const T* const* samples, int u, int vectors,
       }
       a = background * scale;
       b = sqrtValue(modulation * scale);
+    }
+    for (int k = 0; k < f.gray_frames; ++k) {
+      const HwyFloats x = loadSamples(gray[k] + u);
+      peak = ifLess(x, peak, peak, x);
     }
     hn::Store(a.v, FloatTag(), span.a + o);
     hn::Store(b.v, FloatTag(), span.b + o);
@@ -147,37 +153,48 @@ HWY_INLINE void countStatus(const KernelPlan& f, HwyMask in_row, HwyFloats a, Hw
   for (std::size_t k = 1; k < 5; ++k) counts[k + 1] += n[k] - n[k - 1];
 }
 
-// The projector coordinate of a vector by the codec, from the phase pass's S and C.
-template <PatternCodec kCodec, int F>
-HWY_INLINE HwyFloats coordinate(const KernelPlan& f, const Span& span, int o) {
+// The projector coordinate of a vector by the codec, from the phase pass's S and C at o and, for
+// the Gray code, the Gray frames' samples at u, thresholded against the vector's A and B.
+template <PatternCodec kCodec, int F, typename T>
+HWY_INLINE HwyFloats coordinate(const KernelPlan& f, const Span& span, int o, const T* const* gray,
+                                int u, HwyFloats a, HwyFloats b) {
   HwyFloats phase[F];
 #pragma GCC unroll 4
   for (int k = 0; k < F; ++k)
     phase[k] = atan2Approx(loadFloats(span.s[k] + o), loadFloats(span.c[k] + o));
-  if constexpr (kCodec == PatternCodec::kHeterodyne)
+  if constexpr (kCodec == PatternCodec::kHeterodyne) {
     return heterodynePixel<F>(f.unwrap->heterodynePlan(), phase);
-  else
+  } else if constexpr (kCodec == PatternCodec::kNumberTheoretic) {
     return numberTheoreticPixel<F>(f.unwrap->numberTheoreticPlan(), phase);
+  } else {
+    const int bits = f.unwrap->grayBits();
+    HwyFloats order, binary, unclear;
+    for (int k = 0; k < bits; ++k)
+      addGrayBit(loadSamples(gray[k] + u), a, b, order, binary, unclear);
+    return grayPixel(f.unwrap->periods()[0], phase[0], loadSamples(gray[bits] + u), a, b, order,
+                     binary, unclear);
+  }
 }
 
-// The unwrapping pass over the phase pass's `vectors` vectors: depth, texture and confidence from
-// u; `counts`, when not null, gets the lanes `in_row` of each vector per status. Every expression
+// The unwrapping pass over the phase pass's `vectors` vectors from u: depth, texture and
+// confidence (rx, ry and the outputs start at u; `gray`, the Gray frame rows, at 0); `counts`,
+// when not null, gets the first `in_row_lanes` lanes of each vector per status. Every expression
 // is the row passes' own (temporal_unwrap.h, projector_triangulation.h through the *.inc files,
 // and FringeDecoder's last pass), in their order.
-template <PatternCodec kCodec, int F>
-void unwrapSpan(const KernelPlan& f, const Span& span, int vectors, const float* rx,
-                const float* ry, float* depth, float* texture, float* confidence, int in_row_lanes,
-                std::size_t* counts) {
+template <PatternCodec kCodec, int F, typename T>
+void unwrapSpan(const KernelPlan& f, const Span& span, const T* const* gray, int u, int vectors,
+                const float* rx, const float* ry, float* depth, float* texture, float* confidence,
+                int in_row_lanes, std::size_t* counts) {
   const int lanes = int(hn::Lanes(FloatTag()));
   const HwyMask in_row = firstLanes(in_row_lanes);
   const HwyFloats zero{}, nan = splatFloats(std::numeric_limits<float>::quiet_NaN());
-  for (int i = 0; i < vectors; ++i) {
+  for (int i = 0; i < vectors; ++i, u += lanes) {
     const int o = i * lanes;
     const HwyFloats a = loadFloats(span.a + o), b = loadFloats(span.b + o);
     const HwyFloats peak = loadFloats(span.peak + o);
     HwyFloats z = nan, cu = nan;
     if (span.live[i]) {
-      cu = coordinate<kCodec, F>(f, span, o);
+      cu = coordinate<kCodec, F>(f, span, o, gray, u, a, b);
       const HwyFloats column =
           columnPixel(*f.triangulation, loadFloats(rx + o), loadFloats(ry + o), cu, f.newton_steps);
       // The last pass's depth > 0 is columnPixel's own: its depth is positive or NaN.
@@ -195,8 +212,10 @@ void unwrapSpan(const KernelPlan& f, const Span& span, int vectors, const float*
 
 template <typename T>
 using PhaseFunction = void (*)(const KernelPlan&, const T* const*, int, int, Span&);
-using UnwrapFunction = void (*)(const KernelPlan&, const Span&, int, const float*, const float*,
-                                float*, float*, float*, int, std::size_t*);
+template <typename T>
+using UnwrapFunction = void (*)(const KernelPlan&, const Span&, const T* const*, int, int,
+                                const float*, const float*, float*, float*, float*, int,
+                                std::size_t*);
 
 template <typename T>
 PhaseFunction<T> phaseFunction(int steps) {
@@ -216,29 +235,36 @@ PhaseFunction<T> phaseFunction(int steps) {
   }
 }
 
-template <PatternCodec kCodec>
-UnwrapFunction unwrapOfCodec(int frequencies) {
+template <PatternCodec kCodec, typename T>
+UnwrapFunction<T> unwrapOfCodec(int frequencies) {
   switch (frequencies) {
     case 2:
-      return &unwrapSpan<kCodec, 2>;
+      return &unwrapSpan<kCodec, 2, T>;
     case 3:
-      return &unwrapSpan<kCodec, 3>;
+      return &unwrapSpan<kCodec, 3, T>;
     default:
-      return &unwrapSpan<kCodec, 4>;
+      return &unwrapSpan<kCodec, 4, T>;
   }
 }
 
-UnwrapFunction unwrapFunction(const KernelPlan& f) {
-  return f.unwrap->codec() == PatternCodec::kHeterodyne
-             ? unwrapOfCodec<PatternCodec::kHeterodyne>(f.frequencies)
-             : unwrapOfCodec<PatternCodec::kNumberTheoretic>(f.frequencies);
+template <typename T>
+UnwrapFunction<T> unwrapFunction(const KernelPlan& f) {
+  switch (f.unwrap->codec()) {
+    case PatternCodec::kHeterodyne:
+      return unwrapOfCodec<PatternCodec::kHeterodyne, T>(f.frequencies);
+    case PatternCodec::kNumberTheoretic:
+      return unwrapOfCodec<PatternCodec::kNumberTheoretic, T>(f.frequencies);
+    default:
+      return &unwrapSpan<PatternCodec::kGrayPhase, 1, T>;
+  }
 }
 
 template <typename T>
 void decodeRow(const KernelPlan& f, const T* const* samples, const float* rx, const float* ry,
                int width, float* depth, float* texture, float* confidence, std::size_t* counts) {
   const PhaseFunction<T> phase = phaseFunction<T>(f.steps);
-  const UnwrapFunction unwrap = unwrapFunction(f);
+  const UnwrapFunction<T> unwrap = unwrapFunction<T>(f);
+  const int phase_rows = f.steps * f.frequencies;
   const int lanes = int(hn::Lanes(FloatTag()));
   // Counted here and added once.
   std::size_t row_counts[6] = {};
@@ -248,15 +274,16 @@ void decodeRow(const KernelPlan& f, const T* const* samples, const float* rx, co
   for (int u = 0; u < whole; u += kSpan) {
     const int vectors = std::min(kSpan, whole - u) / lanes;
     phase(f, samples, u, vectors, span);
-    unwrap(f, span, vectors, rx + u, ry + u, depth + u, texture + u, confidence + u, lanes, tally);
+    unwrap(f, span, samples + phase_rows, u, vectors, rx + u, ry + u, depth + u, texture + u,
+           confidence + u, lanes, tally);
   }
   if (whole < width) {
     // The last pixels through copies a vector long, zero beyond the row (dark, so without depth).
     constexpr int kMaxLanes = int(HWY_LANES(float));
     const int n = std::min(width - whole, kMaxLanes);  // less than a vector, as GCC cannot tell
-    const int rows = f.steps * f.frequencies;
-    T staged[kMaxFusedSteps * kMaxGroups][kMaxLanes] = {};
-    const T* staged_rows[kMaxFusedSteps * kMaxGroups];
+    const int rows = phase_rows + f.gray_frames;
+    T staged[kMaxRows][kMaxLanes] = {};
+    const T* staged_rows[kMaxRows];
     for (int i = 0; i < rows; ++i) {
       std::copy_n(samples[i] + whole, n, staged[i]);
       staged_rows[i] = staged[i];
@@ -265,7 +292,7 @@ void decodeRow(const KernelPlan& f, const T* const* samples, const float* rx, co
     std::copy_n(rx + whole, n, x);
     std::copy_n(ry + whole, n, y);
     phase(f, staged_rows, 0, 1, span);
-    unwrap(f, span, 1, x, y, d, t, c, n, tally);
+    unwrap(f, span, staged_rows + phase_rows, 0, 1, x, y, d, t, c, n, tally);
     std::copy_n(d, n, depth + whole);
     std::copy_n(t, n, texture + whole);
     std::copy_n(c, n, confidence + whole);
@@ -340,9 +367,12 @@ std::string joinedNames(const std::vector<std::int64_t>& list) {
 
 }  // namespace
 
-bool kernelSupports(PatternCodec codec, int steps, int frequencies) {
-  return codec != PatternCodec::kGrayPhase && steps >= 3 && steps <= kMaxFusedSteps &&
-         frequencies >= 2 && frequencies <= 4;
+bool kernelSupports(const TemporalUnwrap& unwrap, int steps) {
+  const int frequencies = unwrap.frequencies();
+  const bool codec = unwrap.codec() == PatternCodec::kGrayPhase
+                         ? frequencies == 1 && unwrap.grayBits() <= kMaxKernelGrayBits
+                         : frequencies >= 2 && frequencies <= kMaxKernelGroups;
+  return codec && steps >= 3 && steps <= kMaxFusedSteps;
 }
 
 std::vector<std::string> compiledKernelTargets() {

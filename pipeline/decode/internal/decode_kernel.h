@@ -1,8 +1,9 @@
 // The decoder's kernel (internal to pipeline/decode), one Highway source for every SIMD target,
-// chosen at run time: heterodyne and number-theoretic unwrapping of vertical fringes, 3 to 8 steps
-// at 2 to 4 frequencies, 8- or 16-bit samples. A camera row's frame rows go straight to the
-// patch's depth, texture and confidence rows, through the per-pixel templates that the row passes
-// use (*.inc), so it gives their results. docs/decoding.md says how it works.
+// chosen at run time: heterodyne and number-theoretic unwrapping of vertical fringes at 2 to 4
+// frequencies, and the Gray code with one, 3 to 8 steps, 8- or 16-bit samples. A camera row's frame
+// rows go straight to the patch's depth, texture and confidence rows, through the per-pixel
+// templates that the row passes use (*.inc), so it gives their results. docs/decoding.md says how
+// it works.
 #pragma once
 
 #include <cstddef>
@@ -26,10 +27,15 @@ struct KernelPlan {
   MaskThresholds mask;
   float extent_u;  // projector columns
   int steps, frequencies;
+  int gray_frames;  // the Gray code's G + 1, else 0
 };
 
-// Whether the kernel takes the codec with N steps at F frequencies.
-bool kernelSupports(PatternCodec codec, int steps, int frequencies);
+// The most phase frequencies and Gray bits the kernel takes.
+constexpr int kMaxKernelGroups = 4;
+constexpr int kMaxKernelGrayBits = 15;
+
+// Whether the kernel takes the sequence of N `steps` that `unwrap` unwraps.
+bool kernelSupports(const TemporalUnwrap& unwrap, int steps);
 
 // A kernel target: its index in the dispatch tables, or kBestTarget for Highway's own choice.
 constexpr int kBestTarget = -1;
@@ -44,11 +50,11 @@ std::vector<std::string> runnableKernelTargets();
 int resolveKernelTarget(std::string_view name, std::string_view what);
 std::string kernelTargetName(int target);
 
-// One camera row of `width` pixels: `samples` holds its F * N frame rows (frequency-major, step
-// order), `rx` and `ry` the row of the camera's ray table; writes depth (mm, NaN where the pixel
-// has none), texture (A) and confidence (B) for every pixel, and when `counts` is not null adds
-// the row's pixels per DecodeStatus to counts[status]. Call only when kernelSupports(the codec,
-// f.steps, f.frequencies).
+// One camera row of `width` pixels: `samples` holds its F * N phase frame rows (frequency-major,
+// step order) and then its Gray frame rows (the G bits, then the complementary one), `rx` and `ry`
+// the row of the camera's ray table; writes depth (mm, NaN where the pixel has none), texture (A)
+// and confidence (B) for every pixel, and when `counts` is not null adds the row's pixels per
+// DecodeStatus to counts[status]. Call only when kernelSupports(*f.unwrap, f.steps).
 void kernelRow(int target, const KernelPlan& f, const std::uint8_t* const* samples, const float* rx,
                const float* ry, int width, float* depth, float* texture, float* confidence,
                std::size_t* counts);

@@ -3,15 +3,12 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <limits>
 
 #include "pipeline/core/error.h"
 #include "pipeline/decode/internal/simd.h"
 
 namespace gridscan::detail {
 namespace {
-
-constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
 // Pixels [u0, u0 + n) of the row.
 template <int F, typename Count>
@@ -71,77 +68,71 @@ GRIDSCAN_DECODE_LOOP void numberTheoreticRow(const NumberTheoreticPlan& p, int f
   });
 }
 
-// One Gray frame row into the codes: its bit appended to code[u] (or to comp[u] for the
-// complementary bit) and whether it was too close to the threshold to trust.
+// One of the G Gray bits' frame rows into the row's codes (addGrayBit).
 template <typename T>
 GRIDSCAN_DECODE_INLINE void grayBit(const T* samples, const float* background,
-                                    const float* modulation, int width, bool first,
-                                    std::int32_t* __restrict code,
-                                    std::int32_t* __restrict unclear) {
-  for (int u = 0; u < width; ++u) {
-    const float d = float(samples[u]) - background[u];
-    const std::int32_t bit = d > 0, vague = std::fabs(d) < 0.5f * modulation[u];
-    code[u] = first ? bit : (code[u] << 1) | bit;
-    unclear[u] = first ? vague : unclear[u] | vague;
-  }
-}
-
-// The fringe order from the Gray bits and the complementary bit (Zhang et al.): k1 = the G-bit
-// code's order, wrong near period edges where its bits change; k2 = round(c / P) from the
-// (G+1)-bit code of the half-period order, whose extra bit changes only mid-period.
-inline std::int32_t grayToBinary(std::int32_t g) {
-  g ^= g >> 1;
-  g ^= g >> 2;
-  g ^= g >> 4;
-  g ^= g >> 8;
-  g ^= g >> 16;
-  return g;
-}
-
-GRIDSCAN_DECODE_LOOP void grayOrders(const float* phase, const std::int32_t* code,
-                                     const std::int32_t* code_unclear, const std::int32_t* comp,
-                                     const std::int32_t* comp_unclear, int width, float period,
-                                     float* __restrict out) {
-  for (int u = 0; u < width; ++u) {
-    const float f = cycles(phase[u]);
-    const float x = period * (f < 0 ? f + 1 : f);
-    const float k1 = float(grayToBinary(code[u]));
-    const float k2 = float((grayToBinary((code[u] << 1) | comp[u]) + 1) >> 1);
-    const bool low = x<0.25f * period, high = x> 0.75f * period;
-    const float order = low ? k2 : (high ? k2 - 1 : k1);
-    const bool clear = (low || high) ? comp_unclear[u] == 0 : code_unclear[u] == 0;
-    out[u] = clear ? x + period * order : kNaN;
-  }
+                                    const float* modulation, int width, float* __restrict order,
+                                    float* __restrict binary, float* __restrict unclear) {
+  for (int u = 0; u < width; ++u)
+    addGrayBit(float(samples[u]), background[u], modulation[u], order[u], binary[u], unclear[u]);
 }
 
 GRIDSCAN_DECODE_LOOP void grayBitRow(const std::uint8_t* samples, const float* background,
-                                     const float* modulation, int width, bool first,
-                                     std::int32_t* __restrict code,
-                                     std::int32_t* __restrict unclear) {
-  grayBit(samples, background, modulation, width, first, code, unclear);
+                                     const float* modulation, int width, float* order,
+                                     float* binary, float* unclear) {
+  grayBit(samples, background, modulation, width, order, binary, unclear);
 }
 
 GRIDSCAN_DECODE_LOOP void grayBitRow(const std::uint16_t* samples, const float* background,
-                                     const float* modulation, int width, bool first,
-                                     std::int32_t* __restrict code,
-                                     std::int32_t* __restrict unclear) {
-  grayBit(samples, background, modulation, width, first, code, unclear);
+                                     const float* modulation, int width, float* order,
+                                     float* binary, float* unclear) {
+  grayBit(samples, background, modulation, width, order, binary, unclear);
+}
+
+// The row's coordinates from its phase, the complementary bit's frame row and the codes
+// (grayPixel).
+template <typename T>
+GRIDSCAN_DECODE_INLINE void grayCoordinates(float period, const float* phase, const T* samples,
+                                            const float* background, const float* modulation,
+                                            const float* order, const float* binary,
+                                            const float* unclear, int width,
+                                            float* __restrict out) {
+  for (int u = 0; u < width; ++u)
+    out[u] = grayPixel(period, phase[u], float(samples[u]), background[u], modulation[u], order[u],
+                       binary[u], unclear[u]);
+}
+
+GRIDSCAN_DECODE_LOOP void grayCoordinateRow(float period, const float* phase,
+                                            const std::uint8_t* samples, const float* background,
+                                            const float* modulation, const float* order,
+                                            const float* binary, const float* unclear, int width,
+                                            float* out) {
+  grayCoordinates(period, phase, samples, background, modulation, order, binary, unclear, width,
+                  out);
+}
+
+GRIDSCAN_DECODE_LOOP void grayCoordinateRow(float period, const float* phase,
+                                            const std::uint16_t* samples, const float* background,
+                                            const float* modulation, const float* order,
+                                            const float* binary, const float* unclear, int width,
+                                            float* out) {
+  grayCoordinates(period, phase, samples, background, modulation, order, binary, unclear, width,
+                  out);
 }
 
 template <typename T>
 void grayRow(const TemporalUnwrap& unwrap, float period, const float* phase, const T* const* gray,
              const float* background, const float* modulation, int width,
-             std::vector<std::int32_t>& scratch, float* coordinate) {
-  scratch.resize(4 * std::size_t(width));
-  std::int32_t* code = scratch.data();
-  std::int32_t* code_unclear = code + width;
-  std::int32_t* comp = code_unclear + width;
-  std::int32_t* comp_unclear = comp + width;
+             std::vector<float>& scratch, float* coordinate) {
+  scratch.assign(3 * std::size_t(width), 0.0f);
+  float* order = scratch.data();
+  float* binary = order + width;
+  float* unclear = binary + width;
   const int bits = unwrap.grayBits();
   for (int b = 0; b < bits; ++b)
-    grayBitRow(gray[b], background, modulation, width, b == 0, code, code_unclear);
-  grayBitRow(gray[bits], background, modulation, width, true, comp, comp_unclear);
-  grayOrders(phase, code, code_unclear, comp, comp_unclear, width, period, coordinate);
+    grayBitRow(gray[b], background, modulation, width, order, binary, unclear);
+  grayCoordinateRow(period, phase, gray[bits], background, modulation, order, binary, unclear,
+                    width, coordinate);
 }
 
 }  // namespace
@@ -222,13 +213,13 @@ void TemporalUnwrap::unwrapRow(const float* const* phases, int width, const std:
 
 void TemporalUnwrap::unwrapGrayRow(const float* phase, const std::uint8_t* const* gray,
                                    const float* background, const float* modulation, int width,
-                                   std::vector<std::int32_t>& code, float* coordinate) const {
+                                   std::vector<float>& code, float* coordinate) const {
   grayRow(*this, periods_[0], phase, gray, background, modulation, width, code, coordinate);
 }
 
 void TemporalUnwrap::unwrapGrayRow(const float* phase, const std::uint16_t* const* gray,
                                    const float* background, const float* modulation, int width,
-                                   std::vector<std::int32_t>& code, float* coordinate) const {
+                                   std::vector<float>& code, float* coordinate) const {
   grayRow(*this, periods_[0], phase, gray, background, modulation, width, code, coordinate);
 }
 

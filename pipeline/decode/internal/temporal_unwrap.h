@@ -55,20 +55,21 @@ class TemporalUnwrap {
                  float* coordinate) const;
 
   // Gray code: G + 1 Gray rows (the G bits, most significant first, then the complementary bit),
-  // each thresholded against the background A; the row buffer `code` (width values) is scratch.
-  // Samples whose distance to A is under half the modulation B, where the code must be clear (the
-  // Gray bits mid-period, the complementary bit near period edges), make the pixel inconsistent.
+  // each thresholded against the background A; `code` is scratch (3 row buffers). Samples whose
+  // distance to A is under half the modulation B, where the code must be clear (the Gray bits
+  // mid-period, the complementary bit near period edges), make the pixel inconsistent.
   void unwrapGrayRow(const float* phase, const std::uint8_t* const* gray, const float* background,
-                     const float* modulation, int width, std::vector<std::int32_t>& code,
+                     const float* modulation, int width, std::vector<float>& code,
                      float* coordinate) const;
   void unwrapGrayRow(const float* phase, const std::uint16_t* const* gray, const float* background,
-                     const float* modulation, int width, std::vector<std::int32_t>& code,
+                     const float* modulation, int width, std::vector<float>& code,
                      float* coordinate) const;
 
   PatternCodec codec() const { return codec_; }
   const HeterodynePlan& heterodynePlan() const { return heterodyne_; }
   const NumberTheoreticPlan& numberTheoreticPlan() const { return number_theoretic_; }
   int frequencies() const { return int(periods_.size()); }
+  const std::vector<float>& periods() const { return periods_; }
   int grayBits() const { return gray_bits_; }
 
  private:

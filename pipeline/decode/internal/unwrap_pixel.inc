@@ -1,4 +1,4 @@
-// Heterodyne and number-theoretic unwrapping of one pixel (or of a vector of pixels): for V =
+// Heterodyne, number-theoretic and Gray-code unwrapping of one pixel (or of a vector of pixels): for V =
 // float where temporal_unwrap.h includes this into namespace gridscan::detail (the row passes),
 // and for V = HwyFloats where decode_kernel.cpp includes it into each Highway target's namespace.
 // A template defined outside a target's namespace is not compiled for that target, and GCC
@@ -88,4 +88,40 @@ GRIDSCAN_DECODE_INLINE V numberTheoreticPixel(const NumberTheoreticPlan& p, cons
 #pragma GCC unroll 8
   for (int i = 0; i < F; ++i) ok = ok & (absValue(unwrapped[i] - mean) <= splat<V>(p.tolerance[i]));
   return select(ok, mean, nan);
+}
+
+// The Gray code (pipeline/patterns/pattern_sequence.h; Zhang et al.), per pixel or per vector, in
+// float, whose small integers it holds exactly. A Gray bit is 1 where its sample lies above the
+// pixel's mean A `background`, and unclear where it lies within half the modulation B of it.
+
+// One of the G Gray bits, most significant first, into the binary fringe order (which starts at
+// 0, as `binary` and `unclear` do): each binary bit is the one before xor the Gray bit.
+template <typename V>
+GRIDSCAN_DECODE_INLINE void addGrayBit(V sample, V background, V modulation, V& order, V& binary,
+                                       V& unclear) {
+  const V zero{}, one = splat<V>(1);
+  const V d = sample - background;
+  binary = absValue(ifLess(zero, d, one, zero) - binary);
+  order = order + order + binary;
+  unclear = ifLess(absValue(d), 0.5f * modulation, one, unclear);
+}
+
+// The coordinate from the phase of the one period, the complementary bit's sample and what
+// addGrayBit made of the G bits; NaN where a bit it relies on is unclear. Mid-period the G-bit
+// order holds; near the period edges, where its bits change, the (G+1)-bit code's order of half
+// periods, rounded to periods: order + (binary xor complementary bit), less one past 3/4 of the
+// period. There the complementary bit must be clear, mid-period the G bits.
+template <typename V>
+GRIDSCAN_DECODE_INLINE V grayPixel(float period, V phase, V complementary, V background,
+                                   V modulation, V order, V binary, V unclear) {
+  const V zero{}, one = splat<V>(1), nan = splat<V>(std::numeric_limits<float>::quiet_NaN());
+  const V d = complementary - background;
+  const V edge_order = order + absValue(ifLess(zero, d, one, zero) - binary);
+  const V edge_unclear = ifLess(absValue(d), 0.5f * modulation, one, zero);
+  const V f = cycles(phase);
+  const V x = period * ifLess(f, zero, f + 1, f);
+  const V low = splat<V>(0.25f * period), high = splat<V>(0.75f * period);
+  const V k = ifLess(x, low, edge_order, ifLess(high, x, edge_order - 1, order));
+  const V vague = ifLess(x, low, edge_unclear, ifLess(high, x, edge_unclear, unclear));
+  return ifLess(zero, vague, nan, x + period * k);
 }
