@@ -159,10 +159,11 @@ FringeDecoder::FringeDecoder(const RigModel& rig, const PatternSequence& sequenc
     }
     state_->axes.push_back(std::move(a));
   }
-  const AxisFrames& first = state_->axes.front();
   // The kernel always tests the depth.
-  state_->fast = options.require_depth && state_->axes.size() == 1 &&
-                 detail::kernelSupports(first.unwrap, steps);
+  state_->fast = options.require_depth &&
+                 std::all_of(state_->axes.begin(), state_->axes.end(), [&](const AxisFrames& a) {
+                   return detail::kernelSupports(a.unwrap, steps);
+                 });
   state_->target = detail::resolveKernelTarget(options.target, "decode options: target");
 }
 
@@ -195,22 +196,26 @@ void FringeDecoder::State::decodeRowsFast(const std::vector<const Grid<T>*>& fra
                                           const Thresholds& thresholds, DepthPatch& patch,
                                           DecodeCounts* counts) const {
   const int width = patch.width();
-  const AxisFrames& axis = axes.front();
-  const detail::KernelPlan f{&axis.unwrap,
+  const bool both = axes.size() > 1;
+  const AxisFrames& second = axes.back();
+  const detail::KernelPlan f{int(axes.size()),
+                             {&axes[0].unwrap, &second.unwrap},
+                             {thresholds.extent_u, thresholds.extent_v},
+                             {int(axes[0].gray.size()), both ? int(second.gray.size()) : 0},
                              &triangulation.constants(),
-                             triangulation.columnSteps(),
+                             both ? triangulation.pixelSteps() : triangulation.columnSteps(),
                              thresholds.mask,
-                             thresholds.extent_u,
                              sequence.spec().steps,
-                             axis.unwrap.frequencies(),
-                             int(axis.gray.size())};
+                             axes[0].unwrap.frequencies()};
   const CameraModel& camera = *rig.camera;
-  std::vector<const T*> samples;  // phase frequency-major, step order, then Gray
+  std::vector<const T*> samples;  // phase by axis, frequency and step, then Gray by axis
   for (int v = v0; v < v1; ++v) {
     samples.clear();
-    for (const std::vector<int>& steps : axis.phase)
-      for (int k : steps) samples.push_back(frames[std::size_t(k)]->row(v));
-    for (int k : axis.gray) samples.push_back(frames[std::size_t(k)]->row(v));
+    for (const AxisFrames& axis : axes)
+      for (const std::vector<int>& steps : axis.phase)
+        for (int k : steps) samples.push_back(frames[std::size_t(k)]->row(v));
+    for (const AxisFrames& axis : axes)
+      for (int k : axis.gray) samples.push_back(frames[std::size_t(k)]->row(v));
     detail::kernelRow(target, f, samples.data(), camera.rayX().row(v), camera.rayY().row(v), width,
                       patch.depth().row(v), patch.texture()->row(v), patch.confidence()->row(v),
                       counts ? counts->pixels.data() : nullptr);

@@ -1,11 +1,12 @@
-// The one-pass kernel (pipeline/decode/internal/decode_kernel.h) on every SIMD target this CPU
-// runs, forced by DecodeOptions::target, against the row passes: a decode without DecodeMaps takes
-// the kernel for heterodyne vertical fringes, one with maps the row passes. The same pixels must be
-// valid; texture and confidence must be the same bits where their sums are exact (4 steps of 8
-// bits); elsewhere they, and depth everywhere, may differ in their last bits, where GCC contracts
-// a product and a sum into one FMA in one build and not in the other (the row passes' AVX2 clone
-// does, the SSE4 and scalar targets cannot). The targets this CPU does not run (AVX-512 on an AVX2
-// machine) are built, and DecodeTargets checks that they are there, but they cannot run here.
+// The kernel (pipeline/decode/internal/decode_kernel.h) on every SIMD target this CPU runs, forced
+// by DecodeOptions::target, against the row passes: a decode without DecodeMaps takes the kernel
+// for every codec (het, nt, gray) and orientation (v, vh), one with maps the row passes. The same
+// pixels must be valid, and as many of each status; texture and confidence must be the same bits
+// where their sums are exact (4 steps of 8 bits); elsewhere they, and depth everywhere, may differ
+// in their last bits, where GCC contracts a product and a sum into one FMA in one build and not in
+// the other (the row passes' AVX2 clone does, the SSE4 and scalar targets cannot). The targets this
+// CPU does not run (AVX-512 on an AVX2 machine) are built, and DecodeTargets checks that they are
+// there, but they cannot run here.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -167,6 +168,12 @@ TEST(DecodeKernel, MatchesTheRowPassesForNumberTheoretic) {
 TEST(DecodeKernel, MatchesTheRowPassesForGrayCode) {
   expectKernelMatchesRowPasses(rigOfWidth(1016, 8), "gray:steps=4;periods=16");
   expectKernelMatchesRowPasses(rigOfWidth(1000, 12), "gray:steps=3;periods=24");
+}
+
+TEST(DecodeKernel, MatchesTheRowPassesForBothOrientations) {
+  expectKernelMatchesRowPasses(rigOfWidth(1016, 8), "het:steps=4;periods=20,22,24;orient=vh");
+  expectKernelMatchesRowPasses(rigOfWidth(1000, 12), "nt:steps=4;periods=9,11,13;orient=vh");
+  expectKernelMatchesRowPasses(rigOfWidth(1016, 8), "gray:steps=4;periods=16;orient=vh");
 }
 
 // Samples over the whole 8-bit range at the most frequencies the kernel takes, a third of them 0

@@ -56,12 +56,13 @@ HWY_INLINE HwyFloats loadFloats(const float* p) {
 // atan2s, the codec's unwrapping and the triangulation for the vectors the masks leave a pixel in.
 // Split so, each pass is compiled once per step count or once per codec, not once per pair of
 // them; what the phase pass leaves for the other stays in L1.
-constexpr int kSpan = 128;  // pixels, a multiple of every target's lanes
-constexpr int kMaxRows = kMaxFusedSteps * kMaxKernelGroups + kMaxKernelGrayBits + 1;
+constexpr int kSpan = 128;                             // pixels, a multiple of every target's lanes
+constexpr int kMaxGroups = 2 * kMaxKernelFrequencies;  // phase frequencies of both axes
+constexpr int kMaxRows = kMaxFusedSteps * kMaxGroups + 2 * (kMaxKernelGrayBits + 1);
 
 struct Span {
-  alignas(64) float s[kMaxKernelGroups][kSpan];
-  alignas(64) float c[kMaxKernelGroups][kSpan];
+  alignas(64) float s[kMaxGroups][kSpan];
+  alignas(64) float c[kMaxGroups][kSpan];
   alignas(64) float a[kSpan];
   alignas(64) float b[kSpan];
   alignas(64) float peak[kSpan];
@@ -70,7 +71,7 @@ struct Span {
 
 // 8-bit frames in 4 steps, the usual case, in 32-bit integer lanes: S = I1 - I3 and C = I0 - I2
 // are differences of samples, A and B^2 sums of them and of their squares, all integers that the
-// lanes and float hold exactly (|S|, |C| <= 255, B^2 over four frequencies below 2^24), so these
+// lanes and float hold exactly (|S|, |C| <= 255, B^2 over eight frequencies below 2^24), so these
 // are the float sums' values to the bit; (x * 0.25) * scale rounds as x * (0.25 * scale), 0.25
 // being a power of two. The integer adds and maxima replace a conversion of every sample to float.
 HWY_INLINE void integerSums(const std::uint8_t* const* samples, int groups, int u, int o,
@@ -103,7 +104,7 @@ HWY_INLINE void integerSums(const std::uint8_t* const* samples, int groups, int 
 template <int N, typename T>
 void phaseSpan(const KernelPlan& f, const T* const* samples, int u, int vectors, Span& span) {
   const int lanes = int(hn::Lanes(FloatTag()));
-  const int groups = f.frequencies;
+  const int groups = f.frequencies * f.axes, gray_frames = f.gray_frames[0] + f.gray_frames[1];
   const T* const* gray = samples + N * groups;
   const float scale = 1.0f / float(groups);
   for (int i = 0; i < vectors; ++i, u += lanes) {
@@ -125,7 +126,7 @@ void phaseSpan(const KernelPlan& f, const T* const* samples, int u, int vectors,
       a = background * scale;
       b = sqrtValue(modulation * scale);
     }
-    for (int k = 0; k < f.gray_frames; ++k) {
+    for (int k = 0; k < gray_frames; ++k) {
       const HwyFloats x = loadSamples(gray[k] + u);
       peak = ifLess(x, peak, peak, x);
     }
@@ -153,25 +154,26 @@ HWY_INLINE void countStatus(const KernelPlan& f, HwyMask in_row, HwyFloats a, Hw
   for (std::size_t k = 1; k < 5; ++k) counts[k + 1] += n[k] - n[k - 1];
 }
 
-// The projector coordinate of a vector by the codec, from the phase pass's S and C at o and, for
-// the Gray code, the Gray frames' samples at u, thresholded against the vector's A and B.
+// An axis' projector coordinate of a vector by the codec, from the phase pass's S and C of its
+// frequencies (from `first`) at o and, for the Gray code, its Gray frames' samples at u,
+// thresholded against the vector's A and B.
 template <PatternCodec kCodec, int F, typename T>
-HWY_INLINE HwyFloats coordinate(const KernelPlan& f, const Span& span, int o, const T* const* gray,
-                                int u, HwyFloats a, HwyFloats b) {
+HWY_INLINE HwyFloats coordinate(const TemporalUnwrap& unwrap, const Span& span, int first, int o,
+                                const T* const* gray, int u, HwyFloats a, HwyFloats b) {
   HwyFloats phase[F];
 #pragma GCC unroll 4
   for (int k = 0; k < F; ++k)
-    phase[k] = atan2Approx(loadFloats(span.s[k] + o), loadFloats(span.c[k] + o));
+    phase[k] = atan2Approx(loadFloats(span.s[first + k] + o), loadFloats(span.c[first + k] + o));
   if constexpr (kCodec == PatternCodec::kHeterodyne) {
-    return heterodynePixel<F>(f.unwrap->heterodynePlan(), phase);
+    return heterodynePixel<F>(unwrap.heterodynePlan(), phase);
   } else if constexpr (kCodec == PatternCodec::kNumberTheoretic) {
-    return numberTheoreticPixel<F>(f.unwrap->numberTheoreticPlan(), phase);
+    return numberTheoreticPixel<F>(unwrap.numberTheoreticPlan(), phase);
   } else {
-    const int bits = f.unwrap->grayBits();
+    const int bits = unwrap.grayBits();
     HwyFloats order, binary, unclear;
     for (int k = 0; k < bits; ++k)
       addGrayBit(loadSamples(gray[k] + u), a, b, order, binary, unclear);
-    return grayPixel(f.unwrap->periods()[0], phase[0], loadSamples(gray[bits] + u), a, b, order,
+    return grayPixel(unwrap.periods()[0], phase[0], loadSamples(gray[bits] + u), a, b, order,
                      binary, unclear);
   }
 }
@@ -181,7 +183,7 @@ HWY_INLINE HwyFloats coordinate(const KernelPlan& f, const Span& span, int o, co
 // when not null, gets the first `in_row_lanes` lanes of each vector per status. Every expression
 // is the row passes' own (temporal_unwrap.h, projector_triangulation.h through the *.inc files,
 // and FringeDecoder's last pass), in their order.
-template <PatternCodec kCodec, int F, typename T>
+template <PatternCodec kCodec, int F, int kAxes, typename T>
 void unwrapSpan(const KernelPlan& f, const Span& span, const T* const* gray, int u, int vectors,
                 const float* rx, const float* ry, float* depth, float* texture, float* confidence,
                 int in_row_lanes, std::size_t* counts) {
@@ -192,18 +194,28 @@ void unwrapSpan(const KernelPlan& f, const Span& span, const T* const* gray, int
     const int o = i * lanes;
     const HwyFloats a = loadFloats(span.a + o), b = loadFloats(span.b + o);
     const HwyFloats peak = loadFloats(span.peak + o);
-    HwyFloats z = nan, cu = nan;
+    HwyFloats z = nan, cu = nan, cv = nan;
     if (span.live[i]) {
-      cu = coordinate<kCodec, F>(f, span, o, gray, u, a, b);
-      const HwyFloats column =
-          columnPixel(*f.triangulation, loadFloats(rx + o), loadFloats(ry + o), cu, f.newton_steps);
-      // The last pass's depth > 0 is columnPixel's own: its depth is positive or NaN.
-      const HwyFloats in_range =
-          ifLessEqual(splatFloats(-0.5f), cu,
-                      ifLessEqual(cu, splatFloats(f.extent_u - 0.5f), column, nan), nan);
+      cu = coordinate<kCodec, F>(*f.unwrap[0], span, 0, o, gray, u, a, b);
+      const HwyFloats x = loadFloats(rx + o), y = loadFloats(ry + o);
+      HwyFloats in_range;
+      if constexpr (kAxes == 1) {
+        in_range = columnPixel(*f.triangulation, x, y, cu, f.newton_steps);
+      } else {
+        cv = coordinate<kCodec, F>(*f.unwrap[1], span, F, o, gray + f.gray_frames[0], u, a, b);
+        in_range = projectorPixel(*f.triangulation, x, y, cu, cv, f.newton_steps);
+        in_range =
+            ifLessEqual(splatFloats(-0.5f), cv,
+                        ifLessEqual(cv, splatFloats(f.extent[1] - 0.5f), in_range, nan), nan);
+      }
+      // The last pass's depth > 0 is the triangulation's own: its depth is positive or NaN.
+      in_range = ifLessEqual(splatFloats(-0.5f), cu,
+                             ifLessEqual(cu, splatFloats(f.extent[0] - 0.5f), in_range, nan), nan);
       z = ifLess(zero, unmaskedFlag(f.mask, a, b, peak), in_range, nan);
     }
-    if (counts) countStatus(f, in_row, a, b, peak, isNaN(cu), z, counts);
+    HwyMask undecoded = isNaN(cu);
+    if constexpr (kAxes == 2) undecoded = undecoded | isNaN(cv);
+    if (counts) countStatus(f, in_row, a, b, peak, undecoded, z, counts);
     hn::StoreU(z.v, FloatTag(), depth + o);
     hn::StoreU(a.v, FloatTag(), texture + o);
     hn::StoreU(b.v, FloatTag(), confidence + o);
@@ -235,28 +247,37 @@ PhaseFunction<T> phaseFunction(int steps) {
   }
 }
 
-template <PatternCodec kCodec, typename T>
+template <PatternCodec kCodec, int kAxes, typename T>
 UnwrapFunction<T> unwrapOfCodec(int frequencies) {
-  switch (frequencies) {
-    case 2:
-      return &unwrapSpan<kCodec, 2, T>;
-    case 3:
-      return &unwrapSpan<kCodec, 3, T>;
+  if constexpr (kCodec == PatternCodec::kGrayPhase) {
+    return &unwrapSpan<kCodec, 1, kAxes, T>;
+  } else {
+    switch (frequencies) {
+      case 2:
+        return &unwrapSpan<kCodec, 2, kAxes, T>;
+      case 3:
+        return &unwrapSpan<kCodec, 3, kAxes, T>;
+      default:
+        return &unwrapSpan<kCodec, 4, kAxes, T>;
+    }
+  }
+}
+
+template <int kAxes, typename T>
+UnwrapFunction<T> unwrapOfAxes(const KernelPlan& f) {
+  switch (f.unwrap[0]->codec()) {
+    case PatternCodec::kHeterodyne:
+      return unwrapOfCodec<PatternCodec::kHeterodyne, kAxes, T>(f.frequencies);
+    case PatternCodec::kNumberTheoretic:
+      return unwrapOfCodec<PatternCodec::kNumberTheoretic, kAxes, T>(f.frequencies);
     default:
-      return &unwrapSpan<kCodec, 4, T>;
+      return unwrapOfCodec<PatternCodec::kGrayPhase, kAxes, T>(f.frequencies);
   }
 }
 
 template <typename T>
 UnwrapFunction<T> unwrapFunction(const KernelPlan& f) {
-  switch (f.unwrap->codec()) {
-    case PatternCodec::kHeterodyne:
-      return unwrapOfCodec<PatternCodec::kHeterodyne, T>(f.frequencies);
-    case PatternCodec::kNumberTheoretic:
-      return unwrapOfCodec<PatternCodec::kNumberTheoretic, T>(f.frequencies);
-    default:
-      return &unwrapSpan<PatternCodec::kGrayPhase, 1, T>;
-  }
+  return f.axes == 1 ? unwrapOfAxes<1, T>(f) : unwrapOfAxes<2, T>(f);
 }
 
 template <typename T>
@@ -264,7 +285,7 @@ void decodeRow(const KernelPlan& f, const T* const* samples, const float* rx, co
                int width, float* depth, float* texture, float* confidence, std::size_t* counts) {
   const PhaseFunction<T> phase = phaseFunction<T>(f.steps);
   const UnwrapFunction<T> unwrap = unwrapFunction<T>(f);
-  const int phase_rows = f.steps * f.frequencies;
+  const int phase_rows = f.steps * f.frequencies * f.axes;
   const int lanes = int(hn::Lanes(FloatTag()));
   // Counted here and added once.
   std::size_t row_counts[6] = {};
@@ -281,7 +302,7 @@ void decodeRow(const KernelPlan& f, const T* const* samples, const float* rx, co
     // The last pixels through copies a vector long, zero beyond the row (dark, so without depth).
     constexpr int kMaxLanes = int(HWY_LANES(float));
     const int n = std::min(width - whole, kMaxLanes);  // less than a vector, as GCC cannot tell
-    const int rows = phase_rows + f.gray_frames;
+    const int rows = phase_rows + f.gray_frames[0] + f.gray_frames[1];
     T staged[kMaxRows][kMaxLanes] = {};
     const T* staged_rows[kMaxRows];
     for (int i = 0; i < rows; ++i) {
@@ -371,7 +392,7 @@ bool kernelSupports(const TemporalUnwrap& unwrap, int steps) {
   const int frequencies = unwrap.frequencies();
   const bool codec = unwrap.codec() == PatternCodec::kGrayPhase
                          ? frequencies == 1 && unwrap.grayBits() <= kMaxKernelGrayBits
-                         : frequencies >= 2 && frequencies <= kMaxKernelGroups;
+                         : frequencies >= 2 && frequencies <= kMaxKernelFrequencies;
   return codec && steps >= 3 && steps <= kMaxFusedSteps;
 }
 

@@ -1,9 +1,9 @@
 // The decoder's kernel (internal to pipeline/decode), one Highway source for every SIMD target,
-// chosen at run time: heterodyne and number-theoretic unwrapping of vertical fringes at 2 to 4
-// frequencies, and the Gray code with one, 3 to 8 steps, 8- or 16-bit samples. A camera row's frame
-// rows go straight to the patch's depth, texture and confidence rows, through the per-pixel
-// templates that the row passes use (*.inc), so it gives their results. docs/decoding.md says how
-// it works.
+// chosen at run time: heterodyne and number-theoretic unwrapping at 2 to 4 frequencies and the Gray
+// code with one, of vertical fringes or of both orientations, 3 to 8 steps, 8- or 16-bit samples. A
+// camera row's frame rows go straight to the patch's depth, texture and confidence rows, through
+// the per-pixel templates that the row passes use (*.inc), so it gives their results.
+// docs/decoding.md says how it works.
 #pragma once
 
 #include <cstddef>
@@ -21,20 +21,21 @@ namespace gridscan::detail {
 // What a row needs besides its samples; the pointers are borrowed from the decoder, which outlives
 // the calls.
 struct KernelPlan {
-  const TemporalUnwrap* unwrap;
+  int axes;                         // 1: vertical fringes (kU); 2: both orientations, kU then kV
+  const TemporalUnwrap* unwrap[2];  // per axis
+  float extent[2];                  // per axis: projector columns, rows
+  int gray_frames[2];               // per axis: the Gray code's G + 1, else 0
   const ProjectorTriangulation::Constants* triangulation;
-  int newton_steps;  // ProjectorTriangulation::columnSteps()
+  int newton_steps;  // ProjectorTriangulation::columnSteps() for one axis, pixelSteps() for two
   MaskThresholds mask;
-  float extent_u;  // projector columns
-  int steps, frequencies;
-  int gray_frames;  // the Gray code's G + 1, else 0
+  int steps, frequencies;  // per axis
 };
 
-// The most phase frequencies and Gray bits the kernel takes.
-constexpr int kMaxKernelGroups = 4;
+// The most phase frequencies (per axis) and Gray bits the kernel takes.
+constexpr int kMaxKernelFrequencies = 4;
 constexpr int kMaxKernelGrayBits = 15;
 
-// Whether the kernel takes the sequence of N `steps` that `unwrap` unwraps.
+// Whether the kernel takes an axis of N `steps` that `unwrap` unwraps.
 bool kernelSupports(const TemporalUnwrap& unwrap, int steps);
 
 // A kernel target: its index in the dispatch tables, or kBestTarget for Highway's own choice.
@@ -50,11 +51,12 @@ std::vector<std::string> runnableKernelTargets();
 int resolveKernelTarget(std::string_view name, std::string_view what);
 std::string kernelTargetName(int target);
 
-// One camera row of `width` pixels: `samples` holds its F * N phase frame rows (frequency-major,
-// step order) and then its Gray frame rows (the G bits, then the complementary one), `rx` and `ry`
+// One camera row of `width` pixels: `samples` holds its phase frame rows (axis-major, then
+// frequency, then step) and then its Gray frame rows (per axis the G bits, then the complementary
+// one), `rx` and `ry`
 // the row of the camera's ray table; writes depth (mm, NaN where the pixel has none), texture (A)
 // and confidence (B) for every pixel, and when `counts` is not null adds the row's pixels per
-// DecodeStatus to counts[status]. Call only when kernelSupports(*f.unwrap, f.steps).
+// DecodeStatus to counts[status]. Call only when kernelSupports(axis, f.steps) for each axis.
 void kernelRow(int target, const KernelPlan& f, const std::uint8_t* const* samples, const float* rx,
                const float* ry, int width, float* depth, float* texture, float* confidence,
                std::size_t* counts);

@@ -45,42 +45,12 @@ GRIDSCAN_DECODE_LOOP void columnRowSteps(const Constants& k, int steps, const fl
   });
 }
 
-// Undistorts the projector's normalised (xd, yd) in place by Newton steps from the radial inverse.
-template <int kSteps>
-GRIDSCAN_DECODE_INLINE void undistort(const Constants& k, float& x, float& y) {
-  const float xd = x, yd = y;
-  const float scale = 1 / radial(k, xd * xd + yd * yd);
-  x = xd * scale;
-  y = yd * scale;
-  for (int i = 0; i < kSteps; ++i) {
-    const float r2 = x * x + y * y, xy = x * y;
-    const float rad = radial(k, r2);
-    const float drad = k.k1 + r2 * (2 * k.k2 + 3 * k.k3 * r2);
-    const float ex = x * rad + 2 * k.p1 * xy + k.p2 * (r2 + 2 * x * x) - xd;
-    const float ey = y * rad + k.p1 * (r2 + 2 * y * y) + 2 * k.p2 * xy - yd;
-    const float j00 = rad + 2 * x * x * drad + 2 * k.p1 * y + 6 * k.p2 * x;
-    const float j01 = 2 * xy * drad + 2 * k.p1 * x + 2 * k.p2 * y;
-    const float j11 = rad + 2 * y * y * drad + 6 * k.p1 * y + 2 * k.p2 * x;
-    const float inv = 1 / (j00 * j11 - j01 * j01);
-    x -= (j11 * ex - j01 * ey) * inv;
-    y -= (j00 * ey - j01 * ex) * inv;
-  }
-}
-
 template <int kSteps, typename Count>
 GRIDSCAN_DECODE_INLINE void pixel(const Constants& k, const float* rx, const float* ry,
                                   const float* up, const float* vp, int u0, Count n,
                                   float* __restrict depth) {
-  const float inv_fx = 1 / k.fx, inv_fy = 1 / k.fy;
-  for (int u = u0; u < u0 + n; ++u) {
-    const ProjectorRay<float> w = rotate(k, rx[u], ry[u]);
-    float m, c;
-    epipolarLine(k, w, m, c);
-    float x = (up[u] - k.cx) * inv_fx, y = (vp[u] - k.cy) * inv_fy;
-    undistort<kSteps>(k, x, y);
-    // The foot of (x, y) on the epipolar line y = m s + c.
-    depth[u] = depthAt(k, w, (x + m * (y - c)) / (1 + m * m));
-  }
+  for (int u = u0; u < u0 + n; ++u)
+    depth[u] = projectorPixel(k, rx[u], ry[u], up[u], vp[u], std::integral_constant<int, kSteps>{});
 }
 
 template <int kSteps>

@@ -1,4 +1,4 @@
-// Column triangulation of one pixel (or of a vector of pixels): for V = float where
+// Column and pixel triangulation of one pixel (or of a vector of pixels): for V = float where
 // projector_triangulation.h includes this into namespace gridscan::detail (the row passes), and for
 // V = HwyFloats where decode_kernel.cpp includes it into each Highway target's namespace. A
 // template defined outside a target's namespace is not compiled for that target, and GCC inlines
@@ -79,4 +79,44 @@ GRIDSCAN_DECODE_INLINE V columnPixel(const ProjectorTriangulation::Constants& k,
     s -= f - f * delta;
   }
   return depthAt(k, w, s);
+}
+
+// Undistorts the projector's normalised (x, y) in place by `steps` Newton steps from the radial
+// inverse.
+template <typename V, typename Steps>
+GRIDSCAN_DECODE_INLINE void undistort(const ProjectorTriangulation::Constants& k, V& x, V& y,
+                                      Steps steps) {
+  const V xd = x, yd = y;
+  const V scale = 1 / radial(k, xd * xd + yd * yd);
+  x = xd * scale;
+  y = yd * scale;
+  for (int i = 0; i < steps; ++i) {
+    const V r2 = x * x + y * y, xy = x * y;
+    const V rad = radial(k, r2);
+    const V drad = k.k1 + r2 * (2 * k.k2 + 3 * k.k3 * r2);
+    const V ex = x * rad + 2 * k.p1 * xy + k.p2 * (r2 + 2 * x * x) - xd;
+    const V ey = y * rad + k.p1 * (r2 + 2 * y * y) + 2 * k.p2 * xy - yd;
+    const V j00 = rad + 2 * x * x * drad + 2 * k.p1 * y + 6 * k.p2 * x;
+    const V j01 = 2 * xy * drad + 2 * k.p1 * x + 2 * k.p2 * y;
+    const V j11 = rad + 2 * y * y * drad + 6 * k.p1 * y + 2 * k.p2 * x;
+    const V inv = 1 / (j00 * j11 - j01 * j01);
+    x -= (j11 * ex - j01 * ey) * inv;
+    y -= (j00 * ey - j01 * ex) * inv;
+  }
+}
+
+// The depth of camera ray (rx, ry) from both distorted projector coordinates (up, vp), by `steps`
+// Newton steps of the 2D undistortion (as columnPixel's); NaN where the point is not in front of
+// both devices. The depth is that of the epipolar line's point nearest to the undistorted point.
+template <typename V, typename Steps>
+GRIDSCAN_DECODE_INLINE V projectorPixel(const ProjectorTriangulation::Constants& k, V rx, V ry,
+                                        V up, V vp, Steps steps) {
+  const float inv_fx = 1 / k.fx, inv_fy = 1 / k.fy;
+  const ProjectorRay<V> w = rotate(k, rx, ry);
+  V m, c;
+  epipolarLine(k, w, m, c);
+  V x = (up - k.cx) * inv_fx, y = (vp - k.cy) * inv_fy;
+  undistort(k, x, y, steps);
+  // The foot of (x, y) on the epipolar line y = m s + c.
+  return depthAt(k, w, (x + m * (y - c)) / (1 + m * m));
 }

@@ -1,8 +1,8 @@
-// Heterodyne, number-theoretic and Gray-code unwrapping of one pixel (or of a vector of pixels): for V =
-// float where temporal_unwrap.h includes this into namespace gridscan::detail (the row passes),
-// and for V = HwyFloats where decode_kernel.cpp includes it into each Highway target's namespace.
-// A template defined outside a target's namespace is not compiled for that target, and GCC
-// inlines none of its code into one; hence no include guard.
+// Heterodyne, number-theoretic and Gray-code unwrapping of one pixel (or of a vector of pixels):
+// for V = float where temporal_unwrap.h includes this into namespace gridscan::detail (the row
+// passes), and for V = HwyFloats where decode_kernel.cpp includes it into each Highway target's
+// namespace. A template defined outside a target's namespace is not compiled for that target, and
+// GCC inlines none of its code into one; hence no include guard.
 
 // Fraction of a cycle in [-0.5, 0.5] from a phase in [-pi, pi], of one pixel or of a vector.
 template <typename V>
