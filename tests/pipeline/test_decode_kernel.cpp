@@ -111,6 +111,11 @@ DepthPatch expectSameDecodes(const sim::RigSpec& rig, const PatternSequence& seq
   return std::move(*fast);
 }
 
+// Rows that end in part of a vector on every x86-64 target, and in part of the kernel's span of 128
+// pixels: 1013 = 126 vectors of 8 (AVX2) and 5 pixels, 253 of 4 (SSE4) and 1, 63 of 16 (AVX-512)
+// and 5; 1001 = 125 of 8 and 1, 250 of 4 and 1, 62 of 16 and 9.
+constexpr int kWidth = 1013, kOtherWidth = 1001;
+
 void expectKernelMatchesRowPasses(const sim::RigSpec& rig, const std::string& sequence_text) {
   const sim::ViewRenderer view(rig, sim::namedScene("sphere-on-plane"), 0);
   const PatternSequence sequence =
@@ -127,20 +132,19 @@ TEST(DecodeKernel, MatchesTheRowPassesForTheDefaultSequence) {
 TEST(DecodeKernel, MatchesTheRowPassesForOtherStepAndFrequencyCounts) {
   expectKernelMatchesRowPasses(sim::RigSpec{}, "het:steps=3;periods=32,33");
   expectKernelMatchesRowPasses(sim::RigSpec{}, "het:steps=8;periods=18,20,22,24");
-  // 8-bit 4-step frames take the kernel's 16-bit integer sums at every frequency count.
+  // 8-bit 4-step frames take the kernel's integer sums at every frequency count.
   expectKernelMatchesRowPasses(sim::RigSpec{}, "het:steps=4;periods=30,31");
   expectKernelMatchesRowPasses(sim::RigSpec{}, "het:steps=4;periods=18,20,22,24");
 }
 
 TEST(DecodeKernel, MatchesTheRowPassesForTwelveBitsAndARowThatIsNotWholeVectors) {
-  // 1000 columns: 62 vectors of 16 and 8 pixels for the kernel's one-pixel tail.
-  expectKernelMatchesRowPasses(rigOfWidth(1000, 12), "het:steps=4;periods=20,22,24");
+  expectKernelMatchesRowPasses(rigOfWidth(kOtherWidth, 12), "het:steps=4;periods=20,22,24");
 }
 
 // The simulator renders 8 and 12 bits: 16-bit frames are its 12-bit ones times 16, with the low
 // bits filled, so that the sums reach the 16-bit range.
 TEST(DecodeKernel, MatchesTheRowPassesForSixteenBits) {
-  const sim::RigSpec rig = rigOfWidth(1000, 12);
+  const sim::RigSpec rig = rigOfWidth(kOtherWidth, 12);
   const sim::ViewRenderer view(rig, sim::namedScene("sphere-on-plane"), 0);
   const PatternSequence sequence =
       compensatedSequence(rig, PatternSequence::parse("het:steps=4;periods=20,22,24").spec());
@@ -155,35 +159,34 @@ TEST(DecodeKernel, MatchesTheRowPassesForSixteenBits) {
 }
 
 TEST(DecodeKernel, MatchesTheRowPassesForEightBitsAndARowThatIsNotWholeVectors) {
-  // 1016 columns: 31 blocks of the 32 pixels the 8-bit 4-step sums take, one vector of 16 and 8
-  // pixels for the one-pixel tail.
-  expectKernelMatchesRowPasses(rigOfWidth(1016, 8), "het:steps=4;periods=20,22,24");
+  expectKernelMatchesRowPasses(rigOfWidth(kWidth, 8), "het:steps=4;periods=20,22,24");
 }
 
 TEST(DecodeKernel, MatchesTheRowPassesForNumberTheoretic) {
-  expectKernelMatchesRowPasses(rigOfWidth(1016, 8), "nt:steps=4;periods=9,11,13");
-  expectKernelMatchesRowPasses(rigOfWidth(1000, 12), "nt:steps=5;periods=31,32");
+  expectKernelMatchesRowPasses(rigOfWidth(kWidth, 8), "nt:steps=4;periods=9,11,13");
+  expectKernelMatchesRowPasses(rigOfWidth(kOtherWidth, 12), "nt:steps=5;periods=31,32");
 }
 
 TEST(DecodeKernel, MatchesTheRowPassesForGrayCode) {
-  expectKernelMatchesRowPasses(rigOfWidth(1016, 8), "gray:steps=4;periods=16");
-  expectKernelMatchesRowPasses(rigOfWidth(1000, 12), "gray:steps=3;periods=24");
+  expectKernelMatchesRowPasses(rigOfWidth(kWidth, 8), "gray:steps=4;periods=16");
+  expectKernelMatchesRowPasses(rigOfWidth(kOtherWidth, 12), "gray:steps=3;periods=24");
 }
 
 TEST(DecodeKernel, MatchesTheRowPassesForBothOrientations) {
-  expectKernelMatchesRowPasses(rigOfWidth(1016, 8), "het:steps=4;periods=20,22,24;orient=vh");
-  expectKernelMatchesRowPasses(rigOfWidth(1000, 12), "nt:steps=4;periods=9,11,13;orient=vh");
-  expectKernelMatchesRowPasses(rigOfWidth(1016, 8), "gray:steps=4;periods=16;orient=vh");
+  expectKernelMatchesRowPasses(rigOfWidth(kWidth, 8), "het:steps=4;periods=20,22,24;orient=vh");
+  expectKernelMatchesRowPasses(rigOfWidth(kOtherWidth, 12), "nt:steps=4;periods=9,11,13;orient=vh");
+  expectKernelMatchesRowPasses(rigOfWidth(kWidth, 8), "gray:steps=4;periods=16;orient=vh");
+  expectKernelMatchesRowPasses(rigOfWidth(kOtherWidth, 12), "gray:steps=6;periods=20;orient=vh");
 }
 
-// Samples over the whole 8-bit range at the most frequencies the kernel takes, a third of them 0
-// and a third 255, so that many pixels reach |S| or |C| = 255: the integer sums must be the float
-// sums' to the bit there too. (Their largest possible values, A summed over 16 frames 4080 and B^2
-// over four frequencies 520200, fit the 16- and 32-bit lanes and stay below 2^24.)
+// Samples over the whole 8-bit range at the most frequencies the kernel takes (four on each axis),
+// a third of them 0 and a third 255, so that many pixels reach |S| or |C| = 255: the integer sums
+// must be the float sums' to the bit there too. (Their largest possible values, A summed over 32
+// frames 8160 and B^2 over eight frequencies 1040400, fit the 32-bit lanes and stay below 2^24.)
 TEST(DecodeKernel, EightBitSumsAreExactOverTheWholeSampleRange) {
-  const sim::RigSpec rig = rigOfWidth(1016, 8);
-  const PatternSequence sequence =
-      compensatedSequence(rig, PatternSequence::parse("het:steps=4;periods=18,20,22,24").spec());
+  const sim::RigSpec rig = rigOfWidth(kWidth, 8);
+  const PatternSequence sequence = compensatedSequence(
+      rig, PatternSequence::parse("het:steps=4;periods=18,20,22,24;orient=vh").spec());
   FrameSet frames;
   frames.sequence = sequence;
   frames.bit_depth = 8;
