@@ -3,10 +3,11 @@
 // (reading the same 12 frames once, same run), a plain scalar decoder of the same frames built
 // into the benchmark, and OpenCV contrib's structured_light (SinusoidalPattern PSP and its
 // unwrapping) on frames of the same size, timed side by side in the same run; the same for each
-// SIMD target of the Highway kernel that this CPU runs, forced; 12-bit frames and the other codecs
-// against the same floor. Also: the decoded acquisition ratio and depth error against the
-// simulator's truth, which target the dispatch picked, and the time of each stage of the row
-// passes (their own row functions, called the way the decoder calls them).
+// SIMD target of the Highway kernel that this CPU runs, forced; 12-bit frames, the other codecs and
+// both orientations against the same floor, by the dispatch's target and by avx2 forced. Also: the
+// decoded acquisition ratio and depth error against the simulator's truth, which target the
+// dispatch picked, and the time of each stage of the row passes (their own row functions, called
+// the way the decoder calls them).
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -467,18 +468,32 @@ int run(const char* out_path) {
                          goal(*opencv_ms >= 150 * time.wall_ms).c_str())});
   }
 
-  // ---- Other codecs and 12-bit input, against the same floor ----
+  // ---- Other codecs, both orientations and 12-bit input, against the same floor ----
   {
     struct Case {
       const char* name;
       const char* sequence;
       int bit_depth;
     };
-    const Case cases[] = {
-        {"decode_het_12bit_1_thread", "het:steps=4;periods=20,22,24", 12},
-        {"decode_nt_8bit_1_thread", "nt:steps=4;periods=9,11,13", 8},
-        {"decode_gray_8bit_1_thread", "gray:steps=4;periods=16", 8},
-        {"decode_het_vh_8bit_1_thread", "het:steps=4;periods=20,22,24;orient=vh", 8}};
+    const Case cases[] = {{"het_12bit", "het:steps=4;periods=20,22,24", 12},
+                          {"nt_8bit", "nt:steps=4;periods=9,11,13", 8},
+                          {"gray_8bit", "gray:steps=4;periods=16", 8},
+                          {"het_vh_8bit", "het:steps=4;periods=20,22,24;orient=vh", 8},
+                          {"nt_vh_8bit", "nt:steps=4;periods=9,11,13;orient=vh", 8},
+                          {"gray_vh_8bit", "gray:steps=4;periods=16;orient=vh", 8}};
+    // Each case by the dispatch's choice and by avx2 forced, where this CPU runs it.
+    std::vector<std::string> case_targets = {""};
+    if (std::find(targets.begin(), targets.end(), "avx2") != targets.end())
+      case_targets.push_back("avx2");
+    struct Decode {
+      std::string name;
+      const FrameSet* frames;
+      FringeDecoder decoder;
+      DepthPatch patch;
+    };
+    std::vector<FrameSet> case_frames;
+    case_frames.reserve(std::size(cases));
+    std::vector<Decode> decodes;
     for (const Case& c : cases) {
       sim::RigSpec case_rig;
       case_rig.camera.bit_depth = c.bit_depth;
@@ -486,28 +501,47 @@ int run(const char* out_path) {
       case_spec.gamma = case_rig.projector.gamma;
       const PatternSequence case_sequence(case_spec);
       const sim::ViewRenderer case_view(case_rig, sim::namedScene("sphere-on-plane"), 0);
-      const FrameSet case_frames = sim::renderFrameSet(case_view, case_sequence, 1);
-      const FringeDecoder case_decoder(case_rig.model(), case_sequence, {.threads = 1});
-      DepthPatch case_patch(case_rig.model().camera);
-      const Timing time =
-          interleaved(kRounds / 4, {[&] { readOnce(frame_bytes, {}); },
-                                    [&] { case_decoder.decode(case_frames, case_patch); }})[1];
-      const bool fast = case_spec.codec == PatternCodec::kHeterodyne &&
-                        case_spec.orientation == FringeOrientation::kVertical;
-      const std::string name = c.name;
-      std::printf("%s: %.2f ms (%s)\n", name.c_str(), time.wall_ms,
-                  fast ? "the kernel" : "the row passes");
+      case_frames.push_back(sim::renderFrameSet(case_view, case_sequence, 1));
+      for (const std::string& t : case_targets)
+        decodes.push_back(
+            {format("decode_%s_%s1_thread", c.name, t.empty() ? "" : (t + "_").c_str()),
+             &case_frames.back(),
+             FringeDecoder(case_rig.model(), case_sequence,
+                           DecodeOptions{.threads = 1, .target = t}),
+             DepthPatch(case_rig.model().camera)});
+    }
+    // The floor and heterodyne 8-bit (the goal's reference) in the same rounds.
+    std::vector<std::function<void()>> case_runs = {[&] { readOnce(frame_bytes, {}); },
+                                                    [&] { decoder1.decode(frames, reused1); }};
+    for (Decode& d : decodes) case_runs.push_back([&d] { d.decoder.decode(*d.frames, d.patch); });
+    const std::vector<Timing> case_ms = interleaved(kRounds / 2, case_runs);
+    const double case_floor_ms = case_ms[0].wall_ms, het_ms = case_ms[1].wall_ms;
+    // Each run reads other frames (15.7 to 31.5 MB) than the one before, so less of them is still
+    // in the cache than in decode_1_thread's rounds.
+    report.add({"decode_het_8bit_with_the_other_sequences_1_thread", het_ms, "ms",
+                "memory floor: read the 12 8-bit frames once, 1 thread", case_floor_ms,
+                format("decode_1_thread again, in the rounds of the sequences below (their goal's "
+                       "reference), each run reading other frames than the run before; CPU time "
+                       "%.2f ms",
+                       case_ms[1].cpu_ms)});
+    for (std::size_t i = 0; i < decodes.size(); ++i) {
+      const Decode& d = decodes[i];
+      const Timing& time = case_ms[i + 2];
+      std::printf("%s: %.2f ms, CPU %.2f ms (%s)\n", d.name.c_str(), time.wall_ms, time.cpu_ms,
+                  d.decoder.target().c_str());
       report.add(
-          {name, time.wall_ms, "ms", "memory floor: read the 12 8-bit frames once, 1 thread",
-           floor_ms,
+          {d.name, time.wall_ms, "ms", "memory floor: read the 12 8-bit frames once, 1 thread",
+           case_floor_ms,
            format("\"%s\", %d frames of %d bits, sphere-on-plane view 0, 1 thread, into a reused "
-                  "patch, median of %d rounds interleaved with the floor; decoded by %s (CPU time "
-                  "%.2f ms, valid %zu). Goal: within 1.5x of heterodyne 8-bit (%.2f ms): %.2fx, %s",
-                  case_sequence.text().c_str(), case_sequence.count(), c.bit_depth, kRounds / 4,
-                  fast ? ("the kernel, target " + case_decoder.target()).c_str()
-                       : "the row passes (this codec or orientation is not in the kernel yet)",
-                  time.cpu_ms, case_patch.validCount(), ours1_ms, time.wall_ms / ours1_ms,
-                  goal(time.wall_ms <= 1.5 * ours1_ms).c_str())});
+                  "patch, median of %d rounds interleaved with the floor and heterodyne 8-bit by "
+                  "the dispatch's target; decoded by the kernel, target %s%s (CPU time %.2f ms, "
+                  "valid %zu). Goal: within 1.5x of heterodyne 8-bit (%.2f ms, CPU %.2f ms): "
+                  "%.2fx, %s",
+                  d.decoder.sequence().text().c_str(), d.decoder.sequence().count(),
+                  d.frames->bit_depth, kRounds / 2, d.decoder.target().c_str(),
+                  d.decoder.options().target.empty() ? " (the dispatch's choice)" : " (forced)",
+                  time.cpu_ms, d.patch.validCount(), het_ms, case_ms[1].cpu_ms,
+                  time.wall_ms / het_ms, goal(time.wall_ms <= 1.5 * het_ms).c_str())});
     }
   }
 
