@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "pipeline/core/error.h"
+#include "pipeline/decode/internal/phase_shift.h"
 #include "pipeline/decode/internal/simd.h"
 
 namespace gridscan::detail {
@@ -68,71 +69,46 @@ GRIDSCAN_DECODE_LOOP void numberTheoreticRow(const NumberTheoreticPlan& p, int f
   });
 }
 
-// One of the G Gray bits' frame rows into the row's codes (addGrayBit).
-template <typename T>
-GRIDSCAN_DECODE_INLINE void grayBit(const T* samples, const float* background,
-                                    const float* modulation, int width, float* __restrict order,
-                                    float* __restrict binary, float* __restrict unclear) {
+// One of the G Gray bits' frame rows (as float) into the row's codes (addGrayBit).
+GRIDSCAN_DECODE_LOOP void grayBitRow(const float* __restrict samples, const float* background,
+                                     const float* modulation, int width, float* __restrict order,
+                                     float* __restrict binary, float* __restrict unclear) {
   for (int u = 0; u < width; ++u)
-    addGrayBit(float(samples[u]), background[u], modulation[u], order[u], binary[u], unclear[u]);
+    addGrayBit(samples[u], background[u], modulation[u], order[u], binary[u], unclear[u]);
 }
 
-GRIDSCAN_DECODE_LOOP void grayBitRow(const std::uint8_t* samples, const float* background,
-                                     const float* modulation, int width, float* order,
-                                     float* binary, float* unclear) {
-  grayBit(samples, background, modulation, width, order, binary, unclear);
-}
-
-GRIDSCAN_DECODE_LOOP void grayBitRow(const std::uint16_t* samples, const float* background,
-                                     const float* modulation, int width, float* order,
-                                     float* binary, float* unclear) {
-  grayBit(samples, background, modulation, width, order, binary, unclear);
-}
-
-// The row's coordinates from its phase, the complementary bit's frame row and the codes
-// (grayPixel).
-template <typename T>
-GRIDSCAN_DECODE_INLINE void grayCoordinates(float period, const float* phase, const T* samples,
+// The row's coordinates from its phase, the complementary bit's frame row (as float) and the
+// codes (grayPixel).
+GRIDSCAN_DECODE_LOOP void grayCoordinateRow(float period, const float* phase,
+                                            const float* __restrict samples,
                                             const float* background, const float* modulation,
                                             const float* order, const float* binary,
                                             const float* unclear, int width,
                                             float* __restrict out) {
   for (int u = 0; u < width; ++u)
-    out[u] = grayPixel(period, phase[u], float(samples[u]), background[u], modulation[u], order[u],
+    out[u] = grayPixel(period, phase[u], samples[u], background[u], modulation[u], order[u],
                        binary[u], unclear[u]);
 }
 
-GRIDSCAN_DECODE_LOOP void grayCoordinateRow(float period, const float* phase,
-                                            const std::uint8_t* samples, const float* background,
-                                            const float* modulation, const float* order,
-                                            const float* binary, const float* unclear, int width,
-                                            float* out) {
-  grayCoordinates(period, phase, samples, background, modulation, order, binary, unclear, width,
-                  out);
-}
-
-GRIDSCAN_DECODE_LOOP void grayCoordinateRow(float period, const float* phase,
-                                            const std::uint16_t* samples, const float* background,
-                                            const float* modulation, const float* order,
-                                            const float* binary, const float* unclear, int width,
-                                            float* out) {
-  grayCoordinates(period, phase, samples, background, modulation, order, binary, unclear, width,
-                  out);
-}
-
+// The Gray frame rows are converted to float a row at a time, as the phase pass's are, so that one
+// row function of each kind serves 8- and 16-bit samples.
 template <typename T>
 void grayRow(const TemporalUnwrap& unwrap, float period, const float* phase, const T* const* gray,
              const float* background, const float* modulation, int width,
              std::vector<float>& scratch, float* coordinate) {
-  scratch.assign(3 * std::size_t(width), 0.0f);
+  scratch.assign(4 * std::size_t(width), 0.0f);
   float* order = scratch.data();
   float* binary = order + width;
   float* unclear = binary + width;
+  float* samples = unclear + width;
   const int bits = unwrap.grayBits();
-  for (int b = 0; b < bits; ++b)
-    grayBitRow(gray[b], background, modulation, width, order, binary, unclear);
-  grayCoordinateRow(period, phase, gray[bits], background, modulation, order, binary, unclear,
-                    width, coordinate);
+  for (int b = 0; b < bits; ++b) {
+    convertRow(gray[b], width, samples);
+    grayBitRow(samples, background, modulation, width, order, binary, unclear);
+  }
+  convertRow(gray[bits], width, samples);
+  grayCoordinateRow(period, phase, samples, background, modulation, order, binary, unclear, width,
+                    coordinate);
 }
 
 }  // namespace

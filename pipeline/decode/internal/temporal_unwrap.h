@@ -55,7 +55,7 @@ class TemporalUnwrap {
                  float* coordinate) const;
 
   // Gray code: G + 1 Gray rows (the G bits, most significant first, then the complementary bit),
-  // each thresholded against the background A; `code` is scratch (3 row buffers). Samples whose
+  // each thresholded against the background A; `code` is scratch (4 row buffers). Samples whose
   // distance to A is under half the modulation B, where the code must be clear (the Gray bits
   // mid-period, the complementary bit near period edges), make the pixel inconsistent.
   void unwrapGrayRow(const float* phase, const std::uint8_t* const* gray, const float* background,
