@@ -140,16 +140,25 @@ void phaseSpan(const KernelPlan& f, const T* const* samples, int u, int vectors,
 // Adds the pixels of the lanes `in_row` per DecodeStatus to counts[status], by the tests and in
 // the order of FringeDecoder's last pass: each count is of a union of masks less the union before.
 // `undecoded`: the lanes whose coordinate is NaN; z is the in-range depth, NaN where masked.
+// kWhole: every lane is in the row, and in_row goes unused.
+template <bool kWhole>
 HWY_INLINE void countStatus(const KernelPlan& f, HwyMask in_row, HwyFloats a, HwyFloats b,
                             HwyFloats peak, HwyMask undecoded, HwyFloats z, std::size_t* counts) {
-  const HwyMask saturated = in_row & (peak >= splatFloats(f.mask.saturation));
-  const HwyMask dark = saturated | (in_row & (a < splatFloats(f.mask.dark)));
-  const HwyMask masked = dark | (in_row & (b < splatFloats(f.mask.modulation)));
-  const HwyMask inconsistent = masked | (in_row & undecoded);
-  const HwyMask invalid = inconsistent | (in_row & isNaN(z));
+  const auto lanes = [&](HwyMask m) HWY_ATTR {
+    if constexpr (kWhole)
+      return m;
+    else
+      return in_row & m;
+  };
+  const HwyMask saturated = lanes(peak >= splatFloats(f.mask.saturation));
+  const HwyMask dark = saturated | lanes(a < splatFloats(f.mask.dark));
+  const HwyMask masked = dark | lanes(b < splatFloats(f.mask.modulation));
+  const HwyMask inconsistent = masked | lanes(undecoded);
+  const HwyMask invalid = inconsistent | lanes(isNaN(z));
   const std::size_t n[5] = {countSet(saturated), countSet(dark), countSet(masked),
                             countSet(inconsistent), countSet(invalid)};
-  counts[std::size_t(DecodeStatus::kValid)] += countSet(in_row) - n[4];
+  counts[std::size_t(DecodeStatus::kValid)] +=
+      (kWhole ? hn::Lanes(FloatTag()) : countSet(in_row)) - n[4];
   counts[1] += n[0];
   for (std::size_t k = 1; k < 5; ++k) counts[k + 1] += n[k] - n[k - 1];
 }
@@ -189,6 +198,8 @@ void unwrapSpan(const KernelPlan& f, const Span& span, const T* const* gray, int
                 int in_row_lanes, std::size_t* counts) {
   const int lanes = int(hn::Lanes(FloatTag()));
   const HwyMask in_row = firstLanes(in_row_lanes);
+  // Counted in registers (the outputs' vector stores may alias `counts`) and added once.
+  std::size_t tally[6] = {};
   const HwyFloats zero{}, nan = splatFloats(std::numeric_limits<float>::quiet_NaN());
   for (int i = 0; i < vectors; ++i, u += lanes) {
     const int o = i * lanes;
@@ -215,11 +226,16 @@ void unwrapSpan(const KernelPlan& f, const Span& span, const T* const* gray, int
     }
     HwyMask undecoded = isNaN(cu);
     if constexpr (kAxes == 2) undecoded = undecoded | isNaN(cv);
-    if (counts) countStatus(f, in_row, a, b, peak, undecoded, z, counts);
+    if (counts && in_row_lanes == lanes)
+      countStatus<true>(f, in_row, a, b, peak, undecoded, z, tally);
+    else if (counts)
+      countStatus<false>(f, in_row, a, b, peak, undecoded, z, tally);
     hn::StoreU(z.v, FloatTag(), depth + o);
     hn::StoreU(a.v, FloatTag(), texture + o);
     hn::StoreU(b.v, FloatTag(), confidence + o);
   }
+  if (counts)
+    for (int k = 0; k < 6; ++k) counts[k] += tally[k];
 }
 
 template <typename T>
@@ -287,16 +303,13 @@ void decodeRow(const KernelPlan& f, const T* const* samples, const float* rx, co
   const UnwrapFunction<T> unwrap = unwrapFunction<T>(f);
   const int phase_rows = f.steps * f.frequencies * f.axes;
   const int lanes = int(hn::Lanes(FloatTag()));
-  // Counted here and added once.
-  std::size_t row_counts[6] = {};
-  std::size_t* const tally = counts ? row_counts : nullptr;
   Span span;
   const int whole = width - width % lanes;
   for (int u = 0; u < whole; u += kSpan) {
     const int vectors = std::min(kSpan, whole - u) / lanes;
     phase(f, samples, u, vectors, span);
     unwrap(f, span, samples + phase_rows, u, vectors, rx + u, ry + u, depth + u, texture + u,
-           confidence + u, lanes, tally);
+           confidence + u, lanes, counts);
   }
   if (whole < width) {
     // The last pixels through copies a vector long, zero beyond the row (dark, so without depth).
@@ -313,13 +326,11 @@ void decodeRow(const KernelPlan& f, const T* const* samples, const float* rx, co
     std::copy_n(rx + whole, n, x);
     std::copy_n(ry + whole, n, y);
     phase(f, staged_rows, 0, 1, span);
-    unwrap(f, span, staged_rows + phase_rows, 0, 1, x, y, d, t, c, n, tally);
+    unwrap(f, span, staged_rows + phase_rows, 0, 1, x, y, d, t, c, n, counts);
     std::copy_n(d, n, depth + whole);
     std::copy_n(t, n, texture + whole);
     std::copy_n(c, n, confidence + whole);
   }
-  if (counts)
-    for (int k = 0; k < 6; ++k) counts[k] += row_counts[k];
 }
 
 #pragma GCC diagnostic pop
