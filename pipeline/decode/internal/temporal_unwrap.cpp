@@ -3,15 +3,13 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <limits>
 
 #include "pipeline/core/error.h"
+#include "pipeline/decode/internal/phase_shift.h"
 #include "pipeline/decode/internal/simd.h"
 
 namespace gridscan::detail {
 namespace {
-
-constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
 // Pixels [u0, u0 + n) of the row.
 template <int F, typename Count>
@@ -47,33 +45,10 @@ GRIDSCAN_DECODE_INLINE void numberTheoretic(const NumberTheoreticPlan& p,
                                             const float* const* phases, int u0, Count n,
                                             float* __restrict out) {
   for (int u = u0; u < u0 + n; ++u) {
-    float x[F];
+    float phase[F];
 #pragma GCC unroll 8
-    for (int i = 0; i < F; ++i) {
-      const float f = cycles(phases[i][u]);
-      x[i] = p.period[i] * (f < 0 ? f + 1 : f);
-    }
-    float c = x[0];
-    bool ok = true;
-#pragma GCC unroll 8
-    for (int i = 1; i < F; ++i) {
-      const float d = x[i] - c, rounded = roundNearest(d);
-      ok &= std::fabs(d - rounded) <= p.order_tolerance;
-      float index = rounded + p.modulus[i];
-      index = index > 0 ? index : 0;  // NaN goes to 0 too; `ok` is false for it already
-      index = index < p.table_last[i] ? index : p.table_last[i];
-      c += p.modulus[i] * p.table[i][int(index)];
-    }
-    c = c > p.wrap_above ? c - p.range : c;
-    float mean = 0, unwrapped[F];
-#pragma GCC unroll 8
-    for (int i = 0; i < F; ++i) {
-      unwrapped[i] = x[i] + p.period[i] * roundNearest((c - x[i]) * p.inverse_period[i]);
-      mean += p.weight[i] * unwrapped[i];
-    }
-#pragma GCC unroll 8
-    for (int i = 0; i < F; ++i) ok &= std::fabs(unwrapped[i] - mean) <= p.tolerance[i];
-    out[u] = ok ? mean : kNaN;
+    for (int i = 0; i < F; ++i) phase[i] = phases[i][u];
+    out[u] = numberTheoreticPixel<F>(p, phase);
   }
 }
 
@@ -94,77 +69,46 @@ GRIDSCAN_DECODE_LOOP void numberTheoreticRow(const NumberTheoreticPlan& p, int f
   });
 }
 
-// One Gray frame row into the codes: its bit appended to code[u] (or to comp[u] for the
-// complementary bit) and whether it was too close to the threshold to trust.
-template <typename T>
-GRIDSCAN_DECODE_INLINE void grayBit(const T* samples, const float* background,
-                                    const float* modulation, int width, bool first,
-                                    std::int32_t* __restrict code,
-                                    std::int32_t* __restrict unclear) {
-  for (int u = 0; u < width; ++u) {
-    const float d = float(samples[u]) - background[u];
-    const std::int32_t bit = d > 0, vague = std::fabs(d) < 0.5f * modulation[u];
-    code[u] = first ? bit : (code[u] << 1) | bit;
-    unclear[u] = first ? vague : unclear[u] | vague;
-  }
+// One of the G Gray bits' frame rows (as float) into the row's codes (addGrayBit).
+GRIDSCAN_DECODE_LOOP void grayBitRow(const float* __restrict samples, const float* background,
+                                     const float* modulation, int width, float* __restrict order,
+                                     float* __restrict binary, float* __restrict unclear) {
+  for (int u = 0; u < width; ++u)
+    addGrayBit(samples[u], background[u], modulation[u], order[u], binary[u], unclear[u]);
 }
 
-// The fringe order from the Gray bits and the complementary bit (Zhang et al.): k1 = the G-bit
-// code's order, wrong near period edges where its bits change; k2 = round(c / P) from the
-// (G+1)-bit code of the half-period order, whose extra bit changes only mid-period.
-inline std::int32_t grayToBinary(std::int32_t g) {
-  g ^= g >> 1;
-  g ^= g >> 2;
-  g ^= g >> 4;
-  g ^= g >> 8;
-  g ^= g >> 16;
-  return g;
+// The row's coordinates from its phase, the complementary bit's frame row (as float) and the
+// codes (grayPixel).
+GRIDSCAN_DECODE_LOOP void grayCoordinateRow(float period, const float* phase,
+                                            const float* __restrict samples,
+                                            const float* background, const float* modulation,
+                                            const float* order, const float* binary,
+                                            const float* unclear, int width,
+                                            float* __restrict out) {
+  for (int u = 0; u < width; ++u)
+    out[u] = grayPixel(period, phase[u], samples[u], background[u], modulation[u], order[u],
+                       binary[u], unclear[u]);
 }
 
-GRIDSCAN_DECODE_LOOP void grayOrders(const float* phase, const std::int32_t* code,
-                                     const std::int32_t* code_unclear, const std::int32_t* comp,
-                                     const std::int32_t* comp_unclear, int width, float period,
-                                     float* __restrict out) {
-  for (int u = 0; u < width; ++u) {
-    const float f = cycles(phase[u]);
-    const float x = period * (f < 0 ? f + 1 : f);
-    const float k1 = float(grayToBinary(code[u]));
-    const float k2 = float((grayToBinary((code[u] << 1) | comp[u]) + 1) >> 1);
-    const bool low = x<0.25f * period, high = x> 0.75f * period;
-    const float order = low ? k2 : (high ? k2 - 1 : k1);
-    const bool clear = (low || high) ? comp_unclear[u] == 0 : code_unclear[u] == 0;
-    out[u] = clear ? x + period * order : kNaN;
-  }
-}
-
-GRIDSCAN_DECODE_LOOP void grayBitRow(const std::uint8_t* samples, const float* background,
-                                     const float* modulation, int width, bool first,
-                                     std::int32_t* __restrict code,
-                                     std::int32_t* __restrict unclear) {
-  grayBit(samples, background, modulation, width, first, code, unclear);
-}
-
-GRIDSCAN_DECODE_LOOP void grayBitRow(const std::uint16_t* samples, const float* background,
-                                     const float* modulation, int width, bool first,
-                                     std::int32_t* __restrict code,
-                                     std::int32_t* __restrict unclear) {
-  grayBit(samples, background, modulation, width, first, code, unclear);
-}
-
+// The Gray frame rows are converted to float a row at a time, as the phase pass's are, so that one
+// row function of each kind serves 8- and 16-bit samples.
 template <typename T>
 void grayRow(const TemporalUnwrap& unwrap, float period, const float* phase, const T* const* gray,
              const float* background, const float* modulation, int width,
-             std::vector<std::int32_t>& scratch, float* coordinate) {
-  scratch.resize(4 * std::size_t(width));
-  std::int32_t* code = scratch.data();
-  std::int32_t* code_unclear = code + width;
-  std::int32_t* comp = code_unclear + width;
-  std::int32_t* comp_unclear = comp + width;
+             std::vector<float>& scratch, float* coordinate) {
+  scratch.assign(4 * std::size_t(width), 0.0f);
+  float* order = scratch.data();
+  float* binary = order + width;
+  float* unclear = binary + width;
+  float* samples = unclear + width;
   const int bits = unwrap.grayBits();
-  for (int b = 0; b < bits; ++b)
-    grayBitRow(gray[b], background, modulation, width, b == 0, code, code_unclear);
-  grayBitRow(gray[bits], background, modulation, width, true, comp, comp_unclear);
-  grayOrders(phase, code, code_unclear, comp, comp_unclear, width, period, coordinate);
+  for (int b = 0; b < bits; ++b) {
+    convertRow(gray[b], width, samples);
+    grayBitRow(samples, background, modulation, width, order, binary, unclear);
+  }
+  convertRow(gray[bits], width, samples);
+  grayCoordinateRow(period, phase, samples, background, modulation, order, binary, unclear, width,
+                    coordinate);
 }
 
 }  // namespace
@@ -207,21 +151,15 @@ TemporalUnwrap::TemporalUnwrap(const PatternSequence& sequence, PatternAxis axis
     return;
   }
   if (codec_ != PatternCodec::kNumberTheoretic) return;
-  // Step i joins period P_i to the modulus M of the periods before it. For every integer
-  // coordinate c in [0, M P_i) the difference (c mod P_i) - (c mod M) is a distinct integer in
-  // (-M, P_i) for coprime M and P_i, which gives floor(c / M).
+  // Step i joins period P_i to the modulus M of the periods before it (numberTheoreticPixel).
   NumberTheoreticPlan& plan = number_theoretic_;
-  order_tables_.resize(periods_.size());
   long modulus = long(periods_[0]);
   for (std::size_t i = 1; i < periods_.size(); ++i) {
     const long p = long(periods_[i]);
-    std::vector<float>& table = order_tables_[i];
-    table.assign(std::size_t(modulus + p), std::numeric_limits<float>::quiet_NaN());
-    for (long c = 0; c < modulus * p; ++c)
-      table[std::size_t(c % p - c % modulus + modulus)] = float(c / modulus);
+    long inverse = 1;
+    while (inverse * modulus % p != 1) ++inverse;  // coprime: one of 1..p-1 (p >= 2)
     plan.modulus[i] = float(modulus);
-    plan.table[i] = table.data();
-    plan.table_last[i] = float(table.size() - 1);
+    plan.inverse_modulus[i] = float(inverse);
     modulus *= p;
   }
   double total = 0;
@@ -251,13 +189,13 @@ void TemporalUnwrap::unwrapRow(const float* const* phases, int width, const std:
 
 void TemporalUnwrap::unwrapGrayRow(const float* phase, const std::uint8_t* const* gray,
                                    const float* background, const float* modulation, int width,
-                                   std::vector<std::int32_t>& code, float* coordinate) const {
+                                   std::vector<float>& code, float* coordinate) const {
   grayRow(*this, periods_[0], phase, gray, background, modulation, width, code, coordinate);
 }
 
 void TemporalUnwrap::unwrapGrayRow(const float* phase, const std::uint16_t* const* gray,
                                    const float* background, const float* modulation, int width,
-                                   std::vector<std::int32_t>& code, float* coordinate) const {
+                                   std::vector<float>& code, float* coordinate) const {
   grayRow(*this, periods_[0], phase, gray, background, modulation, width, code, coordinate);
 }
 
