@@ -10,6 +10,8 @@ void addCalibrateCommand(CLI::App& app);
 void addCalibrateCaptureCommand(CLI::App& calibrate);
 void addDecodeCommand(CLI::App& app);
 void addDevicesCommand(CLI::App& app);
+// process: the merge of a scan's patches into one mesh.
+void addProcessCommand(CLI::App& app);
 // info and export, on .gsp files.
 void addFileCommands(CLI::App& app);
 // gridscand's client commands.

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   gridscan::cli::addDecodeCommand(app);
   gridscan::cli::addDevicesCommand(app);
   gridscan::cli::addFileCommands(app);
+  gridscan::cli::addProcessCommand(app);
   gridscan::cli::addStatusCommand(app);
   gridscan::cli::addScanCommand(app);
   gridscan::cli::addPullCommand(app);

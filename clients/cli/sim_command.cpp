@@ -13,6 +13,7 @@
 
 #include "clients/cli/commands.h"
 #include "clients/cli/depth_error.h"
+#include "clients/cli/mesh_error.h"
 #include "pipeline/core/error.h"
 #include "pipeline/decode/frame_set.h"
 #include "pipeline/io/board_session_file.h"
@@ -20,6 +21,7 @@
 #include "pipeline/io/file_io.h"
 #include "pipeline/io/frame_set_file.h"
 #include "pipeline/io/gsp_file.h"
+#include "pipeline/io/ply_read.h"
 #include "pipeline/io/png_image.h"
 #include "pipeline/patterns/pattern_sequence.h"
 #include "sim/board_session.h"
@@ -239,6 +241,19 @@ void runCheck(const std::string& scene_spec, const std::vector<std::filesystem::
       "where the truth has no surface)\n");
 }
 
+// A merged mesh against the truth surface of `scene`: its vertices' distances along their normals.
+void runCheckMesh(const std::string& scene_spec, const std::filesystem::path& path) {
+  const sim::Scene scene = forOption("--scene", [&] { return sim::namedScene(scene_spec); });
+  const PlyData mesh = readPly(path);
+  const MeshError e = meshError(mesh, scene);
+  std::printf("gridscan sim check-mesh: %s against the truth surface of scene %s\n", path.c_str(),
+              scene_spec.c_str());
+  std::printf("  vertices %zu, %zu measured (a surface within 1 mm along the normal)\n", e.vertices,
+              e.measured);
+  std::printf("  distance to the truth: RMS %.1f um, p99 %.1f um, max %.1f um\n", e.rms_um,
+              e.p99_um, e.max_um);
+}
+
 }  // namespace
 
 void addSimCommand(CLI::App& app) {
@@ -290,6 +305,15 @@ void addSimCommand(CLI::App& app) {
       ->capture_default_str();
   check->add_option("patches", check_patches, "The .gsp files")->required();
   check->callback([] { runCheck(check_scene, check_patches); });
+
+  auto* check_mesh = sim->add_subcommand(
+      "check-mesh", "Compare a mesh (gridscan process's) with a simulated scene's truth surface");
+  static std::string mesh_scene = "part";
+  static std::filesystem::path mesh_path;
+  check_mesh->add_option("--scene", mesh_scene, "The scene the mesh was scanned from")
+      ->capture_default_str();
+  check_mesh->add_option("mesh", mesh_path, "The .ply mesh, world frame")->required();
+  check_mesh->callback([] { runCheckMesh(mesh_scene, mesh_path); });
 }
 
 }  // namespace gridscan::cli

@@ -77,8 +77,7 @@ void forTrianglesInRows(const CellMesh& cells, int v_begin, int v_end, Visit&& v
 
 MergedMesh mergePatches(std::span<const DepthPatch> patches, const MergeOptions& options) {
   detail::SameSpot spot =
-      detail::sameSpot("merge", options.max_distance, options.max_normal_angle_deg,
-                       options.connectivity, options.threads);
+      detail::sameSpot("merge", options.max_distance, 180, options.connectivity, options.threads);
   spot.vertex_normals = false;
   const std::size_t count = patches.size();
   MergedMesh merged;
@@ -95,6 +94,7 @@ MergedMesh mergePatches(std::span<const DepthPatch> patches, const MergeOptions&
   };
 
   // Patch by patch, against the earlier patches' kept triangles, which are final.
+  if (options.progress && count > 0) options.progress(1, count);
   for (std::size_t j = 1; j < count; ++j) {
     CellMesh& cells = merged.patches[j];
     const DepthPatch& patch = patches[j];
@@ -138,6 +138,7 @@ MergedMesh mergePatches(std::span<const DepthPatch> patches, const MergeOptions&
       for (const auto& row : crossed)
         for (const auto& [cell, bit] : row) clearTriangle(cells.codes[std::size_t(cell)], bit);
     }
+    if (options.progress) options.progress(j + 1, count);
   }
 
   for (std::size_t j = 0; j < count; ++j) {

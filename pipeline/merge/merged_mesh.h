@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -21,15 +22,14 @@
 namespace gridscan {
 
 struct MergeOptions {
-  // The crossing rule, as OverlapOptions's, but wider in angle and blind to the vertices'
-  // normals: a triangle that bridges a crease must not be averaged into a face, but it still
-  // overlaps another patch's that bridges it too. 60 degrees still keeps a thin wall's two sides
-  // apart.
+  // The crossing rule, as OverlapOptions's, but for the angle: two triangles facing the same
+  // side within max_distance overlap, even across a crease.
   float max_distance = 0.2f;
-  float max_normal_angle_deg = 60.0f;
   ConnectivityOptions connectivity;
   // Rows run on this many threads (0 = one per hardware thread); any count gives the same mesh.
   int threads = 1;
+  // Called from the calling thread as the work goes: patches done of the total.
+  std::function<void(std::size_t done, std::size_t total)> progress;
 };
 
 struct MergedMesh {

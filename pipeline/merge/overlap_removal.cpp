@@ -14,6 +14,7 @@
 #include "pipeline/geometry/normals.h"
 #include "pipeline/geometry/triangulate.h"
 #include "pipeline/internal/row_bands.h"
+#include "pipeline/merge/internal/normal_smoothing.h"
 #include "pipeline/merge/internal/triangle_crossing.h"
 
 namespace gridscan {
@@ -22,16 +23,22 @@ namespace {
 // What the matching reads of one patch, made once from its input data.
 struct PatchView {
   const DepthPatch* patch = nullptr;
-  NormalMap normals;
+  NormalMap normals;   // smoothed (normal_smoothing.h)
   Grid<float> weight;  // (B cos theta)^2, 0 without a normal; NaN where there is no point
   CellMesh cells;
   Grid<std::uint8_t> yields;  // step 1: another patch measures the point better
 };
 
+// Half the side of the square that normals and weights are averaged over: a mean over 81
+// points scatters 9 times less than one, and a spot's owner chosen on per-point weights scattered
+// between two patches over a wide band, pixel by pixel, leaving neither a triangle there.
+constexpr int kSmoothingRadius = 4;
+
 PatchView viewOf(const DepthPatch& patch, const OverlapOptions& options) {
   PatchView view;
   view.patch = &patch;
-  pointNormals(patch, view.normals, options.connectivity, options.threads);
+  view.normals = detail::smoothNormals(pointNormals(patch, options.connectivity, options.threads),
+                                       kSmoothingRadius);
   triangulate(patch, view.cells, options.connectivity, options.threads);
   view.weight = Grid<float>(patch.width(), patch.height());
   view.yields = Grid<std::uint8_t>(patch.width(), patch.height());
@@ -48,6 +55,7 @@ PatchView viewOf(const DepthPatch& patch, const OverlapOptions& options) {
       view.weight(u, v) = w;
       view.yields(u, v) = 0;
     }
+  detail::boxMean(view.weight, view.normals, kSmoothingRadius);
   return view;
 }
 
@@ -143,6 +151,7 @@ OverlapReport removeOverlaps(std::span<DepthPatch> patches, const OverlapOptions
           source.yields(u, v) = yields;
         }
     });
+    if (options.progress) options.progress(j + 1, 2 * count);
   }
 
   // Steps 2 and 3 into new depth grids, applied once every patch is done, so that each patch
@@ -194,6 +203,7 @@ OverlapReport removeOverlaps(std::span<DepthPatch> patches, const OverlapOptions
       report.patches[j].averaged += c.averaged;
     }
     for (std::size_t i = 0; i < count; ++i) report.overlapping_pairs += met[i].load();
+    if (options.progress) options.progress(count + j + 1, 2 * count);
   }
   for (std::size_t j = 0; j < count; ++j) patches[j].depth() = std::move(result[j]);
   return report;

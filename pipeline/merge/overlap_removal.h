@@ -6,13 +6,16 @@
 // camera frame, is intersected with the triangle of i's grid triangulation (cell_mesh.h) that p
 // projects into. The intersection is i's measurement of the surface along p's ray: the depth i
 // gives at p. It is the same spot when it lies within `max_distance` of p along the surface normal
-// and p's normal differs by less than `max_normal_angle_deg` from the triangle's and from its three
-// vertices' normals: so the two sides of a thin wall stay apart, and a triangle that joins two
-// faces across a crease does not round the crease off in the mean.
+// and the triangle faces p's side (so the two sides of a thin wall stay apart), and p's normal
+// differs by less than `max_normal_angle_deg` from its three vertices' normals (so a triangle
+// that joins two faces across a crease does not round the crease off in the mean). The normals
+// compared are means over the 9x9 pixels around (normal_smoothing.h).
 //
 // Each measurement has the weight (B cos(theta))^2: B the fringe modulation (the patch's
 // confidence, 1 without one), theta the angle between the camera ray and the surface normal. The
 // phase noise goes as 1/B, and a surface seen obliquely is sampled sparsely and with mixed pixels.
+// Weights are averaged over the 9x9 pixels around (those with a normal): the modulation and the
+// normals scatter from pixel to pixel, and a spot's owner chosen on them would scatter with them.
 // A point without a normal (no connected neighbour) weighs 0. Then, on the input data, so that the
 // result does not depend on the order of the patches:
 //   1. p is masked when some patch i measures its spot with a larger weight (the interpolation
@@ -27,6 +30,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -40,14 +44,17 @@ struct OverlapOptions {
   // a few times the depth noise plus the alignment error. Positive.
   float max_distance = 0.2f;
   // Largest angle between the normals of one spot (degrees, 0 to 180). The per-point normals
-  // (normals.h, central differences) of a 0.02 mm-noise patch at 0.2 mm sampling scatter by about
-  // 5 degrees; 20 keeps those and cuts most triangles across the part's 45 and 90 degree edges.
+  // (normals.h, central differences) of a decoded patch (0.04 mm noise, 0.14 mm sampling)
+  // scatter by about 10 degrees, their 9x9 means by about 1; 20 keeps those and cuts most
+  // triangles across the part's 45 and 90 degree edges.
   float max_normal_angle_deg = 20.0f;
   // The triangulation of the patches that points are matched against (triangulate.h).
   ConnectivityOptions connectivity;
   // Source rows run on this many threads (0 = one per hardware thread); any count gives the same
   // depths.
   int threads = 1;
+  // Called from the calling thread as the work goes: steps done of the total (two per patch).
+  std::function<void(std::size_t done, std::size_t total)> progress;
 };
 
 struct OverlapPatchCounts {

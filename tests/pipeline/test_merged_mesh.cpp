@@ -157,9 +157,8 @@ TEST_F(MergedMeshTest, HasNoTriangleOnAnotherPatchsAndOpensOnlyNarrowSeams) {
   // No overlap: a triangle's centroid on a triangle of another patch (within 0.02 mm of its
   // plane: noise-free, the patches' surfaces differ by their chord errors, micrometres). The
   // merge finds another patch's triangle where the centroid projects into that patch's grid, and
-  // misses it only where this search finds one within 0.02 mm of its plane but the projection
-  // falls in the next cell: on the part's creases, the steps' top edges, about one triangle in
-  // ten thousand.
+  // can miss it only where this search finds one within 0.02 mm of its plane but the projection
+  // falls in a cell beside it: a few triangles in a million (13 in a run).
   std::size_t overlapping = 0;
   for (std::uint32_t t = 0; t < mesh.faces.size(); ++t) {
     const Eigen::Vector3f c = (index.vertex(t, 0) + index.vertex(t, 1) + index.vertex(t, 2)) / 3;
@@ -171,7 +170,7 @@ TEST_F(MergedMeshTest, HasNoTriangleOnAnotherPatchsAndOpensOnlyNarrowSeams) {
   }
   std::printf("triangles whose centroid lies on another patch's: %zu of %zu\n", overlapping,
               mesh.faces.size());
-  EXPECT_LT(overlapping, mesh.faces.size() / 5000);
+  EXPECT_LT(overlapping, mesh.faces.size() / 100000);
 
   // Seams: the points of the truth that their own view's triangulation covers but the merged
   // mesh does not (every 4th pixel). The merge drops whole triangles and does not stitch yet, so

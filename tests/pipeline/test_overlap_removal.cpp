@@ -22,7 +22,8 @@ class OverlapRemoval : public ::testing::Test {
   // The truth depth of every view, cast once for the suite, and its overlaps removed on two
   // threads.
   static void SetUpTestSuite() {
-    truth_ = new std::vector<DepthPatch>(testing::partTruthViews());
+    near_edges_ = new std::vector<Grid<std::uint8_t>>;
+    truth_ = new std::vector<DepthPatch>(testing::partTruthViews(8, near_edges_, kNearEdge));
     removed_ = new std::vector<DepthPatch>(*truth_);
     OverlapOptions options;
     options.threads = 2;
@@ -32,15 +33,22 @@ class OverlapRemoval : public ::testing::Test {
     delete truth_;
     delete removed_;
     delete report_;
+    delete near_edges_;
+    near_edges_ = nullptr;
     truth_ = removed_ = nullptr;
     report_ = nullptr;
   }
+  // The normals are compared as 9x9 means, so a crease reaches 4 pixels into them; and a
+  // triangle bridging it reaches one more.
+  static constexpr int kNearEdge = 5;
   static std::vector<DepthPatch>* truth_;
+  static std::vector<Grid<std::uint8_t>>* near_edges_;
   static std::vector<DepthPatch>* removed_;
   static OverlapReport* report_;
 };
 std::vector<DepthPatch>* OverlapRemoval::truth_ = nullptr;
 std::vector<DepthPatch>* OverlapRemoval::removed_ = nullptr;
+std::vector<Grid<std::uint8_t>>* OverlapRemoval::near_edges_ = nullptr;
 OverlapReport* OverlapRemoval::report_ = nullptr;
 
 std::size_t validCount(const std::vector<DepthPatch>& patches) {
@@ -141,26 +149,32 @@ TEST_F(OverlapRemoval, RemovesTheDoublesLeavesNoHoleAndKeepsExactPointsOnTheSurf
   // Noise-free, a point's mean is its own depth and the depths that other patches' triangles give
   // along its ray: those differ from the surface by the triangles' chord error, none on the part's
   // planes and s^2 / 8R on its holes' walls (a few micrometres at most for 0.2 to 0.5 mm sampling
-  // s and radii of millimetres), so the RMS stays well under a micrometre. Triangles that straddle
-  // a crease, a step's edge, within the normal test's angle interpolate across it: a few points in
-  // ten thousand beyond 10 um.
-  double sum2 = 0, worst = 0;
-  std::size_t n = 0, over_1um = 0, over_10um = 0;
+  // s and radii of millimetres), so away from edges the RMS stays well under a micrometre. Within
+  // a few pixels of a crease (a step's edge) the smoothed normals no longer tell the faces apart,
+  // and a triangle that bridges the crease is averaged in: up to half its size off, about 0.1 mm.
+  double sum2 = 0, worst = 0, worst_near = 0;
+  std::size_t n = 0, over_10um = 0, over_10um_away = 0;
   for (std::size_t j = 0; j < patches.size(); ++j)
     for (std::size_t k = 0; k < patches[j].depth().size(); ++k) {
       const float z = patches[j].depth()[k];
       if (std::isnan(z)) continue;
-      const double e = double(z) - (*truth_)[j].depth()[k];
-      sum2 += e * e, worst = std::max(worst, std::abs(e)), ++n;
-      over_1um += std::abs(e) > 1e-3, over_10um += std::abs(e) > 1e-2;
+      const double e = std::abs(double(z) - (*truth_)[j].depth()[k]);
+      over_10um += e > 1e-2;
+      if ((*near_edges_)[j][k]) {
+        worst_near = std::max(worst_near, e);
+        continue;
+      }
+      sum2 += e * e, worst = std::max(worst, e), ++n;
+      over_10um_away += e > 1e-2;
     }
   const double rms = std::sqrt(sum2 / double(n));
   std::printf(
-      "kept points: depth RMS %.3g mm, worst %.3g mm against the truth; %zu of %zu over "
-      "1 um, %zu over 10 um\n",
-      rms, worst, over_1um, n, over_10um);
+      "kept points away from edges: depth RMS %.3g mm, worst %.3g mm, %zu of %zu over 10 um; "
+      "near edges: worst %.3g mm, %zu over 10 um\n",
+      rms, worst, over_10um_away, n, worst_near, over_10um - over_10um_away);
   EXPECT_LT(rms, 0.5e-3);
-  EXPECT_LT(over_10um, n / 1000);
+  EXPECT_LT(over_10um_away, n / 10000);
+  EXPECT_LT(worst_near, 0.2);
 }
 
 TEST(OverlapRemovalNoise, AveragingTakesItDown) {

@@ -5,7 +5,10 @@
 # .gsp and a .ply per view, and its summary must hold 8 views whose depth agrees with the
 # simulator's truth: RMS under 100 um (a run gave 40 to 44), at most 15% of the truth's valid pixels
 # missed (a run missed up to 9.7%, on the views that face the projector at a grazing angle), at
-# most 0.5% of the points where the truth has no surface, and the points adding up.
+# most 0.5% of the points where the truth has no surface, and the points adding up. Then its
+# merged mesh: written, fewer vertices than the views' points (the overlaps went), and its vertices
+# within the same 100 um RMS of the truth surface (they are the views' points, averaged where
+# several views measured them; a run gave 24 um).
 set -euo pipefail
 wrapper=$1 demo=$2 bin=$3 work=$4
 rm -rf "$work"
@@ -38,4 +41,15 @@ awk -v total="$(sed -n 's/^  views        8 stored, \([0-9]*\) points in all.*/\
     if (sum != total) { print "the views add up to " sum " points, the summary says " total; bad = 1 }
     exit bad
   }' "$work/summary.txt" >&2 || fail "the summary disagrees with the truth"
-echo "demo_test: 8 views, every one within the truth's tolerance"
+[ -s "$work/out/merged.ply" ] || fail "no merged mesh $work/out/merged.ply"
+awk -v total="$(sed -n 's/^  views        8 stored, \([0-9]*\) points in all.*/\1/p' \
+    "$work/summary.txt")" '
+  /^ +vertices [0-9]+, [0-9]+ measured/ { vertices = $2 + 0; measured = $3 + 0 }
+  /^ +distance to the truth: RMS / { rms = $6 + 0; seen = 1 }
+  END {
+    if (!seen) { print "the summary has no distance of the merged mesh to the truth"; exit 1 }
+    if (!(vertices > 0 && vertices < total)) { print "the merged mesh has " vertices " vertices, the views " total " points"; exit 1 }
+    if (measured < 0.99 * vertices) { print "only " measured " of " vertices " vertices near the truth surface"; exit 1 }
+    if (rms >= 100) { print "the merged mesh is " rms " um RMS from the truth, not under 100"; exit 1 }
+  }' "$work/summary.txt" >&2 || fail "the merged mesh disagrees with the truth"
+echo "demo_test: 8 views, every one within the truth's tolerance, and their merged mesh"

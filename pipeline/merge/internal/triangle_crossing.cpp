@@ -48,7 +48,7 @@ bool crossTriangle(const Eigen::Vector3f (&vertex)[3], const NormalMap& normals,
   if (face.dot(vertex[0]) > 0) face = -face;
   if (!(std::abs(t - z) * std::abs(d.dot(face)) <= spot.max_distance)) return false;
   if (!std::isnan(normal.x())) {
-    if (!(normal.dot(face) >= spot.cos_max_angle)) return false;
+    if (!(normal.dot(face) > 0)) return false;
     // A vertex without a normal says nothing.
     for (int k = 0; k < 3 && spot.vertex_normals; ++k) {
       const auto i = std::size_t(out.vertex[k]);

@@ -31,11 +31,14 @@ struct Crossing {
 
 // What makes a crossing the same spot as the ray's point.
 struct SameSpot {
-  float max_distance = 0;   // mm along the triangle's normal
-  float cos_max_angle = 0;  // least cosine between the point's normal and the triangle's
-  // Also between the point's normal and the triangle's vertices' normals: a triangle that
-  // bridges a crease lies flat to the point and still joins two faces, which an average must
-  // not take (overlap removal); for the merge's overlap of triangles it is still an overlap.
+  float max_distance = 0;  // mm along the triangle's normal
+  // Least cosine between the point's normal and the triangle's vertices' normals (smoothed ones:
+  // a triangle's own normal scatters by tens of degrees with the depth noise, so against it only
+  // the side is tested, which keeps a thin wall's two sides apart). A triangle that bridges a
+  // crease lies flat to the point and still joins two faces, which an average must not take.
+  float cos_max_angle = 0;
+  // Whether the vertices' normals are tested at all: for the merge's overlap of triangles a
+  // triangle across a crease still overlaps another across it.
   bool vertex_normals = true;
 };
 

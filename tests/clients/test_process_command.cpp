@@ -1,0 +1,150 @@
+// `gridscan process` run as a program on a folder of .gsp patches: three views of a plane (a
+// table) from cameras tilted apart, merged into one mesh whose PLY is read back; and the folders
+// it must refuse, or skip from with a report, leaving no mesh behind.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "pipeline/core/camera_model.h"
+#include "pipeline/io/gsp_file.h"
+#include "pipeline/io/ply_read.h"
+#include "pipeline/merge/merged_mesh.h"
+#include "pipeline/merge/overlap_removal.h"
+#include "tests/support/cli_run.h"
+#include "tests/support/error_text.h"
+#include "tests/support/test_dir.h"
+
+namespace gridscan {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::runGridscan;
+using testing::RunResult;
+
+// View `view` of the world plane z = 0 from 400 mm, the camera tilted by 10 degrees a view about
+// the world y axis, on a 160x120 camera: depth by ray-plane intersection.
+DepthPatch planeView(int view, std::uint64_t scan = 5) {
+  CameraIntrinsics c;
+  c.width = 160, c.height = 120, c.fx = 200, c.fy = 200, c.cx = 79.5, c.cy = 59.5;
+  DepthPatch patch(CameraModel::shared(c));
+  // Looking down -z (camera z is world -z), turned about world y through the point under it.
+  const Eigen::Matrix3d down = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const Eigen::Matrix3d tilt =
+      Eigen::AngleAxisd(0.17453 * view, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  Pose pose;
+  pose.rotation = tilt * down;
+  pose.translation = tilt * Eigen::Vector3d(0, 0, 400);
+  patch.setPose(pose);
+  for (int v = 0; v < c.height; ++v)
+    for (int u = 0; u < c.width; ++u) {
+      const Eigen::Vector3d ray = pose.rotation * patch.camera().ray(u, v).cast<double>();
+      patch.depth()(u, v) = float(-pose.translation.z() / ray.z());
+    }
+  patch.metadata().scan_id = scan;
+  patch.metadata().view = std::uint32_t(view);
+  return patch;
+}
+
+class ProcessCommand : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = testing::freshTestDir();
+    scan_ = dir_ / "scan";
+    fs::create_directories(scan_);
+    for (int view = 0; view < 3; ++view)
+      writePatchFile(scan_ / ("view" + std::to_string(view) + ".gsp"), planeView(view));
+  }
+  RunResult process(std::vector<std::string> args, const std::string& log) {
+    args.insert(args.begin(), "process");
+    return runGridscan(args, dir_ / log);
+  }
+  fs::path dir_, scan_;
+};
+
+TEST_F(ProcessCommand, MergesAFolderIntoTheMeshTheLibraryMakes) {
+  const fs::path out = dir_ / "merged.ply";
+  const RunResult r = process({scan_.string(), "-o", out.string(), "--threads", "2"}, "ok");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_CONTAINS(r.out, "gridscan process: 3 views of scan 5");
+  EXPECT_CONTAINS(r.out, "  read         3 patches");
+  EXPECT_CONTAINS(r.out, "  align        not done");
+  EXPECT_CONTAINS(r.out, "  overlaps     ");
+  EXPECT_CONTAINS(r.out, "  merge        ");
+  EXPECT_CONTAINS(r.out, "  wrote        " + out.string());
+  EXPECT_CONTAINS(r.out, "peak memory");
+
+  std::vector<DepthPatch> patches;
+  for (int view = 0; view < 3; ++view) patches.push_back(planeView(view));
+  removeOverlaps(patches);
+  const MergedMesh mesh = mergePatches(patches);
+  const PlyData ply = readPly(out);
+  EXPECT_EQ(ply.vertices.size(), mesh.vertices);
+  EXPECT_EQ(ply.faces.size(), mesh.triangles);
+  // One table: the views overlap, so the mesh has far fewer points than the three views.
+  EXPECT_LT(mesh.vertices, 2 * std::size_t(160 * 120));
+  for (const Eigen::Vector3f& p : ply.vertices) ASSERT_NEAR(p.z(), 0.0f, 1e-3f);
+}
+
+TEST_F(ProcessCommand, RefusesWhatItCannotMergeAndWritesNothing) {
+  const fs::path out = dir_ / "merged.ply";
+  const fs::path empty = dir_ / "empty";
+  fs::create_directories(empty);
+  RunResult r = process({empty.string(), "-o", out.string()}, "empty");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_CONTAINS(r.err, empty.string() + ": no .gsp patches in it");
+
+  const fs::path mixed = dir_ / "mixed";
+  fs::create_directories(mixed);
+  writePatchFile(mixed / "a.gsp", planeView(0, 5));
+  writePatchFile(mixed / "b.gsp", planeView(1, 6));
+  r = process({mixed.string(), "-o", out.string()}, "mixed");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_CONTAINS(r.err, "is of scan 6");
+  EXPECT_CONTAINS(r.err, "process one scan's patches at a time");
+
+  const fs::path twice = dir_ / "twice";
+  fs::create_directories(twice);
+  writePatchFile(twice / "a.gsp", planeView(1));
+  writePatchFile(twice / "b.gsp", planeView(1));
+  r = process({twice.string(), "-o", out.string()}, "twice");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_CONTAINS(r.err, "are both view 1");
+
+  const fs::path unplaced = dir_ / "unplaced";
+  fs::create_directories(unplaced);
+  for (int view = 0; view < 2; ++view) {
+    DepthPatch p = planeView(view);
+    p.setPose(Pose::identity());
+    writePatchFile(unplaced / ("v" + std::to_string(view) + ".gsp"), p);
+  }
+  r = process({unplaced.string(), "-o", out.string()}, "unplaced");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_CONTAINS(r.err, "all have the same pose: they carry no pose guesses");
+
+  // A broken patch stops the run, naming it, unless skipped, which is reported.
+  std::ofstream(scan_ / "view3.gsp", std::ios::binary) << "GSP1 but not a patch";
+  r = process({scan_.string(), "-o", out.string()}, "broken");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_CONTAINS(r.err, (scan_ / "view3.gsp").string());
+  EXPECT_FALSE(fs::exists(out));
+
+  r = process({scan_.string(), "-o", out.string(), "--skip-bad"}, "skipped");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_CONTAINS(r.out, "  skipped      " + (scan_ / "view3.gsp").string());
+  EXPECT_CONTAINS(r.out, "3 views of scan 5");
+  EXPECT_TRUE(fs::exists(out));
+
+  fs::remove(scan_ / "view1.gsp");
+  fs::remove(scan_ / "view3.gsp");
+  r = process({scan_.string(), "-o", out.string()}, "missing");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_CONTAINS(r.out, "  missing      view 1: merged without it");
+}
+
+}  // namespace
+}  // namespace gridscan
