@@ -46,8 +46,8 @@ inline Grid<std::uint8_t> nearEdges(const sim::ViewTruth& truth, int radius) {
   return near;
 }
 
-// The truth depth of the first `views` views (camera_to_world poses, no confidence), and when
-// `near_edges` is given, each view's nearEdges(radius).
+// The truth depth of the first `views` views (camera_to_world poses, no confidence) on the default
+// rig, and when `near_edges` is given, each view's nearEdges(radius).
 inline std::vector<DepthPatch> partTruthViews(int views = 8,
                                               std::vector<Grid<std::uint8_t>>* near_edges = nullptr,
                                               int radius = 0) {

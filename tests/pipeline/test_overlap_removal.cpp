@@ -111,9 +111,10 @@ TEST_F(OverlapRemoval, RemovesTheDoublesLeavesNoHoleAndKeepsExactPointsOnTheSurf
   EXPECT_GE(report.overlapping_pairs, 2 * patches.size());
   EXPECT_GT(masked, points / 10);
 
-  // Doubles: points with another patch's point closer than a third of the sampling (0.2 mm at
-  // 400 mm for this camera, so two samplings of one surface mostly have pairs that close).
-  const float close = 0.07f;
+  // Doubles: points with another patch's point closer than a quarter of the sampling (the
+  // footprint of a pixel at 450 mm, the far side of the part), which two samplings of one surface
+  // mostly have, and one sampling never.
+  const float close = 0.25f * 450.0f / float(truth[0].camera().intrinsics().fx);
   const std::size_t doubles_before = pointsNearAnother(truth, close);
   const std::size_t doubles_after = pointsNearAnother(patches, close);
   std::printf("points within %.2f mm of another patch's: %zu before, %zu after\n", close,
