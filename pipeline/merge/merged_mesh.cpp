@@ -89,9 +89,9 @@ MergedMesh mergePatches(std::span<const DepthPatch> patches, const MergeOptions&
     pointNormals(patches[j], normals[j], options.connectivity, options.threads);
     grid_triangles += triangleCount(merged.patches[j]);
   }
-  const auto surface = [&](std::size_t i) {
-    return detail::CrossedSurface{&patches[i], &normals[i], &merged.patches[i]};
-  };
+  std::vector<detail::CrossedSurface> surfaces;
+  for (std::size_t i = 0; i < count; ++i)
+    surfaces.emplace_back(patches[i], normals[i], merged.patches[i]);
 
   // Patch by patch, against the earlier patches' kept triangles, which are final.
   if (options.progress && count > 0) options.progress(1, count);
@@ -111,7 +111,7 @@ MergedMesh mergePatches(std::span<const DepthPatch> patches, const MergeOptions&
         const Centroid c = centroidOf(patch, cellTriangle(code, bit, u, v, w));
         detail::Crossing crossing;
         for (std::size_t i = 0; i < j; ++i)
-          if (centroidCrosses(c, to_earlier[i], surface(i), spot, crossing)) {
+          if (centroidCrosses(c, to_earlier[i], surfaces[i], spot, crossing)) {
             clearTriangle(code, bit);
             return;
           }
@@ -131,7 +131,7 @@ MergedMesh mergePatches(std::span<const DepthPatch> patches, const MergeOptions&
           const Centroid c =
               centroidOf(patches[i], cellTriangle(code, bit, u, v, patches[i].width()));
           detail::Crossing crossing;
-          if (centroidCrosses(c, from_earlier[i], surface(j), spot, crossing))
+          if (centroidCrosses(c, from_earlier[i], surfaces[j], spot, crossing))
             crossed[std::size_t(v)].emplace_back(crossing.cell, crossing.triangle);
         });
       });

@@ -8,6 +8,7 @@
 #include <limits>
 #include <memory>
 #include <numbers>
+#include <optional>
 
 #include "pipeline/core/error.h"
 #include "pipeline/geometry/cell_mesh.h"
@@ -27,6 +28,8 @@ struct PatchView {
   Grid<float> weight;  // (B cos theta)^2, 0 without a normal; NaN where there is no point
   CellMesh cells;
   Grid<std::uint8_t> yields;  // step 1: another patch measures the point better
+  // Set once the views are in place: it points at their members.
+  std::optional<detail::CrossedSurface> surface;
 };
 
 // Half the side of the square that normals and weights are averaged over: a mean over 81
@@ -104,8 +107,8 @@ void forEachHit(std::span<const PatchView> views, std::span<const Relative> to, 
     if (i == j) continue;
     const PatchView& target = views[i];
     detail::Crossing crossing;
-    if (!detail::crossSurface({target.patch, &target.normals, &target.cells}, to[i].translation,
-                              to[i].rotation * ray, z, to[i].rotation * normal, spot, crossing))
+    if (!detail::crossSurface(*target.surface, to[i].translation, to[i].rotation * ray, z,
+                              to[i].rotation * normal, spot, crossing))
       continue;
     Hit hit;
     hit.depth = crossing.depth;
@@ -128,6 +131,7 @@ OverlapReport removeOverlaps(std::span<DepthPatch> patches, const OverlapOptions
   std::vector<PatchView> views;
   views.reserve(count);
   for (const DepthPatch& patch : patches) views.push_back(viewOf(patch, options));
+  for (PatchView& view : views) view.surface.emplace(*view.patch, view.normals, view.cells);
 
   // relatives[j][i]: patch j's frame in patch i's.
   std::vector<std::vector<Relative>> relatives(count, std::vector<Relative>(count));

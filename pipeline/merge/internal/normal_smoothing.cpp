@@ -1,6 +1,7 @@
 #include "pipeline/merge/internal/normal_smoothing.h"
 
 #include <cmath>
+#include <vector>
 
 namespace gridscan::detail {
 
@@ -22,18 +23,20 @@ void boxMean(Grid<float>& values, const NormalMap& where, int radius) {
       row_sum(u, v) = float(sum), row_count(u, v) = float(count);
     }
   }
-  for (int u = 0; u < w; ++u) {
-    double sum = 0, count = 0;
-    const auto take = [&](int v, double sign) {
-      if (v < 0 || v >= h) return;
-      sum += sign * row_sum(u, v), count += sign * row_count(u, v);
-    };
-    for (int v = 0; v < radius; ++v) take(v, 1);
-    for (int v = 0; v < h; ++v) {
-      take(v + radius, 1);
-      take(v - radius - 1, -1);
-      if (where.valid(u, v)) values(u, v) = float(sum / count);
-    }
+  // Down the columns a row at a time, all columns side by side, so that the memory is read in
+  // order.
+  std::vector<double> sum(std::size_t(w), 0.0), count(std::size_t(w), 0.0);
+  const auto take = [&](int v, double sign) {
+    if (v < 0 || v >= h) return;
+    for (int u = 0; u < w; ++u)
+      sum[std::size_t(u)] += sign * row_sum(u, v), count[std::size_t(u)] += sign * row_count(u, v);
+  };
+  for (int v = 0; v < radius; ++v) take(v, 1);
+  for (int v = 0; v < h; ++v) {
+    take(v + radius, 1);
+    take(v - radius - 1, -1);
+    for (int u = 0; u < w; ++u)
+      if (where.valid(u, v)) values(u, v) = float(sum[std::size_t(u)] / count[std::size_t(u)]);
   }
 }
 

@@ -22,6 +22,15 @@ SameSpot sameSpot(const char* what, float max_distance, float max_normal_angle_d
   return {max_distance, float(std::cos(max_normal_angle_deg * std::numbers::pi / 180))};
 }
 
+CrossedSurface::CrossedSurface(const DepthPatch& patch, const NormalMap& normals,
+                               const CellMesh& cells)
+    : patch(&patch), normals(&normals), cells(&cells) {
+  const CameraIntrinsics& in = patch.camera().intrinsics();
+  fx = float(in.fx), fy = float(in.fy), cx = float(in.cx), cy = float(in.cy);
+  k1 = float(in.distortion.k1), k2 = float(in.distortion.k2), k3 = float(in.distortion.k3);
+  p1 = float(in.distortion.p1), p2 = float(in.distortion.p2);
+}
+
 namespace {
 
 // The ray against one triangle (vertices in the surface's frame, out.vertex their pixels): the
@@ -71,22 +80,24 @@ bool crossSurface(const CrossedSurface& surface, const Eigen::Vector3f& o, const
   const Eigen::Vector3f p = o + z * d;
   if (!(p.z() > 0)) return false;
   const DepthPatch& patch = *surface.patch;
-  const CameraIntrinsics& in = patch.camera().intrinsics();
-  const Eigen::Vector2d n(p.x() / p.z(), p.y() / p.z());
-  const Eigen::Vector2d distorted = in.distort(n);
-  const double pu = in.fx * distorted.x() + in.cx, pv = in.fy * distorted.y() + in.cy;
+  const CrossedSurface& s = surface;
+  const float x = p.x() / p.z(), y = p.y() / p.z();
+  const float r2 = x * x + y * y;
+  const float radial = 1 + r2 * (s.k1 + r2 * (s.k2 + r2 * s.k3));
+  const float pu = s.fx * (x * radial + 2 * s.p1 * x * y + s.p2 * (r2 + 2 * x * x)) + s.cx;
+  const float pv = s.fy * (y * radial + s.p1 * (r2 + 2 * y * y) + 2 * s.p2 * x * y) + s.cy;
   const int w = patch.width(), h = patch.height();
-  if (!(pu >= 0 && pu < w - 1 && pv >= 0 && pv < h - 1)) return false;
+  if (!(pu >= 0 && pu < float(w - 1) && pv >= 0 && pv < float(h - 1))) return false;
   const int u0 = int(pu), v0 = int(pv);
   // Far off axis a distortion polynomial turns back and maps points into the image that are not
   // there: the cell's own ray must point where p is.
-  if (std::abs(patch.camera().rayX()(u0, v0) - n.x()) * in.fx +
-          std::abs(patch.camera().rayY()(u0, v0) - n.y()) * in.fy >
+  if (std::abs(patch.camera().rayX()(u0, v0) - x) * s.fx +
+          std::abs(patch.camera().rayY()(u0, v0) - y) * s.fy >
       4)
     return false;
   const std::int32_t cell = v0 * (w - 1) + u0;
   const std::uint8_t code = surface.cells->codes[std::size_t(cell)];
-  const double fu = pu - u0, fv = pv - v0;
+  const float fu = pu - float(u0), fv = pv - float(v0);
   // The triangle of the cell that holds (fu, fv) first, then the cell's other one: the point
   // lies off the surface a little, and where the first is missing the other may hold it.
   const bool ad = code & kDiagonalAD;

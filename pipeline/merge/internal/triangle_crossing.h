@@ -16,9 +16,14 @@ namespace gridscan::detail {
 // A patch as the crossing reads it. Borrowed: the three must outlive the surface and belong to one
 // patch (same size).
 struct CrossedSurface {
-  const DepthPatch* patch = nullptr;
-  const NormalMap* normals = nullptr;
-  const CellMesh* cells = nullptr;
+  CrossedSurface(const DepthPatch& patch, const NormalMap& normals, const CellMesh& cells);
+
+  const DepthPatch* patch;
+  const NormalMap* normals;
+  const CellMesh* cells;
+  // The camera's projection in float, inlined in the crossing: every point of a scan is
+  // projected into every other patch twice.
+  float fx, fy, cx, cy, k1, k2, k3, p1, p2;
 };
 
 struct Crossing {
