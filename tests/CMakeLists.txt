@@ -208,7 +208,7 @@ if(GRIDSCAN_WITH_SIMULATOR)
                       RUNS gridscan)
   gridscan_cli_backends(test_clients)
   gridscan_test_suite(test_acquisition daemon/acquisition LINK gridscan_acquisition
-                      BACKENDS gridscan_sim_devices)
+                      SUPPORT frame_check.cpp BACKENDS gridscan_sim_devices)
   # gridscand on the simulated rig through real sockets: its protocol, the C++ client and the CLI,
   # the spool across a SIGTERM, sd_notify through a NOTIFY_SOCKET the test binds.
   gridscan_test_suite(test_gridscand daemon/gridscand LINK gridscan_client gridscan_sim

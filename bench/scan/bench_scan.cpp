@@ -6,11 +6,11 @@
 // started for one scan of 12 views and stopped (a GigE Vision camera has one controller at a
 // time). A scan is timed from its request until its scan_done event; each view_done brings the
 // daemon's own capture and decode times. Then, with no daemon, the acquisition library captures
-// views from the same devices (the Aravis camera, the simcam's projector), and its FrameRecords
-// split a pattern's time: show, trigger, until the exposure (the simcam stamps a
-// software-triggered frame with the host's CLOCK_REALTIME when it starts rendering it), until the
-// frame reached the host, until grab() returned it; and what a view costs beyond its patterns
-// (stopping and starting the devices).
+// views from the same devices (the Aravis camera, the simcam's projector) in one CaptureSession,
+// as gridscand does a scan, and its FrameRecords split a pattern's time: show, trigger, until the
+// exposure (the simcam stamps a software-triggered frame with the host's CLOCK_REALTIME when it
+// starts rendering it), until the frame reached the host, until grab() returned it; what a view
+// costs beyond its patterns; and the session's start, once a scan.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -93,15 +93,17 @@ double mean(const std::vector<double>& v) {
 // Per pattern, ms: show() from the previous pattern's grab (the simcam's control port), trigger()
 // (GVCP), from the trigger to the exposure (the simcam's look for a trigger), from the exposure to
 // the frame's arrival (render, then the send's first packet), from arrival to grab() returning it
-// (the rest of the transfer, the stream's delivery and the copy). Pattern 0 apart, since it
-// follows the devices' start (and has no previous grab).
+// (the rest of the transfer, the stream's delivery and the copy). Pattern 0 apart (views 1 on,
+// after the previous view; it has no previous grab), and the first view's pattern 0 apart again,
+// since it follows the devices' start.
 struct Steps {
   std::vector<double> show, trigger, to_exposure, to_arrival, to_grabbed;
 };
 
 struct PatternTiming {
-  Steps first, rest;
-  std::vector<double> view_ms;      // captureFrameSet, call to return
+  Steps first, rest, start;
+  double session_ms = 0;            // the CaptureSession's start: stop, load, start both devices
+  std::vector<double> view_ms;      // capture(), call to return
   std::vector<double> overhead_ms;  // of it, outside every pattern's show-to-grabbed
 };
 
@@ -109,8 +111,9 @@ double ms(std::int64_t ns) {
   return double(ns) / 1e6;
 }
 
-// `views` captures of the default sequence, host-stepped with software trigger, from the Aravis
-// camera and the simcam's projector, as gridscand drives them (no stage, no decode).
+// `views` captures of the default sequence in one session, host-stepped with software trigger,
+// from the Aravis camera and the simcam's projector, as gridscand drives them (no stage, no
+// decode).
 PatternTiming timePatterns(int views) {
   const std::unique_ptr<drivers::Projector> projector =
       drivers::makeProjector(std::string("simcam:") + kSimcamAddress);
@@ -120,15 +123,18 @@ PatternTiming timePatterns(int views) {
   acquisition::CaptureOptions options;
   options.frame_timeout = std::chrono::milliseconds(10000);
   PatternTiming timing;
+  const auto begun = Clock::now();
+  acquisition::CaptureSession session(*projector, *camera, sequence, options);
+  timing.session_ms = std::chrono::duration<double, std::milli>(Clock::now() - begun).count();
   for (int view = 0; view < views; ++view) {
     std::vector<acquisition::FrameRecord> records;
     const auto start = Clock::now();
-    acquisition::captureFrameSet(*projector, *camera, sequence, {}, options, &records);
+    session.capture({}, &records);
     const double view_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
     double in_patterns = 0;
     for (std::size_t k = 0; k < records.size(); ++k) {
       const acquisition::FrameRecord& r = records[k];
-      Steps& steps = k == 0 ? timing.first : timing.rest;
+      Steps& steps = k > 0 ? timing.rest : view > 0 ? timing.first : timing.start;
       const std::int64_t begin = k == 0 ? r.shown_ns : records[k - 1].grabbed_ns;
       if (k > 0) steps.show.push_back(ms(r.shown_ns - begin));
       steps.trigger.push_back(ms(r.triggered_ns - r.shown_ns));
@@ -140,6 +146,7 @@ PatternTiming timePatterns(int views) {
     timing.view_ms.push_back(view_ms);
     timing.overhead_ms.push_back(view_ms - in_patterns);
   }
+  session.stop();
   return timing;
 }
 
@@ -230,16 +237,19 @@ int run(const char* out_path) {
     pattern_ms += mean(*v);
   report.add({"time a pattern, host-stepped", pattern_ms, "ms", "camera alone: 1 / (frames/s)",
               1e3 / fps,
-              format("the acquisition library alone (captureFrameSet: no daemon, stage or "
+              format("the acquisition library alone (one CaptureSession: no daemon, stage or "
                      "decode) from the same devices, %d views, patterns 1 to 11: %s; pattern 0 "
-                     "(after the devices' start): %s. Host times from FrameRecord, the exposure "
-                     "from the simcam's stamp (host CLOCK_REALTIME at its render's start)",
-                     kViews, stepsText(steps.rest).c_str(), stepsText(steps.first).c_str())});
+                     "of views 1 on (after the previous view): %s; of view 0 (after the "
+                     "devices' start): %s. Host times from FrameRecord, the exposure from the "
+                     "simcam's stamp (host CLOCK_REALTIME at its render's start)",
+                     kViews, stepsText(steps.rest).c_str(), stepsText(steps.first).c_str(),
+                     stepsText(steps.start).c_str())});
   report.add({"a view's cost beyond its patterns", mean(steps.overhead_ms), "ms", "", std::nullopt,
-              format("captureFrameSet's time (%.0f ms a view, mean of %d) less each pattern's "
-                     "show-to-grabbed: stopping and starting both devices (a new Aravis stream "
-                     "each view) and loading the sequence",
-                     mean(steps.view_ms), kViews)});
+              format("CaptureSession::capture's time (%.0f ms a view, mean of %d) less each "
+                     "pattern's show-to-grabbed (draining the camera, the frame set); the "
+                     "session's start, once a scan (stopping, loading, starting both devices: a "
+                     "new Aravis stream), %.0f ms",
+                     mean(steps.view_ms), kViews, steps.session_ms)});
   report.write(out_path);
   return 0;
 }

@@ -40,40 +40,6 @@ std::uint64_t idAfter(std::uint64_t previous, int count) {
   return previous;
 }
 
-// Stops both devices however the capture ends. After a good capture a failing stop is the
-// capture's error; while another error is on its way, it must not replace that one.
-class Running {
- public:
-  Running(drivers::Projector& projector, drivers::Camera& camera)
-      : projector_(projector), camera_(camera) {}
-  ~Running() {
-    if (stopped_) return;
-    try {
-      stopNow();
-    } catch (...) {
-    }
-  }
-  Running(const Running&) = delete;
-  Running& operator=(const Running&) = delete;
-
-  void stopNow() {
-    stopped_ = true;
-    // The camera first: it may be mid-exposure on the projector's light.
-    try {
-      camera_.stop();
-    } catch (const Error&) {
-      projector_.stop();
-      throw;
-    }
-    projector_.stop();
-  }
-
- private:
-  drivers::Projector& projector_;
-  drivers::Camera& camera_;
-  bool stopped_ = false;
-};
-
 // The pattern a camera that sees the projector says the frame shows, when it is not k.
 std::optional<std::string> patternProblem(const drivers::Frame& frame, int k) {
   if (frame.pattern_index != drivers::Frame::kUnknownPattern && frame.pattern_index != k)
@@ -261,47 +227,118 @@ int frameSetBitDepth(PixelFormat format) {
   throw Error("pixel format " + std::to_string(int(format)) + " has no frame-set bit depth");
 }
 
-FrameSet captureFrameSet(drivers::Projector& projector, drivers::Camera& camera,
-                         const PatternSequence& sequence, const PatchMetadata& metadata,
-                         const CaptureOptions& options, std::vector<FrameRecord>* records) {
-  const drivers::CameraConfig& config = camera.config();
+CaptureSession::CaptureSession(drivers::Projector& projector, drivers::Camera& camera,
+                               const PatternSequence& sequence, const CaptureOptions& options)
+    : projector_(projector), camera_(camera), sequence_(sequence), options_(options) {
+  begin();
+}
+
+CaptureSession::~CaptureSession() {
+  stopQuietly();
+}
+
+// The checks come first each time: the camera may have been reconfigured while the session was
+// stopped.
+void CaptureSession::begin() {
+  const drivers::CameraConfig& config = camera_.config();
   if (config.trigger_mode == drivers::TriggerMode::FreeRun)
-    throw Error(camera.id() +
+    throw Error(camera_.id() +
                 ": a free-running camera's frames cannot be paired with patterns; configure "
                 "software or hardware trigger");
-  if (options.projector_run && config.trigger_mode != drivers::TriggerMode::Hardware)
-    throw Error(camera.id() +
+  if (options_.projector_run && config.trigger_mode != drivers::TriggerMode::Hardware)
+    throw Error(camera_.id() +
                 ": a projector-run capture needs the camera in hardware trigger mode " +
                 "(the projector's trigger out fires it); it is in " +
                 std::string(drivers::triggerModeName(config.trigger_mode)) + " trigger mode");
-  if (options.retakes_per_pattern < 0)
+  if (options_.retakes_per_pattern < 0)
     throw Error("capture options: retakes_per_pattern " +
-                std::to_string(options.retakes_per_pattern) + " is negative");
-  camera.stop();
-  projector.stop();
-  projector.load(sequence);
+                std::to_string(options_.retakes_per_pattern) + " is negative");
+  camera_.stop();
+  projector_.stop();
+  projector_.load(sequence_);
+  running_ = true;
+  ran_ = false;
+  try {
+    camera_.start();
+    projector_.start();
+  } catch (...) {
+    stopQuietly();
+    throw;
+  }
+}
 
-  FrameSet set;
-  set.sequence = sequence;
-  set.bit_depth = frameSetBitDepth(config.pixel_format);
-  set.metadata = metadata;
-  set.metadata.timestamp_ns = realtimeNs();
-  set.metadata.exposure_us = config.exposure_us;
-  set.metadata.pattern = sequence.text();
-  set.frames.reserve(std::size_t(sequence.count()));
+void CaptureSession::stop() {
+  if (!running_) return;
+  running_ = false;
+  try {
+    camera_.stop();
+  } catch (const Error&) {
+    projector_.stop();
+    throw;
+  }
+  projector_.stop();
+}
 
-  std::vector<FrameRecord> paired;
-  paired.reserve(std::size_t(sequence.count()));
-  Running running(projector, camera);
-  camera.start();
-  projector.start();
-  if (options.projector_run)
-    runSequence(projector, camera, sequence, options, *options.projector_run, set, paired);
-  else
-    stepSequence(projector, camera, sequence, options, set, paired);
-  running.stopNow();
-  set.validate("frames captured by " + camera.id());
-  if (records) *records = std::move(paired);
+// While another error is on its way, a failing stop must not replace it.
+void CaptureSession::stopQuietly() {
+  try {
+    stop();
+  } catch (...) {
+  }
+}
+
+// Frames no trigger of the coming view asked for (a stray trigger, one answered twice): they
+// would take its patterns' places. A broken one is dropped as well; the camera counted it.
+void CaptureSession::drain() {
+  for (;;) {
+    try {
+      if (!camera_.grab(std::chrono::milliseconds(0))) return;
+    } catch (const drivers::FrameIncomplete&) {
+    }
+  }
+}
+
+FrameSet CaptureSession::capture(const PatchMetadata& metadata, std::vector<FrameRecord>* records) {
+  if (!running_) begin();
+  try {
+    drain();
+    const drivers::CameraConfig& config = camera_.config();
+    FrameSet set;
+    set.sequence = sequence_;
+    set.bit_depth = frameSetBitDepth(config.pixel_format);
+    set.metadata = metadata;
+    set.metadata.timestamp_ns = realtimeNs();
+    set.metadata.exposure_us = config.exposure_us;
+    set.metadata.pattern = sequence_.text();
+    set.frames.reserve(std::size_t(sequence_.count()));
+
+    std::vector<FrameRecord> paired;
+    paired.reserve(std::size_t(sequence_.count()));
+    if (options_.projector_run) {
+      if (ran_) {
+        projector_.stop();
+        projector_.start();
+      }
+      ran_ = true;
+      runSequence(projector_, camera_, sequence_, options_, *options_.projector_run, set, paired);
+    } else {
+      stepSequence(projector_, camera_, sequence_, options_, set, paired);
+    }
+    set.validate("frames captured by " + camera_.id());
+    if (records) *records = std::move(paired);
+    return set;
+  } catch (...) {
+    stopQuietly();
+    throw;
+  }
+}
+
+FrameSet captureFrameSet(drivers::Projector& projector, drivers::Camera& camera,
+                         const PatternSequence& sequence, const PatchMetadata& metadata,
+                         const CaptureOptions& options, std::vector<FrameRecord>* records) {
+  CaptureSession session(projector, camera, sequence, options);
+  FrameSet set = session.capture(metadata, records);
+  session.stop();
   return set;
 }
 

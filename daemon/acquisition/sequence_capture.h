@@ -1,6 +1,7 @@
 // captureFrameSet: one PatternSequence run on a projector and a camera, into the FrameSet that
-// decoding reads (and `gridscan decode` replays). Host-stepped (the default) or projector-run
-// (CaptureOptions::projector_run): one function, so the view scanner, the daemon and calibration
+// decoding reads (and `gridscan decode` replays); CaptureSession: the same for each view of a scan,
+// the devices kept acquiring between views. Host-stepped (the default) or projector-run
+// (CaptureOptions::projector_run): one code path, so the view scanner, the daemon and calibration
 // capture choose the mode by their options alone.
 #pragma once
 
@@ -58,10 +59,57 @@ struct CaptureOptions {
 // missed pulse) is never taken for its neighbour.
 constexpr double kRunTimingTolerance = 0.4;
 
-// Loads `sequence` on the projector, starts both devices afresh (frames and patterns of an earlier
-// run are dropped), then for each pattern k: show(k), trigger the camera (software trigger mode;
-// in hardware trigger mode the projector's trigger out fires it) and grab. Both devices are
-// borrowed for the call and stopped when it returns or throws.
+// CaptureSession: both devices kept acquiring across the views of a scan, so that a view costs its
+// patterns and not a restart (an Aravis stream is made anew at each start, 40-85 ms, and a camera
+// just started may look for its first trigger only after an idle wait). Made once per scan, after
+// the camera is configured; capture() takes one view, stop() ends the session.
+//
+// The constructor checks the camera's trigger mode and the options (errors as captureFrameSet
+// says), stops both devices, loads `sequence` on the projector and starts both; frames and
+// patterns of an earlier run are dropped. The devices are borrowed: nothing else may drive them
+// until the session is stopped or destroyed, which stops both.
+//
+// Each capture() first drains what the camera holds (a frame no trigger of the view asked for),
+// then pairs and checks every frame as captureFrameSet says; a frame that still reached the host
+// before its pattern was shown (a stale one, past the drain) is an error, as within a view. A
+// projector-run view restarts the projector before its run, since a backend may refuse a run
+// while the last one winds down; the camera keeps acquiring. A capture that throws stops both
+// devices, so nothing of a broken view is left in them; the next capture() starts them afresh.
+class CaptureSession {
+ public:
+  CaptureSession(drivers::Projector& projector, drivers::Camera& camera,
+                 const PatternSequence& sequence, const CaptureOptions& options = {});
+  ~CaptureSession();
+  CaptureSession(const CaptureSession&) = delete;
+  CaptureSession& operator=(const CaptureSession&) = delete;
+
+  // One view. The frame set's metadata and `records` as captureFrameSet's.
+  FrameSet capture(const PatchMetadata& metadata = {}, std::vector<FrameRecord>* records = nullptr);
+
+  // Stops both devices, the camera first (it may be mid-exposure on the projector's light); a
+  // device's error is thrown. A no-op when stopped.
+  void stop();
+  // Both devices started by the session (false after stop() or a failed capture).
+  bool running() const { return running_; }
+
+ private:
+  void begin();
+  void stopQuietly();
+  void drain();
+
+  drivers::Projector& projector_;
+  drivers::Camera& camera_;
+  PatternSequence sequence_;
+  CaptureOptions options_;
+  bool running_ = false;
+  bool ran_ = false;  // a projector run was made since the projector started
+};
+
+// One view by a CaptureSession of its own: loads `sequence` on the projector, starts both devices
+// afresh (frames and patterns of an earlier run are dropped), then for each pattern k: show(k),
+// trigger the camera (software trigger mode; in hardware trigger mode the projector's trigger out
+// fires it) and grab. Both devices are borrowed for the call and stopped when it returns or
+// throws; after a good capture a failing stop is the capture's error.
 //
 // A broken frame is taken again (CaptureOptions::retakes_per_pattern); each broken frame took an
 // id of its own, so the retaken frame's id must be that many past the previous pattern's. Each

@@ -26,6 +26,10 @@ FrameSet ViewScanner::capture(const PatchMetadata& metadata, std::vector<FrameRe
                          records);
 }
 
+CaptureSession ViewScanner::session() {
+  return CaptureSession(projector_, camera_, decoder_.sequence(), options_.capture);
+}
+
 DepthPatch ViewScanner::decode(const FrameSet& frames, DecodeMaps* maps) const {
   return decoder_.decode(frames, maps);
 }

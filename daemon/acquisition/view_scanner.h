@@ -1,5 +1,6 @@
 // ViewScanner: one view at a time from a projector and a camera to a DepthPatch. capture() runs the
-// sequence on the devices (captureFrameSet); decode() turns its FrameSet into a patch through a
+// sequence on the devices (captureFrameSet), or session() keeps them acquiring across the views of
+// a scan (CaptureSession); decode() turns its FrameSet into a patch through a
 // FringeDecoder made once, for the rig model and the sequence. The daemon, `gridscan demo` and
 // calibration capture take this path.
 //
@@ -32,6 +33,9 @@ class ViewScanner {
   // One view's frames, paired and checked (captureFrameSet says how it fails, and what `records`
   // receives).
   FrameSet capture(const PatchMetadata& metadata = {}, std::vector<FrameRecord>* records = nullptr);
+  // The devices started for several views of the scanner's sequence and capture options, each
+  // checked as capture()'s (CaptureSession says how a session runs and fails).
+  CaptureSession session();
   // The view's patch, with the frame set's metadata. `maps`, when given, is filled as well (the
   // decoder then takes its row passes, which are slower).
   DepthPatch decode(const FrameSet& frames, DecodeMaps* maps = nullptr) const;

@@ -235,6 +235,9 @@ void ScanEngine::runScan(const Job& job) {
       camera.exposure_us = job.exposure_us;
       rig_.camera->configure(camera);
     }
+    // Started once for the scan: a restart per view cost about 75 ms (a new Aravis stream, the
+    // camera's first trigger).
+    acquisition::CaptureSession session = job.scanner->session();
     for (int view = 0; view < job.views; ++view) {
       {
         std::lock_guard lock(mutex_);
@@ -250,7 +253,7 @@ void ScanEngine::runScan(const Job& job) {
       item.view = std::uint32_t(view);
       item.record = job.record;
       item.scanner = job.scanner;
-      item.frames = job.scanner->capture(metadata);
+      item.frames = session.capture(metadata);
       if (rig_.stage) item.pose = rig_.stage->poseGuess();
       item.capture_ms = millisecondsSince(start);
       push(std::move(item));
@@ -262,6 +265,7 @@ void ScanEngine::runScan(const Job& job) {
       notifyStatus();
       notifier_.watchdog();
     }
+    session.stop();
   } catch (const Error& e) {
     fail(job.scan_id, std::nullopt, "device_error", e.what());
   }

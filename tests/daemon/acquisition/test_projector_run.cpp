@@ -117,6 +117,37 @@ TEST_F(ProjectorRun, APulseDroppedOnTheWireIsNamedNotShifted) {
   EXPECT_EQ(records.back().pattern_index, 11);
 }
 
+// A session's runs: the camera keeps acquiring, the projector restarts before each run, and every
+// frame of every view is its pulse's pattern, the frame ids running on from view to view.
+TEST_F(ProjectorRun, ASessionsViewsEachPairEveryFrameWithTheCameraKeptAcquiring) {
+  CaptureSession session(*projector_, *camera_, sequence_, options_);
+  std::uint64_t last_id = 0;
+  for (int view = 0; view < 20; ++view) {
+    std::vector<FrameRecord> records;
+    const FrameSet set = session.capture({}, &records);
+    ASSERT_EQ(set.frames.size(), 12u) << "view " << view;
+    for (int k = 0; k < 12; ++k)
+      ASSERT_EQ(records[k].pattern_index, k) << "view " << view << ": frame paired wrongly";
+    if (view > 0) {
+      ASSERT_EQ(records.front().frame_id, last_id + 1) << "view " << view;
+    }
+    last_id = records.back().frame_id;
+    ASSERT_TRUE(camera_->started()) << "view " << view;
+  }
+  // A pulse lost in one view fails that view alone; the next is whole.
+  rig_.dropPulses({rig_.firedPulses() + 8});
+  EXPECT_NE(errorOf([&] { session.capture(); }).find("no frame for its trigger pulse"),
+            std::string::npos);
+  EXPECT_FALSE(camera_->started());
+  rig_.dropPulses({});
+  std::vector<FrameRecord> records;
+  session.capture({}, &records);
+  EXPECT_EQ(records.back().pattern_index, 11);
+  session.stop();
+  EXPECT_FALSE(camera_->started());
+  EXPECT_FALSE(projector_->started());
+}
+
 TEST_F(ProjectorRun, ADroppedLastPulseIsATimeoutNamingTheLastPattern) {
   rig_.dropPulses({rig_.firedPulses() + 12});
   options_.frame_timeout = milliseconds(300);

@@ -1,10 +1,12 @@
 // The acquisition library on the in-process simulated devices: a captured view is, frame for frame,
 // what the simulator renders directly, so it decodes to the same patch; the capture fills in the
-// metadata and leaves the devices stopped; and a camera that delivers anything but its pattern's
-// frame is caught, naming the pattern.
+// metadata and leaves the devices stopped; a camera that delivers anything but its pattern's frame
+// is caught, naming the pattern; and a capture session keeps both devices acquiring across views,
+// each view's frames exactly its patterns', stray frames drained, a failed view restarting them.
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <deque>
 #include <memory>
 #include <optional>
 
@@ -12,12 +14,14 @@
 #include "daemon/acquisition/view_scanner.h"
 #include "drivers/factory.h"
 #include "drivers/sim/simulated_camera.h"
+#include "drivers/sim/simulated_projector.h"
 #include "pipeline/core/error.h"
 #include "sim/frame_set_render.h"
 #include "sim/scaled_sensor.h"
 #include "sim/scene/named_scenes.h"
 #include "sim/virtual_rig/virtual_rig.h"
 #include "tests/support/error_text.h"
+#include "tests/support/frame_check.h"
 #include "tests/support/same_bits.h"
 
 namespace gridscan::acquisition {
@@ -171,13 +175,20 @@ class LyingCamera final : public Camera {
   }
   void doStart() override {
     inner_.start();
-    grabs_ = 0;
+    triggered_.clear();
   }
   void doStop() override { inner_.stop(); }
-  void doTrigger(int k) override { inner_.trigger(k); }
+  void doTrigger(int k) override {
+    inner_.trigger(k);
+    triggered_.push_back(k);
+  }
 
   std::optional<Frame> doGrab(milliseconds timeout) override {
-    const int k = grabs_++;  // host-stepped: the k-th grab is pattern k's
+    // A grab answers the oldest trigger not yet answered; with none (the capture draining the
+    // camera before a view) nothing can come.
+    if (triggered_.empty()) return inner_.grab(timeout);
+    const int k = triggered_.front();
+    triggered_.pop_front();
     std::optional<Frame> frame = inner_.grab(timeout);
     if (lie_ == Lie::kArrivesBroken) {
       // The simulated camera sees the projector, so the pattern's frame is known by its index.
@@ -236,7 +247,7 @@ class LyingCamera final : public Camera {
   int at_;
   int times_;
   int broken_ = 0;
-  int grabs_ = 0;
+  std::deque<int> triggered_;
   std::uint64_t id_offset_ = 0;
   std::optional<Frame> last_;
 };
@@ -315,6 +326,128 @@ TEST_F(Acquisition, ABrokenFrameIsTakenAgainAndNeverUsed) {
   options.retakes_per_pattern = -1;
   EXPECT_EQ(errorOf([&] { captureFrameSet(*projector_, thrice, sequence_, {}, options); }),
             "capture options: retakes_per_pattern -1 is negative");
+}
+
+// A scan's views from one CaptureSession, on a scene of three views that the turntable (the
+// projector's setView, as the simulated stage turns it) changes between captures.
+class Session : public ::testing::Test {
+ protected:
+  static constexpr const char* kViews = "sphere-on-plane:views=3";
+  const sim::RigSpec spec_ = sim::withSensor(sim::RigSpec{}, 160, 128);
+  sim::VirtualRig rig_{spec_, sim::namedScene(kViews)};
+  sim::Imager truth_{spec_, sim::namedScene(kViews)};  // the test's own, not the camera's
+  drivers::SimulatedProjector projector_{"sim", rig_};
+  drivers::SimulatedCamera camera_{"sim", rig_};
+  const PatternSequence sequence_;
+
+  // Each frame re-rendered from its own id: pattern k of `view`, and no other.
+  void expectExactly(const FrameSet& set, const std::vector<FrameRecord>& records, int view,
+                     const std::string& what) const {
+    ASSERT_EQ(set.frames.size(), std::size_t(sequence_.count())) << what;
+    ASSERT_EQ(records.size(), set.frames.size()) << what;
+    const sim::Shot shot = drivers::shotOf(
+        camera_.config(), {std::make_shared<const PatternSequence>(sequence_), std::nullopt, view},
+        0);
+    for (int k = 0; k < sequence_.count(); ++k) {
+      Frame frame;
+      frame.id = records[k].frame_id;
+      frame.image = set.frames[k];
+      EXPECT_EQ(testing::patternShown(frame, truth_, shot, k), k) << what << ", pattern " << k;
+    }
+  }
+};
+
+TEST_F(Session, EachViewOfAScanIsExactlyItsPatternsWhileBothDevicesKeepAcquiring) {
+  ASSERT_TRUE(testing::patternsDistinct(
+      truth_,
+      drivers::shotOf(camera_.config(),
+                      {std::make_shared<const PatternSequence>(sequence_), std::nullopt, 0}, 0)));
+  CaptureSession session(projector_, camera_, sequence_);
+  std::optional<std::uint64_t> last_id;
+  for (int view = 0; view < 6; ++view) {
+    projector_.setView(view % 3);
+    std::vector<FrameRecord> records;
+    PatchMetadata metadata;
+    metadata.view = std::uint32_t(view);
+    const FrameSet set = session.capture(metadata, &records);
+    const std::string what = "view " + std::to_string(view);
+    expectExactly(set, records, view % 3, what);
+    EXPECT_EQ(set.metadata.view, std::uint32_t(view));
+    EXPECT_EQ(set.metadata.pattern, sequence_.text());
+    // Nothing was dropped or repeated between views: the camera never stopped.
+    if (last_id) {
+      EXPECT_EQ(records.front().frame_id, *last_id + 1) << what;
+    }
+    last_id = records.back().frame_id;
+    EXPECT_TRUE(session.running()) << what;
+    EXPECT_TRUE(camera_.started()) << what;
+    EXPECT_TRUE(projector_.started()) << what;
+  }
+  EXPECT_EQ(camera_.stats().frames, 6u * std::uint64_t(sequence_.count()));
+  session.stop();
+  EXPECT_FALSE(session.running());
+  EXPECT_FALSE(camera_.started());
+  EXPECT_FALSE(projector_.started());
+  EXPECT_FALSE(rig_.showing().pattern) << "the projector is dark once the session stops";
+}
+
+TEST_F(Session, AStrayFrameBetweenViewsIsDrainedNotPaired) {
+  CaptureSession session(projector_, camera_, sequence_);
+  std::vector<FrameRecord> first, second;
+  session.capture({}, &first);
+  // A trigger no view asked for, its frame waiting in the camera when the next view begins.
+  camera_.trigger(3);
+  const FrameSet set = session.capture({}, &second);
+  expectExactly(set, second, 0, "after the stray frame");
+  EXPECT_EQ(second.front().frame_id, first.back().frame_id + 2) << "the stray frame took an id";
+  EXPECT_EQ(camera_.stats().frames, 2u * std::uint64_t(sequence_.count()) + 1);
+}
+
+TEST_F(Session, AFailedViewStopsBothDevicesAndTheNextViewStartsThemAfresh) {
+  CaptureOptions options;
+  options.frame_timeout = milliseconds(300);
+  // Pattern 5's frame arrives broken three times in the first view, then never again.
+  LyingCamera camera(rig_, LyingCamera::Lie::kArrivesBroken, 5, 3);
+  CaptureSession session(projector_, camera, sequence_, options);
+  EXPECT_EQ(errorOf([&] { session.capture(); }),
+            "liar: pattern 5 of 12 (phase, u axis, period 22 px, step 1): its frame arrived broken "
+            "3 times (liar: frame 8 is broken: missing packets)");
+  EXPECT_FALSE(session.running());
+  EXPECT_FALSE(camera.started());
+  EXPECT_FALSE(projector_.started());
+  EXPECT_FALSE(rig_.showing().pattern);
+  std::vector<FrameRecord> records;
+  const FrameSet set = session.capture({}, &records);
+  EXPECT_TRUE(session.running());
+  EXPECT_TRUE(camera.started());
+  const sim::Shot shot = drivers::shotOf(
+      camera.config(), {std::make_shared<const PatternSequence>(sequence_), std::nullopt, 0}, 0);
+  for (int k = 0; k < sequence_.count(); ++k) {
+    Frame frame;
+    frame.id = records[k].frame_id;
+    frame.image = set.frames[k];
+    EXPECT_EQ(testing::patternShown(frame, truth_, shot, k), k) << "pattern " << k;
+  }
+}
+
+TEST_F(Session, ItRefusesWhatCaptureFrameSetRefusesAndStopsTheDevicesWhenDestroyed) {
+  CameraConfig config = camera_.config();
+  config.trigger_mode = TriggerMode::FreeRun;
+  camera_.configure(config);
+  EXPECT_EQ(errorOf([&] { CaptureSession session(projector_, camera_, sequence_); }),
+            "sim: a free-running camera's frames cannot be paired with patterns; configure "
+            "software or hardware trigger");
+  EXPECT_FALSE(camera_.started());
+  config.trigger_mode = TriggerMode::Software;
+  camera_.configure(config);
+  {
+    CaptureSession session(projector_, camera_, sequence_);
+    session.capture();
+    EXPECT_TRUE(camera_.started());
+  }
+  EXPECT_FALSE(camera_.started());
+  EXPECT_FALSE(projector_.started());
+  EXPECT_FALSE(rig_.showing().pattern);
 }
 
 }  // namespace
