@@ -420,14 +420,8 @@ TEST_F(Session, AFailedViewStopsBothDevicesAndTheNextViewStartsThemAfresh) {
   const FrameSet set = session.capture({}, &records);
   EXPECT_TRUE(session.running());
   EXPECT_TRUE(camera.started());
-  const sim::Shot shot = drivers::shotOf(
-      camera.config(), {std::make_shared<const PatternSequence>(sequence_), std::nullopt, 0}, 0);
-  for (int k = 0; k < sequence_.count(); ++k) {
-    Frame frame;
-    frame.id = records[k].frame_id;
-    frame.image = set.frames[k];
-    EXPECT_EQ(testing::patternShown(frame, truth_, shot, k), k) << "pattern " << k;
-  }
+  // The liar's configuration is the simulated camera's default, as camera_'s is.
+  expectExactly(set, records, 0, "after the restart");
 }
 
 TEST_F(Session, ItRefusesWhatCaptureFrameSetRefusesAndStopsTheDevicesWhenDestroyed) {
