@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "pipeline/core/error.h"
+#include "pipeline/geometry/projection.h"
 #include "pipeline/internal/branchless.h"
 #include "pipeline/internal/row_bands.h"
 
@@ -26,21 +27,6 @@ void requireNormalsOf(const NormalMap* normals, int w, int h) {
     throw Error("nearest point: the target normals are " + std::to_string(normals->width()) + "x" +
                 std::to_string(normals->height()) + ", the target " + std::to_string(w) + "x" +
                 std::to_string(h));
-}
-
-// Squared normalised radius beyond which nothing is projected: 1.25 times the largest over the
-// image border. It covers the window's reach past the border, and stays inside the radius where a
-// distortion polynomial can turn back and map far-off-axis points into the image.
-double radiusSquaredLimit(const CameraModel& camera) {
-  const Grid<float>& rx = camera.rayX();
-  const Grid<float>& ry = camera.rayY();
-  double most = 0;
-  auto take = [&](int u, int v) {
-    most = std::max(most, double(rx(u, v)) * rx(u, v) + double(ry(u, v)) * ry(u, v));
-  };
-  for (int u = 0; u < camera.width(); ++u) take(u, 0), take(u, camera.height() - 1);
-  for (int v = 0; v < camera.height(); ++v) take(0, v), take(camera.width() - 1, v);
-  return 1.25 * most;
 }
 
 void resize(NearestPoints& out, int w, int h, bool with_normals) {
@@ -100,21 +86,6 @@ Match<S> searchAround(const S& target, const Eigen::Vector3d& q, double r2_limit
 
 // ---- The fast path on DepthPatch: float, row buffers, loops that vectorise. ----
 
-// The target camera's model in float for the hot loops.
-struct Lens {
-  float fx, fy, cx, cy, k1, k2, k3, p1, p2, r2_limit;
-  explicit Lens(const CameraModel& camera) {
-    const CameraIntrinsics& in = camera.intrinsics();
-    fx = float(in.fx), fy = float(in.fy), cx = float(in.cx), cy = float(in.cy);
-    k1 = float(in.distortion.k1), k2 = float(in.distortion.k2), k3 = float(in.distortion.k3);
-    p1 = float(in.distortion.p1), p2 = float(in.distortion.p2);
-    r2_limit = float(radiusSquaredLimit(camera));
-  }
-};
-
-// Where a query's window is centred; far outside any image when the query projects nowhere.
-constexpr int kNowhere = -(1 << 20);
-
 // Rows a thread takes at a time: about 10,000 queries, a fraction of a millisecond.
 constexpr int kRowsPerChunk = 8;
 
@@ -136,49 +107,16 @@ struct ProjectedRow {
 constexpr int kMaxVectorRadius = 3;
 constexpr int kVectorLanes = 8;
 
-// Moves one source row into the target frame and projects it: the row loop, vectorised (the
-// outputs are restrict-qualified so it needs no alias checks; branchless.h for the selects). The
-// window (radius r) test for the vector search is done here too, 8 queries an instruction, rather
-// than query by query in the search.
+// Where the vector search (searchRow) can take each projected query: the top-left pixel index of
+// its window of radius r when the window is inside the target with the 8 columns the search reads
+// (-1 when not). A query that projects nowhere (kProjectsNowhere) fails the first test.
 GRIDSCAN_ROW_LOOP
-void projectRow(const float* depth, const float* ray_x, const float* ray_y, int n,
-                const Eigen::Matrix3f& rot, const Eigen::Vector3f& tr, const Lens& lens, int tw,
-                int th, int r, float* __restrict out_x, float* __restrict out_y,
-                float* __restrict out_z, std::int32_t* __restrict out_cu,
-                std::int32_t* __restrict out_cv, std::int32_t* __restrict out_corner) {
-  const float r00 = rot(0, 0), r01 = rot(0, 1), r02 = rot(0, 2);
-  const float r10 = rot(1, 0), r11 = rot(1, 1), r12 = rot(1, 2);
-  const float r20 = rot(2, 0), r21 = rot(2, 1), r22 = rot(2, 2);
-  const float t0 = tr.x(), t1 = tr.y(), t2 = tr.z();
-  // Pixel centres are rounded as floor(p + 0.5) by truncating p + 0.5 + kShift, with p clamped
-  // to [-kMargin, size + kMargin] first: that keeps the conversion defined and positive.
-  constexpr float kMargin = 64, kShift = 128;
-  const float u_max = float(tw) + kMargin, v_max = float(th) + kMargin;
+void vectorCorners(const std::int32_t* cu, const std::int32_t* cv, int n, int tw, int th, int r,
+                   std::int32_t* __restrict corner) {
   for (int u = 0; u < n; ++u) {
-    const float d = depth[u], rx = ray_x[u], ry = ray_y[u];
-    const float x = d * (r00 * rx + r01 * ry + r02) + t0;
-    const float y = d * (r10 * rx + r11 * ry + r12) + t1;
-    const float z = d * (r20 * rx + r21 * ry + r22) + t2;
-    const float inv_z = 1.0f / z;
-    const float xn = x * inv_z, yn = y * inv_z;
-    const float xx = xn * xn, yy = yn * yn, xy = xn * yn, r2 = xx + yy;
-    const float radial = 1.0f + r2 * (lens.k1 + r2 * (lens.k2 + r2 * lens.k3));
-    const float xd = xn * radial + 2.0f * lens.p1 * xy + lens.p2 * (r2 + 2.0f * xx);
-    const float yd = yn * radial + lens.p1 * (r2 + 2.0f * yy) + 2.0f * lens.p2 * xy;
-    const float pu = std::min(u_max, std::max(-kMargin, lens.fx * xd + lens.cx));
-    const float pv = std::min(v_max, std::max(-kMargin, lens.fy * yd + lens.cy));
-    // NaN depth makes z NaN, and z > 0 false.
-    const bool ok = (z > 0) & (r2 <= lens.r2_limit);
-    out_x[u] = x;
-    out_y[u] = y;
-    out_z[u] = z;
-    const std::int32_t cu = std::int32_t(pu + (0.5f + kShift)) - std::int32_t(kShift);
-    const std::int32_t cv = std::int32_t(pv + (0.5f + kShift)) - std::int32_t(kShift);
-    const bool vector = ok & (r <= kMaxVectorRadius) & (cu - r >= 0) &
-                        (cu - r + kVectorLanes <= tw) & (cv - r >= 0) & (cv + r < th);
-    out_cu[u] = detail::select(ok, cu, kNowhere);
-    out_cv[u] = detail::select(ok, cv, kNowhere);
-    out_corner[u] = detail::select(vector, (cv - r) * tw + (cu - r), -1);
+    const bool vector = (r <= kMaxVectorRadius) & (cu[u] - r >= 0) &
+                        (cu[u] - r + kVectorLanes <= tw) & (cv[u] - r >= 0) & (cv[u] + r < th);
+    corner[u] = detail::select(vector, (cv[u] - r) * tw + (cu[u] - r), -1);
   }
 }
 
@@ -311,7 +249,7 @@ void nearestPoints(const DepthPatch& source, const DepthPatch& target, NearestPo
   const Pose s2t = target.pose().inverse() * source.pose();
   const Eigen::Matrix3f rot = s2t.rotation.cast<float>();
   const Eigen::Vector3f tr = s2t.translation.cast<float>();
-  const Lens lens(target.camera());
+  const ProjectionLens lens(target.camera());
   const TargetView view{target.depth().data(), target.camera().rayX().data(),
                         target.camera().rayY().data(), tw, th};
   const int r = options.window / 2;
@@ -324,8 +262,9 @@ void nearestPoints(const DepthPatch& source, const DepthPatch& target, NearestPo
     for (int v_begin, v_end; take(v_begin, v_end);)
       for (int v = v_begin; v < v_end; ++v) {
         projectRow(source.depth().row(v), source.camera().rayX().row(v),
-                   source.camera().rayY().row(v), w, rot, tr, lens, tw, th, r, row.x.data(),
-                   row.y.data(), row.z.data(), row.cu.data(), row.cv.data(), row.corner.data());
+                   source.camera().rayY().row(v), w, rot, tr, lens, tw, th, row.x.data(),
+                   row.y.data(), row.z.data(), row.cu.data(), row.cv.data());
+        vectorCorners(row.cu.data(), row.cv.data(), w, tw, th, r, row.corner.data());
         std::int32_t* index = out.index.row(v);
         float* distance = out.distance.row(v);
         switch (r) {
@@ -366,7 +305,7 @@ NearestPoint nearestPointInCamera(const S& target, const Eigen::Vector3d& camera
   validate(options);
   requireNormalsOf(target_normals, target.width(), target.height());
   const Match<S> m =
-      searchAround(target, camera_point, radiusSquaredLimit(target.camera()), options);
+      searchAround(target, camera_point, projectionRadiusSquaredLimit(target.camera()), options);
   NearestPoint result;
   if (m.index < 0) return result;
   result.u = m.index % target.width();
@@ -390,7 +329,7 @@ NearestPoints nearestPoints(const S& source, const Pose& source_to_target, const
   const int w = source.width(), h = source.height();
   NearestPoints out;
   resize(out, w, h, target_normals != nullptr);
-  const double r2_limit = radiusSquaredLimit(target.camera());
+  const double r2_limit = projectionRadiusSquaredLimit(target.camera());
   detail::forRowBands(h, options.threads, [&](int v_begin, int v_end) {
     for (int v = v_begin; v < v_end; ++v)
       for (int u = 0; u < w; ++u) {
