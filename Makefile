@@ -1,7 +1,7 @@
 # gridscan: the two set-up commands are `make demo` and `make test` (see README.md).
 SHELL := /bin/bash
 SUITE ?=
-BENCH_SUITES := memory sim grid decode camera calib stream scan
+BENCH_SUITES := memory sim grid merge decode camera calib stream scan
 RUN_SUITES = $(if $(SUITE),$(SUITE),$(BENCH_SUITES))
 
 .PHONY: deps deps-bench release demo test bench format clean

@@ -46,6 +46,8 @@ void validate(const IcpOptions& o) {
   if (!(o.min_constraint >= 0)) fail("min_constraint must not be negative");
   if (!(o.max_rms > 0)) fail("max_rms must be positive");
   if (o.threads < 0) fail("threads must not be negative");
+  if (o.finest_level < 0 || std::size_t(o.finest_level) >= o.levels.size())
+    fail("finest_level must name one of the levels");
 }
 
 // The camera of a subsampling by `step` from pixel (0, 0): level pixel u is full pixel step * u,
@@ -305,7 +307,8 @@ IcpResult alignPair(const IcpPyramid& source, const IcpPyramid& target,
     return result;
   };
   Pose s2t = initial_source_to_target;
-  for (std::size_t k = levels; k-- > 0;) {
+  const std::size_t finest = std::size_t(options.finest_level);
+  for (std::size_t k = levels; k-- > finest;) {
     const IcpLevel& level = options.levels[k];
     const LevelPass pass{source.levels[k],  source.normals[k],    target.levels[k],
                          target.normals[k], level.max_distance,   cos_max_angle,
@@ -352,8 +355,9 @@ IcpResult alignPair(const IcpPyramid& source, const IcpPyramid& target,
       // A coarse level whose step undoes the last one has reached where its correspondences
       // flip between two sets: it takes half the step, to the middle, and leaves the rest to the
       // finer levels.
-      const bool reversed = k > 0 && scale.cwiseProduct(step).dot(scale.cwiseProduct(last_step)) <
-                                         -0.5 * scale.cwiseProduct(step).squaredNorm();
+      const bool reversed =
+          k > finest && scale.cwiseProduct(step).dot(scale.cwiseProduct(last_step)) <
+                            -0.5 * scale.cwiseProduct(step).squaredNorm();
       if (reversed) step *= 0.5;
       last_step = step;
       const Eigen::Vector3d omega = step.head<3>(), shift = step.tail<3>();
@@ -363,7 +367,7 @@ IcpResult alignPair(const IcpPyramid& source, const IcpPyramid& target,
       converged = reversed || (omega.norm() < options.rotation_tolerance &&
                                shift.norm() < options.translation_tolerance);
     }
-    if (k == 0 && !converged)
+    if (k == finest && !converged)
       return fail(IcpFailure::kNotConverged,
                   formatted("%.0f iterations without a step below the tolerances (last rms %.4g "
                             "mm)",

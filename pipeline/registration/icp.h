@@ -45,6 +45,9 @@ struct IcpOptions {
   // (coarsest) to levels[0] (every pixel). The coarse levels bring a start up to 5 degrees and
   // 20 mm off into the fine levels' reach; their distances shrink with the expected error.
   std::vector<IcpLevel> levels = {{10, 0.2f}, {10, 1.0f}, {10, 5.0f}, {20, 30.0f}};
+  // The last level run: 0 for every pixel; 1 stops at every 2nd pixel of every 2nd row, for
+  // about a quarter of the time, with a noise floor about twice as high.
+  int finest_level = 0;
   // Correspondences whose normals differ by more than this are rejected (degrees).
   float max_normal_angle_deg = 45;
   // Pixels whose confidence (fringe modulation) is below this are left out of the pyramid, as

@@ -1,122 +1,21 @@
 // Point-to-plane projective ICP (pipeline/registration/icp.h) on views 1 (source) and 0 (target)
-// of the simulator's `part` turntable, 45 degrees apart, against the simulator's truth poses.
-//
-// Errors: rotation is the angle of R_estimate R_truth^T. Translation is measured twice: at the
-// source camera's centre (|t_estimate - t_truth|, the source_to_target translation), and as the
-// RMS displacement |estimate * p - truth * p| over the overlap's source points, what a user of
-// the merged mesh sees. Perturbations turn about the overlap's centroid, so that "5 degrees and
-// 20 mm" is an error of the part's placement, not a lever from the camera.
+// of the simulator's `part` turntable, 45 degrees apart, against the simulator's truth poses
+// (icp_pair.h: the pair, the start errors and how errors are measured).
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <numbers>
-#include <random>
 #include <vector>
 
 #include "pipeline/core/error.h"
-#include "pipeline/geometry/nearest_point.h"
 #include "pipeline/registration/icp.h"
-#include "sim/normal_rng.h"
-#include "sim/rig_spec.h"
 #include "sim/scene/named_scenes.h"
-#include "sim/view_renderer.h"
+#include "tests/pipeline/icp_pair.h"
 
 namespace gridscan {
 namespace {
-
-constexpr double kDegree = std::numbers::pi / 180;
-
-// The source points of the overlap: valid source pixels with a target point within 0.5 mm at the
-// truth pose (window-1 projective search).
-struct Overlap {
-  std::vector<Eigen::Vector3d> source_points;  // source camera frame
-  std::vector<std::int32_t> source_pixel, target_pixel;
-  Eigen::Vector3d centroid_in_target = Eigen::Vector3d::Zero();
-};
-
-struct View {
-  DepthPatch depth;
-  Grid<std::array<float, 3>> normal;  // the truth's, camera frame
-};
-
-View renderView(const sim::Scene& scene, int view) {
-  const sim::ViewRenderer renderer(sim::RigSpec{}, scene, view);
-  return {renderer.truth().depth, renderer.truth().normal};
-}
-
-struct PartPair {
-  View source, target;
-  Pose truth;  // source_to_target
-  Overlap overlap;
-};
-
-Overlap overlapOf(const DepthPatch& source, const DepthPatch& target) {
-  const NearestPoints near = nearestPoints(source, target, {.window = 1, .max_distance = 0.5f});
-  Overlap o;
-  const Pose s2t = target.pose().inverse() * source.pose();
-  for (int v = 0; v < source.height(); ++v)
-    for (int u = 0; u < source.width(); ++u) {
-      const std::int32_t match = near.index(u, v);
-      if (match < 0) continue;
-      o.source_points.push_back(source.point(u, v).cast<double>());
-      o.source_pixel.push_back(v * source.width() + u);
-      o.target_pixel.push_back(match);
-      o.centroid_in_target += s2t * o.source_points.back();
-    }
-  o.centroid_in_target /= double(o.source_points.size());
-  return o;
-}
-
-const PartPair& partPair() {
-  static const PartPair pair = [] {
-    const sim::Scene part = sim::namedScene("part");
-    PartPair p{renderView(part, 1), renderView(part, 0), {}, {}};
-    p.truth = p.target.depth.pose().inverse() * p.source.depth.pose();
-    p.overlap = overlapOf(p.source.depth, p.target.depth);
-    return p;
-  }();
-  return pair;
-}
-
-// `truth` turned by `degrees` about `axis` through `centre` (target frame), then shifted by
-// `shift_mm` along `direction`.
-Pose perturbed(const Pose& truth, const Eigen::Vector3d& centre, const Eigen::Vector3d& axis,
-               double degrees, const Eigen::Vector3d& direction, double shift_mm) {
-  const Eigen::Matrix3d r = Eigen::AngleAxisd(degrees * kDegree, axis.normalized()).matrix();
-  const Pose error{r, centre - r * centre + shift_mm * direction.normalized()};
-  return error * truth;
-}
-
-struct PoseError {
-  double degrees, centre_mm, rms_mm;
-};
-
-PoseError poseError(const Pose& estimate, const Pose& truth, const Overlap& overlap) {
-  PoseError e;
-  e.degrees = Eigen::AngleAxisd(estimate.rotation * truth.rotation.transpose()).angle() / kDegree;
-  e.centre_mm = (estimate.translation - truth.translation).norm();
-  double sum = 0;
-  for (const Eigen::Vector3d& p : overlap.source_points)
-    sum += (estimate * p - truth * p).squaredNorm();
-  e.rms_mm = std::sqrt(sum / double(overlap.source_points.size()));
-  return e;
-}
-
-// Directions of the start errors: a fixed seed, unit axes and unit shifts.
-std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> startDirections(int n) {
-  std::mt19937 rng(18);
-  std::normal_distribution<double> normal;
-  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> out;
-  for (int i = 0; i < n; ++i) {
-    Eigen::Vector3d axis(normal(rng), normal(rng), normal(rng));
-    Eigen::Vector3d shift(normal(rng), normal(rng), normal(rng));
-    out.push_back({axis.normalized(), shift.normalized()});
-  }
-  return out;
-}
 
 TEST(Icp, NoiseFreeConvergesFromUpTo5DegreesAnd20mmToBelowAHundredthDegreeAndMm) {
   const PartPair& p = partPair();
@@ -146,15 +45,6 @@ TEST(Icp, NoiseFreeConvergesFromUpTo5DegreesAnd20mmToBelowAHundredthDegreeAndMm)
       "noise-free, %d starts up to 5 deg and 20 mm: worst error %.2e deg, %.2e mm at the "
       "camera centre, %.2e mm RMS over %zu overlap points\n",
       runs, worst.degrees, worst.centre_mm, worst.rms_mm, p.overlap.source_points.size());
-}
-
-// The truth depth with Gaussian noise of `sigma` mm per pixel, along z (what the decoder's depth
-// noise is: docs/decoding.md measures 24.6 um RMS on sphere-on-plane).
-DepthPatch noisy(const DepthPatch& truth, double sigma, std::uint64_t seed) {
-  DepthPatch patch = truth;
-  sim::NormalRng rng(seed);
-  for (std::size_t i = 0; i < patch.depth().size(); ++i) patch.depth()[i] += float(sigma * rng());
-  return patch;
 }
 
 // The floor the noise implies. A depth error e along the pixel's ray moves the point by
@@ -233,12 +123,6 @@ TEST(Icp, WithDecoderNoiseTheErrorIsWithinTwiceTheFloorTheNoiseImplies) {
   EXPECT_LT(rotation_ratio, 2);
   EXPECT_LT(centre_ratio, 2);
   EXPECT_LT(rms_ratio, 2);
-}
-
-// The 5 degree, 20 mm start of the first direction.
-Pose farStart(const PartPair& p) {
-  const auto [axis, shift] = startDirections(1)[0];
-  return perturbed(p.truth, p.overlap.centroid_in_target, axis, 5, shift, 20);
 }
 
 TEST(Icp, APatchAgainstAShiftedAwayCopyFailsWithAReasonNotAPose) {
@@ -329,6 +213,7 @@ TEST(Icp, InvalidOptionsAreErrors) {
   rejects([](IcpOptions& o) { o.max_normal_angle_deg = 0; });
   rejects([](IcpOptions& o) { o.min_overlap = 2; });
   rejects([](IcpOptions& o) { o.threads = -1; });
+  rejects([](IcpOptions& o) { o.finest_level = 4; });
   IcpOptions three;
   three.levels.resize(3);
   const IcpPyramid pyramid = icpPyramid(p.target.depth, IcpOptions{});
