@@ -2,30 +2,13 @@
 #include <open3d/geometry/KDTreeFlann.h>
 #include <open3d/geometry/PointCloud.h>
 
-#include <cstdlib>
-#include <string>
 #include <thread>
 
 #include "bench/grid/peers.h"
+#include "bench/open3d_points.h"
 #include "bench/timing.h"
 
 namespace gridscan::bench {
-namespace {
-
-std::vector<Eigen::Vector3d> toEigen(const std::vector<float>& xyz) {
-  std::vector<Eigen::Vector3d> out(xyz.size() / 3);
-  for (std::size_t i = 0; i < out.size(); ++i)
-    out[i] = {xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]};
-  return out;
-}
-
-// The threads OpenMP starts by default: OMP_NUM_THREADS, else one per hardware thread.
-int openmpThreads() {
-  if (const char* env = std::getenv("OMP_NUM_THREADS")) return std::stoi(env);
-  return int(std::thread::hardware_concurrency());
-}
-
-}  // namespace
 
 double open3dEstimateNormals(const std::vector<float>& points, int reps,
                              std::vector<float>& normals, int& threads) {

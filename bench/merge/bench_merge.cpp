@@ -4,7 +4,8 @@
 // degrees and 20 mm off (turned about the overlap's centroid; tests/pipeline/icp_pair.h), ours
 // against Open3D point-to-plane ICP at full resolution and on every 4th pixel of every 4th row,
 // and OpenCV rgbd ICPOdometry, each with its time and final error against the simulator's truth.
-#include <cstdio>
+#include <algorithm>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
