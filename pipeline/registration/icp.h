@@ -45,8 +45,9 @@ struct IcpOptions {
   // (coarsest) to levels[0] (every pixel). The coarse levels bring a start up to 5 degrees and
   // 20 mm off into the fine levels' reach; their distances shrink with the expected error.
   std::vector<IcpLevel> levels = {{10, 0.2f}, {10, 1.0f}, {10, 5.0f}, {20, 30.0f}};
-  // The last level run: 0 for every pixel; 1 stops at every 2nd pixel of every 2nd row, for
-  // about a quarter of the time, with a noise floor about twice as high.
+  // The last level run: 0 for every pixel; 1 stops at every 2nd pixel of every 2nd row, in about
+  // a quarter of the time, but 20x the error on the bench pair (its 1 mm gate lets in pairs that
+  // straddle an edge; docs/registration.md).
   int finest_level = 0;
   // Correspondences whose normals differ by more than this are rejected (degrees).
   float max_normal_angle_deg = 45;
@@ -57,7 +58,9 @@ struct IcpOptions {
   // The kernel's scale as a fraction of the level's max_distance.
   float kernel_scale = 0.25f;
   // A level has converged when a step turns by less than rotation_tolerance (radians) and moves
-  // the correspondences' centroid by less than translation_tolerance (mm).
+  // the source's centroid by less than translation_tolerance (mm). A level above the finest
+  // also stops when a step undoes the last one (its correspondences flip between two sets),
+  // after half that step.
   double rotation_tolerance = 1e-6;
   double translation_tolerance = 1e-4;
   // Failure thresholds. At every level: fewer correspondences than min_correspondences, or a
