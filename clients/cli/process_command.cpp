@@ -1,15 +1,19 @@
 // `gridscan process DIR|FILES... -o merged.ply`: the processing pipeline offline (issue 18): the
-// .gsp patches of one scan, at their poses, cleaned of their overlaps (averaged where several
+// .gsp patches of one scan, aligned view to view by ICP from their pose guesses, cleaned of their
+// overlaps (averaged where several
 // measure a spot) and merged into one triangle mesh, written as a streamed PLY, with a progress
 // line per stage on a terminal and a summary at the end.
 #include <sys/resource.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "clients/cli/commands.h"
@@ -20,6 +24,7 @@
 #include "pipeline/io/merged_ply.h"
 #include "pipeline/merge/merged_mesh.h"
 #include "pipeline/merge/overlap_removal.h"
+#include "pipeline/registration/icp.h"
 
 namespace gridscan::cli {
 namespace {
@@ -32,6 +37,7 @@ struct ProcessOptions {
   int threads = 0;
   bool skip_bad = false;
   float max_distance = OverlapOptions{}.max_distance;
+  bool align = true;
 };
 
 // The .gsp files of the inputs: a directory's, sorted by name, and files as given.
@@ -117,6 +123,71 @@ double millions(std::size_t n) {
   return double(n) / 1e6;
 }
 
+// The rotation angle (degrees) and translation (mm) of a pose: how far a correction moves.
+std::pair<double, double> sizeOf(const Pose& pose) {
+  return {Eigen::AngleAxisd(pose.rotation).angle() * 180 / M_PI, pose.translation.norm()};
+}
+
+// Each view aligned to the one before it, already aligned, by ICP from their relative pose
+// guess; a pair that fails keeps its guess, said on its line. The last view is also aligned to
+// the first, to report how far the chain closes (a pose graph would spread that over the loop;
+// it is not built yet). One line a pair.
+void alignChain(std::vector<DepthPatch>& patches, int threads) {
+  const auto start = std::chrono::steady_clock::now();
+  IcpOptions options;
+  options.threads = threads;
+  // A decoded patch's noise makes the finest level creep to its tolerances: its default 10 steps
+  // left 2 of make demo's 7 pairs unconverged, 30 converge them all (37 and 43 steps in all).
+  options.levels[0].iterations = 30;
+  std::vector<IcpPyramid> pyramids;
+  {
+    ProgressLine progress("pyramids");
+    for (std::size_t k = 0; k < patches.size(); ++k) {
+      pyramids.push_back(icpPyramid(patches[k], options));
+      progress(k + 1, patches.size());
+    }
+  }
+  std::vector<Pose> guesses;
+  for (const DepthPatch& p : patches) guesses.push_back(p.pose());
+  std::size_t converged = 0;
+  ProgressLine progress("align");
+  for (std::size_t k = 1; k < patches.size(); ++k) {
+    const Pose guess = guesses[k - 1].inverse() * guesses[k];
+    const IcpResult r = alignPair(pyramids[k], pyramids[k - 1], guess, options);
+    const std::string pair = "view " + std::to_string(patches[k].metadata().view) + " to " +
+                             std::to_string(patches[k - 1].metadata().view);
+    if (r.converged()) {
+      ++converged;
+      patches[k].setPose(patches[k - 1].pose() * *r.source_to_target);
+      const auto [degrees, mm] = sizeOf(guess.inverse() * *r.source_to_target);
+      std::printf(
+          "  align        %s: moved %.4f deg, %.4f mm from the guess; residual %.4f mm "
+          "RMS, %.0f%% overlap, %d steps\n",
+          pair.c_str(), degrees, mm, r.rms, 100 * r.overlap, r.iterations);
+    } else {
+      patches[k].setPose(patches[k - 1].pose() * guess);
+      std::printf("  align        %s: %s; kept its guess\n", pair.c_str(), r.message.c_str());
+    }
+    progress(k, patches.size() - 1);
+  }
+  if (patches.size() > 2) {
+    const std::size_t last = patches.size() - 1;
+    const Pose chained = patches[0].pose().inverse() * patches[last].pose();
+    const IcpResult r = alignPair(pyramids[last], pyramids[0], chained, options);
+    if (r.converged()) {
+      const auto [degrees, mm] = sizeOf(chained.inverse() * *r.source_to_target);
+      std::printf(
+          "  align        loop: the last view sits %.4f deg, %.4f mm from where the first "
+          "puts it (not spread over the loop)\n",
+          degrees, mm);
+    } else {
+      std::printf("  align        loop: the last view to the first: %s\n", r.message.c_str());
+    }
+  }
+  std::printf("  align        %zu of %zu pairs converged, %.1f s\n", converged, patches.size() - 1,
+              secondsSince(start));
+}
+
 // run() with `options` on `threads` and a progress line for `stage` while it runs.
 template <typename Options, typename Run>
 auto withProgress(const char* stage, int threads, Options& options, const Run& run) {
@@ -148,8 +219,10 @@ void runProcess(const ProcessOptions& o) {
     std::printf("  missing      %s %s: merged without %s\n",
                 missing.find(',') == std::string::npos ? "view" : "views", missing.c_str(),
                 missing.find(',') == std::string::npos ? "it" : "them");
-  std::printf(
-      "  align        not done: each patch is placed at its own pose (the stage's guess)\n");
+  if (o.align)
+    alignChain(patches, o.threads);
+  else
+    std::printf("  align        skipped (--no-align): each patch stays at its own pose\n");
 
   stage = std::chrono::steady_clock::now();
   OverlapOptions overlap;
@@ -199,6 +272,8 @@ void addProcessCommand(CLI::App& app) {
                   "one spot")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cmd->add_flag("!--no-align", o.align,
+                "Keep each patch at its own pose (the stage's guess) instead of aligning by ICP");
   cmd->add_flag("--skip-bad", o.skip_bad,
                 "Skip a patch that does not read, saying so, instead of stopping");
   cmd->callback([] { runProcess(o); });

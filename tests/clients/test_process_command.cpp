@@ -1,6 +1,7 @@
 // `gridscan process` run as a program on a folder of .gsp patches: three views of a plane (a
-// table) from cameras tilted apart, merged into one mesh whose PLY is read back; and the folders
-// it must refuse, or skip from with a report, leaving no mesh behind.
+// table) from cameras tilted apart, which ICP must refuse to align (a plane lets the pose slide)
+// and which are merged at their poses into one mesh whose PLY is read back; and the folders it
+// must refuse, or skip from with a report, leaving no mesh behind.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -72,7 +73,11 @@ TEST_F(ProcessCommand, MergesAFolderIntoTheMeshTheLibraryMakes) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_CONTAINS(r.out, "gridscan process: 3 views of scan 5");
   EXPECT_CONTAINS(r.out, "  read         3 patches");
-  EXPECT_CONTAINS(r.out, "  align        not done");
+  // A plane leaves ICP a sliding pose: the pair fails as degenerate, and the views stay at their
+  // guesses, which here are exact, so the mesh is the library's from the patches as written.
+  EXPECT_CONTAINS(r.out, "  align        view 1 to 0: degenerate");
+  EXPECT_CONTAINS(r.out, "kept its guess");
+  EXPECT_CONTAINS(r.out, "  align        0 of 2 pairs converged");
   EXPECT_CONTAINS(r.out, "  overlaps     ");
   EXPECT_CONTAINS(r.out, "  merge        ");
   EXPECT_CONTAINS(r.out, "  wrote        " + out.string());
