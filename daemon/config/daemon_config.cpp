@@ -202,6 +202,8 @@ const std::vector<Key>& schema() {
        [](const V& v, const S& w, C& c) {
          c.store.max_patches = std::uint64_t(readInteger(v, w, 1, 10000000));
        }},
+      {"store", "zstd_level",
+       [](const V& v, const S& w, C& c) { c.store.zstd_level = int(readInteger(v, w, 1, 19)); }},
       {"server", "curve_secret_key",
        [](const V& v, const S& w, C& c) { readSecretKey(v, w, c.server.curve); }},
       {"server", "curve_client_keys",
@@ -399,7 +401,8 @@ std::string configJson(const DaemonConfig& c) {
       {"store",
        {{"directory", c.store.directory.string()},
         {"max_bytes", c.store.max_bytes},
-        {"max_patches", c.store.max_patches}}},
+        {"max_patches", c.store.max_patches},
+        {"zstd_level", c.store.zstd_level}}},
       {"server",
        {{"control", c.server.control},
         {"stream", c.server.stream},

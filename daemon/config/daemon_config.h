@@ -39,6 +39,7 @@ struct StoreConfig {
   std::filesystem::path directory;  // resolved: never empty
   std::uint64_t max_bytes = 0;
   std::uint64_t max_patches = 0;
+  int zstd_level = 0;  // of each patch's channels
 };
 
 // ZeroMQ CURVE on the tcp:// endpoints: both files are read and checked at load.

@@ -31,6 +31,7 @@ decode_threads = 0
 directory = ""
 max_bytes = 1073741824
 max_patches = 1000
+zstd_level = 1
 
 [server]
 control = []

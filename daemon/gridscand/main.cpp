@@ -68,7 +68,7 @@ int serve(const DaemonConfig& config) {
   const nlohmann::json endpoints = {{"control", control.endpoints()},
                                     {"stream", stream.endpoints()}};
   ScanEngine engine(rig, store, stream, notifier, config.scan, config.server.stream_encoding,
-                    endpoints);
+                    config.store.zstd_level, endpoints);
   const ControlHandler handler(engine, store, configJson(config), config.server.max_request_bytes);
   std::fprintf(stderr,
                "gridscand: config %s; camera %s, projector %s, stage %s; store %s (%zu patches)\n"

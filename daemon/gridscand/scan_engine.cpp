@@ -17,6 +17,10 @@ using protocol::Failure;
 
 // A frame set waiting for the decoder: one, so that capture runs at most one view ahead.
 constexpr std::size_t kQueuedViews = 1;
+// Patches waiting for the store: two, so that a slow encode or write now and then (a shared core,
+// an fsync) does not stop the decoder, while a store that keeps falling behind still holds back
+// decode and capture rather than filling memory (a 1280x1024 patch is about 12 MB).
+constexpr std::size_t kQueuedPatches = 2;
 
 acquisition::ScanOptions scanOptions(const ScanConfig& config) {
   acquisition::ScanOptions options;
@@ -28,6 +32,27 @@ acquisition::ScanOptions scanOptions(const ScanConfig& config) {
 double millisecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
       .count();
+}
+
+// A stage's queue: `item` appended once fewer than `bound` wait. An end marker never waits: the
+// next stage takes items in order, so it cannot overtake a view.
+template <class Item>
+void put(std::mutex& mutex, std::condition_variable& changed, std::deque<Item>& queue,
+         std::size_t bound, Item item) {
+  std::unique_lock lock(mutex);
+  if (!item.end) changed.wait(lock, [&] { return queue.size() < bound; });
+  queue.push_back(std::move(item));
+  changed.notify_all();
+}
+
+template <class Item>
+Item take(std::mutex& mutex, std::condition_variable& changed, std::deque<Item>& queue) {
+  std::unique_lock lock(mutex);
+  changed.wait(lock, [&] { return !queue.empty(); });
+  Item item = std::move(queue.front());
+  queue.pop_front();
+  changed.notify_all();
+  return item;
 }
 
 json scanJson(const auto& s) {
@@ -44,7 +69,8 @@ json scanJson(const auto& s) {
 }  // namespace
 
 ScanEngine::ScanEngine(Rig& rig, PatchStore& store, StreamPublisher& stream, Notifier& notifier,
-                       const ScanConfig& config, StreamEncoding stream_encoding, json endpoints)
+                       const ScanConfig& config, StreamEncoding stream_encoding, int zstd_level,
+                       json endpoints)
     : rig_(rig),
       store_(store),
       stream_(stream),
@@ -53,6 +79,7 @@ ScanEngine::ScanEngine(Rig& rig, PatchStore& store, StreamPublisher& stream, Not
       stream_options_(stream_encoding == StreamEncoding::Raw
                           ? std::optional<GspOptions>(GspOptions{.compress = false})
                           : std::nullopt),
+      store_options_{.zstd_level = zstd_level},
       endpoints_(std::move(endpoints)),
       scanner_(std::make_shared<acquisition::ViewScanner>(*rig.projector, *rig.camera, rig.model,
                                                           rig.sequence, scanOptions(config))) {
@@ -62,6 +89,7 @@ ScanEngine::ScanEngine(Rig& rig, PatchStore& store, StreamPublisher& stream, Not
   devices_ = devicesSnapshot();
   acquisition_ = std::thread([this] { acquisitionLoop(); });
   decoder_ = std::thread([this] { decodeLoop(); });
+  storer_ = std::thread([this] { storeLoop(); });
 }
 
 ScanEngine::~ScanEngine() {
@@ -78,6 +106,7 @@ void ScanEngine::stop() {
   queue_cv_.notify_all();
   if (acquisition_.joinable()) acquisition_.join();
   if (decoder_.joinable()) decoder_.join();
+  if (storer_.joinable()) storer_.join();
 }
 
 json ScanEngine::devicesSnapshot() const {
@@ -223,7 +252,7 @@ void ScanEngine::acquisitionLoop() {
     notifier_.watchdog();
     if (job) runScan(*job);
   }
-  push(endOf(0));  // scan 0: the decode thread's signal to finish
+  push(endOf(0));  // scan 0: the decode and store threads' signal to finish
 }
 
 void ScanEngine::runScan(const Job& job) {
@@ -280,55 +309,75 @@ ScanEngine::DecodeItem ScanEngine::endOf(std::uint64_t scan_id) {
 }
 
 void ScanEngine::push(DecodeItem item) {
-  std::unique_lock lock(mutex_);
-  // An end marker never waits: the decoder takes items in order, so it cannot overtake a view.
-  if (!item.end) queue_cv_.wait(lock, [&] { return queue_.size() < kQueuedViews; });
-  queue_.push_back(std::move(item));
-  queue_cv_.notify_all();
+  put(mutex_, queue_cv_, queue_, kQueuedViews, std::move(item));
 }
 
 void ScanEngine::decodeLoop() {
   for (;;) {
-    DecodeItem item;
-    {
-      std::unique_lock lock(mutex_);
-      queue_cv_.wait(lock, [&] { return !queue_.empty(); });
-      item = std::move(queue_.front());
-      queue_.pop_front();
-      queue_cv_.notify_all();
+    DecodeItem item = take(mutex_, queue_cv_, queue_);
+    if (item.end) {
+      put(mutex_, store_cv_, store_queue_, kQueuedPatches,
+          StoreItem{.scan_id = item.scan_id, .end = true});
+      if (item.scan_id == 0) return;
+    } else if (std::optional<StoreItem> decoded = decodeView(item)) {
+      put(mutex_, store_cv_, store_queue_, kQueuedPatches, std::move(*decoded));
     }
-    if (item.end && item.scan_id == 0) return;
-    if (!item.end) {
-      decodeView(item);
-      continue;
-    }
-    ScanState done;
-    {
-      std::lock_guard lock(mutex_);
-      done = *scan_;
-      last_scan_ = done;
-      scan_.reset();
-    }
-    stream_.publishEvent({{"event", "scan_done"},
-                          {"scan_id", done.id},
-                          {"views", done.views},
-                          {"stored", done.stored},
-                          {"cancelled", done.cancelled},
-                          {"failed", done.failed}});
-    notifyStatus();
   }
 }
 
-void ScanEngine::decodeView(DecodeItem& item) {
+void ScanEngine::storeLoop() {
+  for (;;) {
+    StoreItem item = take(mutex_, store_cv_, store_queue_);
+    if (item.end && item.scan_id == 0) return;
+    if (item.end)
+      finishScan();
+    else
+      storeView(item);
+  }
+}
+
+// On the store thread, after the scan's last patch: scan_done follows every view_done.
+void ScanEngine::finishScan() {
+  ScanState done;
+  {
+    std::lock_guard lock(mutex_);
+    done = *scan_;
+    last_scan_ = done;
+    scan_.reset();
+  }
+  stream_.publishEvent({{"event", "scan_done"},
+                        {"scan_id", done.id},
+                        {"views", done.views},
+                        {"stored", done.stored},
+                        {"cancelled", done.cancelled},
+                        {"failed", done.failed}});
+  notifyStatus();
+}
+
+std::optional<ScanEngine::StoreItem> ScanEngine::decodeView(DecodeItem& item) {
   try {
     const auto start = std::chrono::steady_clock::now();
     DepthPatch patch = item.scanner->decode(item.frames);
-    const double decode_ms = millisecondsSince(start);
+    StoreItem decoded{.scan_id = item.scan_id,
+                      .view = item.view,
+                      .capture_ms = item.capture_ms,
+                      .decode_ms = millisecondsSince(start)};
     if (item.pose) patch.setPose(*item.pose);
+    decoded.patch = std::move(patch);
+    if (item.record) decoded.frames = std::move(item.frames);
+    return decoded;
+  } catch (const Error& e) {
+    fail(item.scan_id, item.view, "view_error", e.what());
+    return std::nullopt;
+  }
+}
+
+void ScanEngine::storeView(StoreItem& item) {
+  try {
+    const auto start = std::chrono::steady_clock::now();
     const AddResult added =
-        store_.add(std::move(patch), {},
-                   item.record ? std::optional<FrameSet>(std::move(item.frames)) : std::nullopt,
-                   stream_options_);
+        store_.add(std::move(*item.patch), store_options_, std::move(item.frames), stream_options_);
+    const double store_ms = millisecondsSince(start);
     stream_.publishPatch(added.stream ? *added.stream : added.encoded);
     json event = {{"event", "view_done"},
                   {"scan_id", item.scan_id},
@@ -336,7 +385,8 @@ void ScanEngine::decodeView(DecodeItem& item) {
                   {"patch_id", added.patch.id},
                   {"valid_count", added.patch.valid_count},
                   {"capture_ms", item.capture_ms},
-                  {"decode_ms", decode_ms}};
+                  {"decode_ms", item.decode_ms},
+                  {"store_ms", store_ms}};
     if (!added.removed.empty()) event["removed"] = added.removed;
     stream_.publishEvent(event);
     {

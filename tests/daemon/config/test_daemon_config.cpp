@@ -42,6 +42,22 @@ TEST(DaemonConfig, TheDefaultIsTheSimulatedRigOnLoopback) {
   const nlohmann::json j = nlohmann::json::parse(configJson(c));
   EXPECT_EQ(j["scan"]["pattern"], "het:steps=4;periods=20,22,24;gamma=2.2");
   EXPECT_EQ(j["store"]["max_bytes"], 1073741824);
+  EXPECT_EQ(c.store.zstd_level, 1);
+  EXPECT_EQ(j["store"]["zstd_level"], 1);
+}
+
+TEST(DaemonConfig, TheStoresZstdLevelIsOneToNineteen) {
+  EXPECT_EQ(parseConfig("[store]\nzstd_level = 19\n", "rig.toml").store.zstd_level, 19);
+  EXPECT_EQ(parseConfig("[store]\nzstd_level = 3\n", "rig.toml").store.zstd_level, 3);
+  const auto error = [](const std::string& text) {
+    return errorOf([&] { parseConfig(text, "rig.toml"); });
+  };
+  EXPECT_EQ(error("[store]\nmax_patches = 10\nzstd_level = 0\n"),
+            "rig.toml:3: store.zstd_level: 0 is out of range (1..19)");
+  EXPECT_EQ(error("[store]\nzstd_level = 20\n"),
+            "rig.toml:2: store.zstd_level: 20 is out of range (1..19)");
+  EXPECT_EQ(error("[store]\nzstd_level = 1.5\n"),
+            "rig.toml:2: store.zstd_level: must be an integer, not a float");
 }
 
 TEST(DaemonConfig, AFileChangesOnlyTheKeysItNames) {
