@@ -25,7 +25,9 @@ DaemonProcess::DaemonProcess(const std::string& program, const std::filesystem::
        << "[simulation]\nscene = \"" << setup.scene << "\"\nsensor = [" << setup.width << ", "
        << setup.height << "]\n\n"
        << "[scan]\nframe_timeout_ms = 10000\n\n"
-       << "[store]\ndirectory = \"" << (dir / "spool").string() << "\"\n\n"
+       << "[store]\ndirectory = \"" << (dir / "spool").string() << "\"\n"
+       << (setup.zstd_level ? "zstd_level = " + std::to_string(setup.zstd_level) + "\n" : "")
+       << "\n"
        << "[server]\ncontrol = [\"" << control_endpoint_ << "\"]\n"
        << "stream = [\"tcp://127.0.0.1:*\"]\nruntime_directory = \"" << dir.string() << "\"\n";
   toml.close();

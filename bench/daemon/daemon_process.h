@@ -18,6 +18,7 @@ namespace gridscan::bench {
 struct DaemonSetup {
   std::string scene = "part:views=8";  // the simcam's scene, whose views the stage turns through
   int width = 1280, height = 1024;     // the simcam's sensor
+  int zstd_level = 0;                  // store.zstd_level; 0: the config's default
 };
 
 class DaemonProcess {

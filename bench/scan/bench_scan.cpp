@@ -2,10 +2,11 @@
 // gridscan-simcam at 1280x1024 with 12 patterns a view (as `make demo` runs them), against the rate
 // the camera alone sustains from the same simcam in the same run: the Aravis backend free-running
 // with no decode (suite `camera`'s client, bench/camera/simcam_stream.h), its frames per second
-// over the 12 patterns of a view. The two take turns, twice: the camera alone, then a daemon
+// over the 12 patterns of a view. They take turns, three times: the camera alone, then a daemon
 // started for one scan of 12 views and stopped (a GigE Vision camera has one controller at a
-// time). A scan is timed from its request until its scan_done event; each view_done brings the
-// daemon's own capture and decode times. Then, with no daemon, the acquisition library captures
+// time) at each store.zstd_level measured, the default first. A scan is timed from its request
+// until its scan_done event; each view_done brings the daemon's own capture, decode and store
+// times. Then, with no daemon, the acquisition library captures
 // views from the same devices (the Aravis camera, the simcam's projector) in one CaptureSession,
 // as gridscand does a scan, and its FrameRecords split a pattern's time: show, trigger, until the
 // exposure (the simcam stamps a software-triggered frame with the host's CLOCK_REALTIME when it
@@ -37,6 +38,9 @@ constexpr int kRounds = 3;
 constexpr int kViews = 12;
 constexpr int kCameraSeconds = 8;
 constexpr double kGoal = 0.9;  // of the camera-alone rate
+// The store's zstd levels scanned each round: the default config's, which the goal is measured
+// at, then 3 (pipeline/io's default, the store's level before store.zstd_level).
+constexpr int kLevels[] = {1, 3};
 const drivers::SensorSize kSensor{1280, 1024};
 
 struct Scan {
@@ -44,7 +48,8 @@ struct Scan {
   int stored = 0;
   std::string error;  // the daemon's error events, when a view or the scan failed
   int patterns = 0;   // frames a view, from the daemon's devices
-  std::vector<double> capture_ms, decode_ms;
+  std::vector<double> capture_ms, decode_ms, store_ms;
+  double patch_bytes = 0;  // the store's bytes over its patches after the scan
 };
 
 // One scan of kViews views, followed on the stream's events (no patches).
@@ -69,11 +74,14 @@ Scan scanOnce(DaemonProcess& daemon) {
     if (kind == "view_done") {
       scan.capture_ms.push_back(event["capture_ms"]);
       scan.decode_ms.push_back(event["decode_ms"]);
+      scan.store_ms.push_back(event["store_ms"]);
     }
     if (kind == "error") scan.error += (scan.error.empty() ? "" : "; ") + event.dump();
     if (kind == "scan_done" && event["scan_id"] == id) {
       scan.seconds = std::chrono::duration<double>(Clock::now() - start).count();
       scan.stored = event["stored"];
+      const nlohmann::json store = daemon.control().status()["store"];
+      scan.patch_bytes = store["bytes"].get<double>() / store["patches"].get<double>();
       if (!started || scan.capture_ms.size() != std::size_t(scan.stored))
         throw std::runtime_error("scan " + std::to_string(id) + ": the events subscriber missed " +
                                  "events (scan_started seen: " + (started ? "yes" : "no") + ", " +
@@ -168,10 +176,15 @@ int run(const char* out_path) {
   const auto simcam = startSimcam(GRIDSCAN_BENCH_SIMCAM, {"--serial", "BENCH", "--scene", scene},
                                   (logs / "simcam.log").string());
   Run camera;
-  std::vector<double> camera_fps, scan_rate, capture_ms, decode_ms;
-  double stored = 0, scan_seconds = 0;
+  std::vector<double> camera_fps;
+  // Per level, over the rounds.
+  struct Scans {
+    std::vector<double> rate, capture_ms, decode_ms, store_ms, patch_bytes;
+    double stored = 0, seconds = 0;
+    std::string failures;
+  };
+  Scans scans[std::size(kLevels)];
   int patterns = 0;
-  std::string failures;
   for (int round = 0; round < kRounds; ++round) {
     prepareDevice(kSensor, 1000);  // as fast as the simcam makes frames
     const Run alone = runBackend(simcam->pid(), kCameraSeconds);
@@ -179,25 +192,32 @@ int run(const char* out_path) {
     camera += alone;
     camera_fps.push_back(alone.frames / alone.seconds);
 
-    DaemonProcess daemon(GRIDSCAN_BENCH_GRIDSCAND, logs / ("daemon-" + std::to_string(round)),
-                         {.scene = scene});
-    const Scan scan = scanOnce(daemon);
-    daemon.stop();
-    patterns = scan.patterns;
-    scan_rate.push_back(scan.stored / scan.seconds);
-    stored += scan.stored, scan_seconds += scan.seconds;
-    if (!scan.error.empty())
-      failures += format("; scan %d stored %d of %d views: %s", round + 1, scan.stored, kViews,
-                         scan.error.c_str());
-    capture_ms.insert(capture_ms.end(), scan.capture_ms.begin(), scan.capture_ms.end());
-    decode_ms.insert(decode_ms.end(), scan.decode_ms.begin(), scan.decode_ms.end());
+    for (std::size_t l = 0; l < std::size(kLevels); ++l) {
+      DaemonProcess daemon(GRIDSCAN_BENCH_GRIDSCAND,
+                           logs / format("daemon-%d-zstd%d", round, kLevels[l]),
+                           {.scene = scene, .zstd_level = kLevels[l]});
+      const Scan scan = scanOnce(daemon);
+      daemon.stop();
+      patterns = scan.patterns;
+      Scans& s = scans[l];
+      s.rate.push_back(scan.stored / scan.seconds);
+      s.stored += scan.stored, s.seconds += scan.seconds;
+      if (!scan.error.empty())
+        s.failures += format("; scan %d stored %d of %d views: %s", round + 1, scan.stored, kViews,
+                             scan.error.c_str());
+      s.capture_ms.insert(s.capture_ms.end(), scan.capture_ms.begin(), scan.capture_ms.end());
+      s.decode_ms.insert(s.decode_ms.end(), scan.decode_ms.begin(), scan.decode_ms.end());
+      s.store_ms.insert(s.store_ms.end(), scan.store_ms.begin(), scan.store_ms.end());
+      s.patch_bytes.push_back(scan.patch_bytes);
+    }
   }
 
   const PatternTiming steps = timePatterns(kViews);
 
   const double fps = camera.frames / camera.seconds;
   const double alone_views = fps / patterns;
-  const double views = stored / scan_seconds;
+  const Scans& main = scans[0];
+  const double views = main.stored / main.seconds;
   const double per_view_ms = 1e3 / views;
   Report report("scan");
   const std::string setting = format(
@@ -209,16 +229,35 @@ int run(const char* out_path) {
        alone_views,
        format("gridscand (Aravis camera triggered by software for each pattern, the simcam's "
               "projector, the sim stage) scanning %d views of %d patterns, from the scan request "
-              "to scan_done; views stored over time in %d scans (each: %s views/s); the peer: "
-              "the Aravis "
+              "to scan_done, store.zstd_level %d (the default); views stored over time in %d "
+              "scans (each: %s views/s); the peer: the Aravis "
               "backend free-running from the same simcam with no decode, %.1f frames/s over "
               "%d s runs taking turns with the scans, / %d. Higher is better, a ratio above 1 "
               "favours the peer. Goal: at least %.0f%% of the camera alone, every scan whole: "
               "%.0f%%, %s%s; %s",
-              kViews, patterns, kRounds, listed(scan_rate).c_str(), fps, kCameraSeconds, patterns,
-              100 * kGoal, 100 * views / alone_views,
-              views >= kGoal * alone_views && failures.empty() ? "met" : "NOT met",
-              failures.c_str(), setting.c_str())});
+              kViews, patterns, kLevels[0], kRounds, listed(main.rate).c_str(), fps, kCameraSeconds,
+              patterns, 100 * kGoal, 100 * views / alone_views,
+              views >= kGoal * alone_views && main.failures.empty() ? "met" : "NOT met",
+              main.failures.c_str(), setting.c_str())});
+  for (std::size_t l = 1; l < std::size(kLevels); ++l) {
+    const Scans& s = scans[l];
+    const double v = s.stored / s.seconds;
+    report.add(
+        {format("views per second, store.zstd_level %d", kLevels[l]), v, "views/s",
+         "camera alone: frames/s / patterns", alone_views,
+         format("as above, in the same rounds, with the store's zstd at level %d: %.0f%% "
+                "of the camera alone (each: %s views/s)%s",
+                kLevels[l], 100 * v / alone_views, listed(s.rate).c_str(), s.failures.c_str())});
+  }
+  for (std::size_t l = 0; l < std::size(kLevels); ++l) {
+    const Scans& s = scans[l];
+    report.add({format("store a patch, zstd level %d", kLevels[l]), mean(s.store_ms), "ms", "",
+                std::nullopt,
+                format("the store thread's encode and write of a patch (view_done's store_ms), "
+                       "mean over %zu views, beside the decode's %.0f ms; %.2f MB a patch on "
+                       "disk",
+                       s.store_ms.size(), mean(s.decode_ms), mean(s.patch_bytes) / 1e6)});
+  }
   report.add({"camera alone", fps, "frames/s", "", std::nullopt,
               format("the Aravis backend free-running (1000 Hz asked: all the simcam makes), "
                      "each frame copied out and nothing else; runs: %s frames/s; "
@@ -229,8 +268,10 @@ int run(const char* out_path) {
               1e3 / alone_views,
               format("the daemon's own times, mean over the %zu views: capture %.0f ms (the "
                      "stage's move and the %d frames, host-stepped: show, trigger, grab each), "
-                     "decode %.0f ms (overlapped with the next view's capture)",
-                     capture_ms.size(), mean(capture_ms), patterns, mean(decode_ms))});
+                     "decode %.0f ms and store %.0f ms (each on a thread of its own, overlapped "
+                     "with the next view's capture), zstd level %d",
+                     main.capture_ms.size(), mean(main.capture_ms), patterns, mean(main.decode_ms),
+                     mean(main.store_ms), kLevels[0])});
   double pattern_ms = 0;
   for (const auto* v : {&steps.rest.show, &steps.rest.trigger, &steps.rest.to_exposure,
                         &steps.rest.to_arrival, &steps.rest.to_grabbed})
