@@ -2,9 +2,10 @@
 // mesh whose vertices are their measured points. Each patch is triangulated on its grid
 // (triangulate.h), and where the kept parts of two patches still lie on one another (the narrow
 // strip where both kept a spot), the later patch's triangle goes: a triangle of patch j goes when
-// its centroid, seen along j's ray, crosses a kept triangle of an earlier patch (the crossing rule
-// of overlap removal, same distance and angle), or when an earlier patch's kept triangle's centroid
-// crosses it. So no kept triangle's centroid lies on another patch's kept triangle.
+// its centroid, seen along j's ray, crosses a kept triangle of an earlier patch (overlap removal's
+// crossing rule: within max_distance, facing the same side; no normal angle), or when an earlier
+// patch's kept triangle's centroid crosses it. So no kept triangle's centroid lies on another
+// patch's kept triangle. The seams between the patches' kept parts are not stitched.
 //
 // The mesh stays as cell codes per patch, a byte a cell; the PLY writer (pipeline/io/merged_ply.h)
 // streams the vertices and faces from them.
