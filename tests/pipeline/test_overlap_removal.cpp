@@ -179,7 +179,9 @@ TEST_F(OverlapRemoval, RemovesTheDoublesLeavesNoHoleAndKeepsExactPointsOnTheSurf
 }
 
 TEST(OverlapRemovalNoise, AveragingTakesItDown) {
-  const std::vector<DepthPatch> truth = testing::partTruthViews();
+  // Three neighbouring views: every averaged point has the pairs and triples of a full turntable,
+  // at three eighths of its cost (the suite runs under ASan too).
+  const std::vector<DepthPatch> truth = testing::partTruthViews(3);
   std::vector<DepthPatch> patches = truth;
   const float sigma = 0.02f;  // mm, about the decoder's floor on this rig
   std::mt19937 rng(7);
