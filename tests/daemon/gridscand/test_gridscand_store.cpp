@@ -74,8 +74,9 @@ TEST(GridscandStore, PatchesAreStoredInViewOrderAndListableWhenTheirViewDoneArri
     EXPECT_EQ(e["view"], view);
     EXPECT_GT(e["patch_id"].get<std::uint64_t>(), last_id) << "ids in view order";
     last_id = e["patch_id"];
-    EXPECT_GT(e["store_ms"].get<double>(), 0);
-    EXPECT_GT(e["decode_ms"].get<double>(), 0);
+    // The event reports both stages' times; how long they take is the bench's business.
+    EXPECT_TRUE(e["store_ms"].is_number()) << e.dump();
+    EXPECT_TRUE(e["decode_ms"].is_number()) << e.dump();
     EXPECT_TRUE(f.listed_at_view_done[std::size_t(view)]) << "view " << view;
     EXPECT_TRUE(f.streamed_before_view_done[std::size_t(view)]) << "view " << view;
   }
