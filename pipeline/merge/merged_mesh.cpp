@@ -14,14 +14,6 @@
 namespace gridscan {
 namespace {
 
-// The pixels of triangle `bit` (kFirstTriangle or kSecondTriangle) of cell (u, v) with `code`, in
-// cell_mesh.h's order.
-std::array<std::int32_t, 3> cellTriangle(std::uint8_t code, std::uint8_t bit, int u, int v, int w) {
-  const std::int32_t a = v * w + u, b = a + 1, c = a + w, d = c + 1;
-  if (code & kDiagonalAD) return bit == kFirstTriangle ? std::array{a, d, b} : std::array{a, c, d};
-  return bit == kFirstTriangle ? std::array{a, c, b} : std::array{b, c, d};
-}
-
 // A triangle's centroid and unit normal (towards its camera) in its camera's frame.
 struct Centroid {
   Eigen::Vector3f point;
@@ -37,21 +29,11 @@ Centroid centroidOf(const DepthPatch& patch, const std::array<std::int32_t, 3>& 
   return {(p[0] + p[1] + p[2]) / 3, normal};
 }
 
-// Patch `from`'s camera frame in patch `to`'s.
-struct Relative {
-  Eigen::Matrix3f rotation;
-  Eigen::Vector3f translation;
-};
-
-Relative relative(const DepthPatch& from, const DepthPatch& to) {
-  const Pose from_to = to.pose().inverse() * from.pose();
-  return {from_to.rotation.cast<float>(), from_to.translation.cast<float>()};
-}
-
 // Whether the centroid `c` of a triangle of a patch whose frame is `rel` in `target`'s crosses a
 // triangle of `target`, and which.
-bool centroidCrosses(const Centroid& c, const Relative& rel, const detail::CrossedSurface& target,
-                     const detail::SameSpot& spot, detail::Crossing& crossing) {
+bool centroidCrosses(const Centroid& c, const detail::RelativeFrame& rel,
+                     const detail::CrossedSurface& target, const detail::SameSpot& spot,
+                     detail::Crossing& crossing) {
   return detail::crossSurface(target, rel.translation, rel.rotation * (c.point / c.point.z()),
                               c.point.z(), rel.rotation * c.normal, spot, crossing);
 }
@@ -99,16 +81,16 @@ MergedMesh mergePatches(std::span<const DepthPatch> patches, const MergeOptions&
     CellMesh& cells = merged.patches[j];
     const DepthPatch& patch = patches[j];
     const int w = patch.width(), columns = cells.cellColumns();
-    std::vector<Relative> to_earlier(j), from_earlier(j);
+    std::vector<detail::RelativeFrame> to_earlier(j), from_earlier(j);
     for (std::size_t i = 0; i < j; ++i) {
-      to_earlier[i] = relative(patch, patches[i]);
-      from_earlier[i] = relative(patches[i], patch);
+      to_earlier[i] = detail::relativeFrame(patch, patches[i]);
+      from_earlier[i] = detail::relativeFrame(patches[i], patch);
     }
     // Its triangles whose centroids cross an earlier patch's: each row band clears its own cells.
     detail::forRowBands(cells.cellRows(), options.threads, [&](int v_begin, int v_end) {
       forTrianglesInRows(cells, v_begin, v_end, [&](int u, int v, std::uint8_t bit) {
         std::uint8_t& code = cells.codes[std::size_t(v) * std::size_t(columns) + u];
-        const Centroid c = centroidOf(patch, cellTriangle(code, bit, u, v, w));
+        const Centroid c = centroidOf(patch, detail::cellTriangle(code, bit, u, v, w));
         detail::Crossing crossing;
         for (std::size_t i = 0; i < j; ++i)
           if (centroidCrosses(c, to_earlier[i], surfaces[i], spot, crossing)) {
@@ -129,7 +111,7 @@ MergedMesh mergePatches(std::span<const DepthPatch> patches, const MergeOptions&
           const std::uint8_t code =
               earlier.codes[std::size_t(v) * std::size_t(earlier.cellColumns()) + u];
           const Centroid c =
-              centroidOf(patches[i], cellTriangle(code, bit, u, v, patches[i].width()));
+              centroidOf(patches[i], detail::cellTriangle(code, bit, u, v, patches[i].width()));
           detail::Crossing crossing;
           if (centroidCrosses(c, from_earlier[i], surfaces[j], spot, crossing))
             crossed[std::size_t(v)].emplace_back(crossing.cell, crossing.triangle);

@@ -61,17 +61,6 @@ PatchView viewOf(const DepthPatch& patch, const OverlapOptions& options) {
   return view;
 }
 
-// Patch j's camera frame seen from patch i's: a point and a ray direction of j in i's frame.
-struct Relative {
-  Eigen::Matrix3f rotation;
-  Eigen::Vector3f translation;  // j's camera centre in i's frame
-};
-
-Relative relative(const DepthPatch& j, const DepthPatch& i) {
-  const Pose j_to_i = i.pose().inverse() * j.pose();
-  return {j_to_i.rotation.cast<float>(), j_to_i.translation.cast<float>()};
-}
-
 // Whether i's measurement beats j's point. Where two patches see a surface alike (a turntable's
 // table, every view at one elevation) their weights are equal but for rounding, and a plain
 // comparison would scatter the spot between them pixel by pixel, leaving neither a triangle. So
@@ -95,8 +84,8 @@ struct Hit {
 
 // Runs visit(i, hit) for every other patch i that measures pixel (u, v) of patch j.
 template <typename Visit>
-void forEachHit(std::span<const PatchView> views, std::span<const Relative> to, std::size_t j,
-                int u, int v, const detail::SameSpot& spot, Visit&& visit) {
+void forEachHit(std::span<const PatchView> views, std::span<const detail::RelativeFrame> to,
+                std::size_t j, int u, int v, const detail::SameSpot& spot, Visit&& visit) {
   const PatchView& source = views[j];
   const DepthPatch& patch = *source.patch;
   const float z = patch.depth()(u, v);
@@ -133,10 +122,11 @@ OverlapReport removeOverlaps(std::span<DepthPatch> patches, const OverlapOptions
   for (PatchView& view : views) view.surface.emplace(*view.patch, view.normals, view.cells);
 
   // relatives[j][i]: patch j's frame in patch i's.
-  std::vector<std::vector<Relative>> relatives(count, std::vector<Relative>(count));
+  std::vector<std::vector<detail::RelativeFrame>> relatives(
+      count, std::vector<detail::RelativeFrame>(count));
   for (std::size_t j = 0; j < count; ++j)
     for (std::size_t i = 0; i < count; ++i)
-      if (i != j) relatives[j][i] = relative(patches[j], patches[i]);
+      if (i != j) relatives[j][i] = detail::relativeFrame(patches[j], patches[i]);
 
   // Step 1, on every patch before any changes.
   for (std::size_t j = 0; j < count; ++j) {

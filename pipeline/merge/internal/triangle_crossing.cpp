@@ -6,6 +6,7 @@
 #include <string>
 
 #include "pipeline/core/error.h"
+#include "pipeline/core/pose.h"
 
 namespace gridscan::detail {
 
@@ -20,6 +21,19 @@ SameSpot sameSpot(const char* what, float max_distance, float max_normal_angle_d
     throw Error(name + ": connectivity max_slope must be a positive number");
   if (threads < 0) throw Error(name + ": threads must not be negative");
   return {max_distance, float(std::cos(max_normal_angle_deg * std::numbers::pi / 180))};
+}
+
+RelativeFrame relativeFrame(const DepthPatch& from, const DepthPatch& to) {
+  const Pose from_to = to.pose().inverse() * from.pose();
+  return {from_to.rotation.cast<float>(), from_to.translation.cast<float>()};
+}
+
+std::array<std::int32_t, 3> cellTriangle(std::uint8_t code, std::uint8_t triangle, int u, int v,
+                                         int width) {
+  const std::int32_t a = v * width + u, b = a + 1, c = a + width, d = c + 1;
+  if (code & kDiagonalAD)
+    return triangle == kFirstTriangle ? std::array{a, d, b} : std::array{a, c, d};
+  return triangle == kFirstTriangle ? std::array{a, c, b} : std::array{b, c, d};
 }
 
 CrossedSurface::CrossedSurface(const DepthPatch& patch, const NormalMap& normals,
@@ -106,14 +120,11 @@ bool crossSurface(const CrossedSurface& surface, const Eigen::Vector3f& o, const
                                  first_holds ? kSecondTriangle : kFirstTriangle};
   for (const std::uint8_t triangle : order) {
     if (!(code & triangle)) continue;
-    // Corner offsets a = 0, b = 1, c = 2, d = 3 (cell_mesh.h's corners and triangle order).
-    static constexpr int kCorners[2][2][3] = {{{0, 2, 1}, {1, 2, 3}}, {{0, 3, 1}, {0, 2, 3}}};
-    const int* corner = kCorners[ad][triangle == kSecondTriangle];
+    const std::array<std::int32_t, 3> pixels = cellTriangle(code, triangle, u0, v0, w);
     Eigen::Vector3f vertex[3];
     for (int k = 0; k < 3; ++k) {
-      const int u = u0 + (corner[k] & 1), v = v0 + (corner[k] >> 1);
-      vertex[k] = patch.point(u, v);
-      out.vertex[k] = v * w + u;
+      vertex[k] = patch.point(pixels[k] % w, pixels[k] / w);
+      out.vertex[k] = pixels[k];
     }
     if (crossTriangle(vertex, *surface.normals, o, d, z, normal, spot, out)) {
       out.cell = cell;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 
 #include "pipeline/core/depth_patch.h"
@@ -12,6 +13,20 @@
 #include "pipeline/geometry/normals.h"
 
 namespace gridscan::detail {
+
+// Patch `from`'s camera frame in patch `to`'s (both placed by their poses), in float for the
+// crossing: a point or ray direction of `from` is rotation * x (+ translation, from's camera
+// centre in to's frame).
+struct RelativeFrame {
+  Eigen::Matrix3f rotation;
+  Eigen::Vector3f translation;
+};
+RelativeFrame relativeFrame(const DepthPatch& from, const DepthPatch& to);
+
+// The pixels of triangle `triangle` (kFirstTriangle or kSecondTriangle) of cell (u, v), whose
+// code is `code`, in a patch `width` pixels wide: cell_mesh.h's corners and order.
+std::array<std::int32_t, 3> cellTriangle(std::uint8_t code, std::uint8_t triangle, int u, int v,
+                                         int width);
 
 // A patch as the crossing reads it. Borrowed: the three must outlive the surface and belong to one
 // patch (same size).
