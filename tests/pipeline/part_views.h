@@ -46,12 +46,25 @@ inline Grid<std::uint8_t> nearEdges(const sim::ViewTruth& truth, int radius) {
   return near;
 }
 
-// The truth depth of the first `views` views (camera_to_world poses, no confidence) on the default
-// rig, and when `near_edges` is given, each view's nearEdges(radius).
+// The default rig with its camera binned `factor` x `factor`: the same lens and field of view with
+// fewer, larger pixels (pixel u' covers pixels factor u' to factor u' + factor - 1). The full
+// turntable's merge tests take a quarter of the time at factor 2 (they run under ASan too).
+inline sim::RigSpec binnedRig(int factor) {
+  sim::RigSpec rig;
+  CameraIntrinsics& c = rig.camera.intrinsics;
+  const double f = factor;
+  c.width /= factor, c.height /= factor;
+  c.fx /= f, c.fy /= f;
+  c.cx = (c.cx - (f - 1) / 2) / f, c.cy = (c.cy - (f - 1) / 2) / f;
+  return rig;
+}
+
+// The truth depth of the first `views` views (camera_to_world poses, no confidence) on the rig
+// binnedRig(binning), and when `near_edges` is given, each view's nearEdges(radius).
 inline std::vector<DepthPatch> partTruthViews(int views = 8,
                                               std::vector<Grid<std::uint8_t>>* near_edges = nullptr,
-                                              int radius = 0) {
-  const sim::RigSpec rig;
+                                              int radius = 0, int binning = 1) {
+  const sim::RigSpec rig = binnedRig(binning);
   const sim::Scene part = sim::namedScene("part");
   std::vector<DepthPatch> patches;
   for (int view = 0; view < views; ++view) {

@@ -1,6 +1,6 @@
-// The merge of the `part` turntable's 8 views (truth depths at true poses, overlaps removed) into
-// one mesh, checked through its PLY file read back: no triangle lies on another patch's, how much
-// of the surface the seams leave open, and the file itself.
+// The merge of the `part` turntable's 8 views (truth depths at true poses, overlaps removed, the
+// camera binned 2x for speed) into one mesh, checked through its PLY file read back: no triangle
+// lies on another patch's, how much of the surface the seams leave open, and the file itself.
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
@@ -115,7 +115,7 @@ class TriangleIndex {
 class MergedMeshTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    truth_ = new std::vector<DepthPatch>(testing::partTruthViews());
+    truth_ = new std::vector<DepthPatch>(testing::partTruthViews(8, nullptr, 0, 2));
     cleaned_ = new std::vector<DepthPatch>(*truth_);
     OverlapOptions overlap;
     overlap.threads = 2;
@@ -174,7 +174,9 @@ TEST_F(MergedMeshTest, HasNoTriangleOnAnotherPatchsAndOpensOnlyNarrowSeams) {
 
   // Seams: the points of the truth that their own view's triangulation covers but the merged
   // mesh does not (every 4th pixel). The merge drops whole triangles and does not stitch yet, so
-  // a seam stays open by less than a triangle of either patch: at most a few footprints.
+  // a seam stays open by less than a triangle of either patch: at most a few footprints wide, a
+  // strip whose share of the surface grows with the pixel (1.3% of the points at full resolution,
+  // 2.8% binned 2x).
   std::size_t covered_before = 0, open = 0;
   double widest = 0;
   for (std::size_t j = 0; j < truth_->size(); ++j) {
@@ -200,12 +202,12 @@ TEST_F(MergedMeshTest, HasNoTriangleOnAnotherPatchsAndOpensOnlyNarrowSeams) {
       "truth points in their own view's mesh but in no merged triangle: %zu of %zu, "
       "the farthest %.3f mm from a vertex (%.1f footprints)\n",
       open, covered_before, widest, widest / footprint);
-  EXPECT_LT(open, covered_before / 50);
+  EXPECT_LT(open, covered_before / 25);
   EXPECT_LT(widest, 4 * footprint);
 }
 
 TEST(MergedMeshInput, BadOptionsAndAForeignMeshAreRefusedAndTheFileStays) {
-  const std::vector<DepthPatch> patches = testing::partTruthViews(2);
+  const std::vector<DepthPatch> patches = testing::partTruthViews(2, nullptr, 0, 2);
   MergeOptions bad;
   bad.max_distance = -1;
   EXPECT_THROW(mergePatches(patches, bad), Error);
@@ -245,7 +247,7 @@ TEST(MergedMeshInput, BadOptionsAndAForeignMeshAreRefusedAndTheFileStays) {
 }
 
 TEST(MergedMeshThreads, AnyCountGivesTheSameMesh) {
-  std::vector<DepthPatch> patches = testing::partTruthViews(2);
+  std::vector<DepthPatch> patches = testing::partTruthViews(2, nullptr, 0, 2);
   removeOverlaps(patches);
   MergeOptions options;
   options.threads = 1;

@@ -1,5 +1,6 @@
-// Overlap removal and averaging on the simulator's `part` turntable (8 views, truth poses): what
-// it removes, that it leaves no hole, that the mean stays on the surface and takes the noise down.
+// Overlap removal and averaging on the simulator's `part` turntable (8 views, truth poses, the
+// camera binned 2x for speed): what it removes, that it leaves no hole, that the mean stays on the
+// surface and takes the noise down.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -23,7 +24,7 @@ class OverlapRemoval : public ::testing::Test {
   // threads.
   static void SetUpTestSuite() {
     near_edges_ = new std::vector<Grid<std::uint8_t>>;
-    truth_ = new std::vector<DepthPatch>(testing::partTruthViews(8, near_edges_, kNearEdge));
+    truth_ = new std::vector<DepthPatch>(testing::partTruthViews(8, near_edges_, kNearEdge, 2));
     removed_ = new std::vector<DepthPatch>(*truth_);
     OverlapOptions options;
     options.threads = 2;
@@ -76,7 +77,7 @@ std::size_t pointsNearAnother(const std::vector<DepthPatch>& patches, float dist
 }
 
 TEST(OverlapRemovalOptions, AreCheckedBeforeAnythingChanges) {
-  std::vector<DepthPatch> patches = testing::partTruthViews(2);
+  std::vector<DepthPatch> patches = testing::partTruthViews(2, nullptr, 0, 2);
   const std::size_t before = validCount(patches);
   OverlapOptions bad;
   bad.max_distance = 0;
@@ -149,10 +150,15 @@ TEST_F(OverlapRemoval, RemovesTheDoublesLeavesNoHoleAndKeepsExactPointsOnTheSurf
 
   // Noise-free, a point's mean is its own depth and the depths that other patches' triangles give
   // along its ray: those differ from the surface by the triangles' chord error, none on the part's
-  // planes and s^2 / 8R on its holes' walls (a few micrometres at most for 0.2 to 0.5 mm sampling
-  // s and radii of millimetres), so away from edges the RMS stays well under a micrometre. Within
-  // a few pixels of a crease (a step's edge) the smoothed normals no longer tell the faces apart,
-  // and a triangle that bridges the crease is averaged in: up to half its size off, about 0.1 mm.
+  // planes and at most s^2 / 8R on its holes' walls, for sampling s (a footprint at 450 mm, the far
+  // side) and the narrowest hole's radius R = 3 mm. So away from edges the RMS stays below that
+  // bound. Within a few pixels of a crease (a step's edge) the smoothed normals no longer tell the
+  // faces apart, and a triangle that bridges the crease is averaged in: up to about half its size
+  // off, under 1.5 footprints. Beside that band a few points are off by more than 10 um, a share
+  // that grows with the pixel like the band's (1 in 36,000 at full resolution, 1 in 7,000 binned
+  // 2x); a failure of the averaging would put most of the surface there.
+  const double footprint = 450.0 / truth[0].camera().intrinsics().fx;
+  const double chord = footprint * footprint / (8 * 3.0);
   double sum2 = 0, worst = 0, worst_near = 0;
   std::size_t n = 0, over_10um = 0, over_10um_away = 0;
   for (std::size_t j = 0; j < patches.size(); ++j)
@@ -173,15 +179,15 @@ TEST_F(OverlapRemoval, RemovesTheDoublesLeavesNoHoleAndKeepsExactPointsOnTheSurf
       "kept points away from edges: depth RMS %.3g mm, worst %.3g mm, %zu of %zu over 10 um; "
       "near edges: worst %.3g mm, %zu over 10 um\n",
       rms, worst, over_10um_away, n, worst_near, over_10um - over_10um_away);
-  EXPECT_LT(rms, 0.5e-3);
-  EXPECT_LT(over_10um_away, n / 10000);
-  EXPECT_LT(worst_near, 0.2);
+  EXPECT_LT(rms, chord);
+  EXPECT_LT(over_10um_away, n / 5000);
+  EXPECT_LT(worst_near, 1.5 * footprint);
 }
 
 TEST(OverlapRemovalNoise, AveragingTakesItDown) {
   // Three neighbouring views: every averaged point has the pairs and triples of a full turntable,
   // at three eighths of its cost (the suite runs under ASan too).
-  const std::vector<DepthPatch> truth = testing::partTruthViews(3);
+  const std::vector<DepthPatch> truth = testing::partTruthViews(3, nullptr, 0, 2);
   std::vector<DepthPatch> patches = truth;
   const float sigma = 0.02f;  // mm, about the decoder's floor on this rig
   std::mt19937 rng(7);
@@ -218,7 +224,7 @@ TEST(OverlapRemovalNoise, AveragingTakesItDown) {
 
 TEST(OverlapRemovalThreads, AnyCountGivesTheSameDepths) {
   // Two neighbouring views (cheaper than eight), on one thread and on three.
-  std::vector<DepthPatch> one = testing::partTruthViews(2), two = one;
+  std::vector<DepthPatch> one = testing::partTruthViews(2, nullptr, 0, 2), two = one;
   OverlapOptions options;
   options.threads = 1;
   removeOverlaps(one, options);
