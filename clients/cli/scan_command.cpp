@@ -39,10 +39,12 @@ int runScan(const DaemonOptions& options, const client::ScanOptions& scan) {
     if (!event || (*event)["scan_id"] != id) continue;
     const std::string kind = (*event)["event"];
     if (kind == "view_done") {
-      std::printf("  view %d: patch %llu, %llu points, capture %.0f ms, decode %.0f ms\n",
-                  (*event)["view"].get<int>(), (*event)["patch_id"].get<unsigned long long>(),
-                  (*event)["valid_count"].get<unsigned long long>(),
-                  (*event)["capture_ms"].get<double>(), (*event)["decode_ms"].get<double>());
+      std::printf(
+          "  view %d: patch %llu, %llu points, capture %.0f ms, decode %.0f ms, "
+          "store %.0f ms\n",
+          (*event)["view"].get<int>(), (*event)["patch_id"].get<unsigned long long>(),
+          (*event)["valid_count"].get<unsigned long long>(), (*event)["capture_ms"].get<double>(),
+          (*event)["decode_ms"].get<double>(), (*event)["store_ms"].get<double>());
     } else if (kind == "error") {
       failed = true;
       std::fprintf(stderr, "gridscan: scan %llu: %s\n", static_cast<unsigned long long>(id),
