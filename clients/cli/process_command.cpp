@@ -242,9 +242,10 @@ void runProcess(const ProcessOptions& o) {
   const MergedMesh mesh =
       withProgress("merge", o.threads, merge, [&] { return mergePatches(patches, merge); });
   std::printf(
-      "  merge        %.2f million vertices, %.2f million triangles (%zu grid triangles "
-      "dropped), %.1f s; seams are not stitched yet\n",
-      millions(mesh.vertices), millions(mesh.triangles), mesh.dropped, secondsSince(stage));
+      "  merge        %.2f million vertices, %.2f million triangles (%zu across seams; %zu grid "
+      "triangles dropped), %.1f s\n",
+      millions(mesh.vertices), millions(mesh.triangles), mesh.seams.size(), mesh.dropped,
+      secondsSince(stage));
 
   stage = std::chrono::steady_clock::now();
   writeMergedPly(o.out, patches, mesh);

@@ -57,7 +57,19 @@ void writeMergedPly(const std::filesystem::path& path, std::span<const DepthPatc
       vertices += used[k];
     }
     faces += triangleCount(cells);
+    for (const SeamTriangle& seam : mesh.seams)
+      for (const MeshVertex& vertex : seam)
+        if (vertex.patch == j && !(vertex.pixel >= 0 && std::size_t(vertex.pixel) < used.size() &&
+                                   used[std::size_t(vertex.pixel)]))
+          throw Error(name + ": a seam triangle uses pixel " + std::to_string(vertex.pixel) +
+                      " of patch " + std::to_string(j) + ", which no triangle of it uses");
   }
+  for (const SeamTriangle& seam : mesh.seams)
+    for (const MeshVertex& vertex : seam)
+      if (vertex.patch >= patches.size())
+        throw Error(name + ": a seam triangle uses patch " + std::to_string(vertex.patch) + " of " +
+                    std::to_string(patches.size()));
+  faces += mesh.seams.size();
   if (vertices > std::uint64_t(std::numeric_limits<std::int32_t>::max()))
     throw Error(name + ": " + std::to_string(vertices) +
                 " vertices, more than a PLY int index can address");
@@ -87,6 +99,7 @@ void writeMergedPly(const std::filesystem::path& path, std::span<const DepthPatc
     }
   }
   std::vector<std::int32_t> index;
+  std::vector<std::int32_t> seam_index(3 * mesh.seams.size());
   std::int32_t base = 0;
   for (std::size_t j = 0; j < patches.size(); ++j) {
     markUsed(mesh.patches[j], used);
@@ -105,7 +118,21 @@ void writeMergedPly(const std::filesystem::path& path, std::span<const DepthPatc
       }
     });
     out.write(chunk);
+    for (std::size_t s = 0; s < mesh.seams.size(); ++s)
+      for (int k = 0; k < 3; ++k)
+        if (mesh.seams[s][k].patch == j)
+          seam_index[3 * s + k] = index[std::size_t(mesh.seams[s][k].pixel)];
   }
+  chunk.clear();
+  for (std::size_t s = 0; s < mesh.seams.size(); ++s) {
+    append(chunk, std::uint8_t(3));
+    for (int k = 0; k < 3; ++k) append(chunk, seam_index[3 * s + k]);
+    if (chunk.size() >= (1u << 16)) {
+      out.write(chunk);
+      chunk.clear();
+    }
+  }
+  out.write(chunk);
   out.commit();
 }
 

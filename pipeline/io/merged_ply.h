@@ -5,7 +5,8 @@
 //
 // Vertices are the measured points that the triangles use, float x y z in mm in the world frame,
 // patch by patch and each in pixel order; faces are `property list uchar int vertex_indices`,
-// counter-clockwise seen from their patch's camera, patch by patch in cell_mesh.h's order.
+// counter-clockwise seen from their patch's camera, patch by patch in cell_mesh.h's order, then
+// the seam triangles in the mesh's order.
 // Comments say `gridscan merged mesh`, `frame world` and `patches N`.
 #pragma once
 
@@ -18,7 +19,8 @@
 namespace gridscan {
 
 // Throws gridscan::Error, and leaves `path` as it was, when `mesh` is not of `patches` (another
-// count or size, invalid codes, a triangle on a pixel without a point), when it has more
+// count or size, invalid codes, a triangle on a pixel without a point, a seam triangle on a pixel
+// that no grid triangle uses), when it has more
 // vertices than an int index can address, or when the file cannot be written.
 void writeMergedPly(const std::filesystem::path& path, std::span<const DepthPatch> patches,
                     const MergedMesh& mesh);

@@ -2,13 +2,16 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
+#include "pipeline/core/error.h"
 #include "pipeline/core/pose.h"
 #include "pipeline/geometry/normals.h"
 #include "pipeline/geometry/triangulate.h"
 #include "pipeline/internal/row_bands.h"
+#include "pipeline/merge/internal/seam_stitching.h"
 #include "pipeline/merge/internal/triangle_crossing.h"
 
 namespace gridscan {
@@ -61,6 +64,8 @@ MergedMesh mergePatches(std::span<const DepthPatch> patches, const MergeOptions&
   detail::SameSpot spot =
       detail::sameSpot("merge", options.max_distance, 180, options.connectivity, options.threads);
   spot.vertex_normals = false;
+  if (!(options.seam_reach > 0) || !std::isfinite(options.seam_reach))
+    throw Error("merge: seam_reach must be a positive number of edge lengths");
   const std::size_t count = patches.size();
   MergedMesh merged;
   merged.patches.resize(count);
@@ -123,6 +128,10 @@ MergedMesh mergePatches(std::span<const DepthPatch> patches, const MergeOptions&
     if (options.progress) options.progress(j + 1, count);
   }
 
+  if (options.stitch)
+    merged.seams = detail::stitchSeams(patches, surfaces, options.seam_reach, options.max_distance,
+                                       options.threads);
+
   for (std::size_t j = 0; j < count; ++j) {
     const CellMesh& cells = merged.patches[j];
     Grid<std::uint8_t> used(patches[j].width(), patches[j].height(), 0);
@@ -133,6 +142,7 @@ MergedMesh mergePatches(std::span<const DepthPatch> patches, const MergeOptions&
     for (std::size_t k = 0; k < used.size(); ++k) merged.vertices += used[k];
   }
   merged.dropped = grid_triangles - merged.triangles;
+  merged.triangles += merged.seams.size();
   return merged;
 }
 

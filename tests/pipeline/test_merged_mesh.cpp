@@ -145,13 +145,17 @@ TEST_F(MergedMeshTest, HasNoTriangleOnAnotherPatchsAndOpensOnlyNarrowSeams) {
   const PlyData mesh = readPly(dir / "merged.ply");
   ASSERT_EQ(mesh.vertices.size(), merged_->vertices);
   ASSERT_EQ(mesh.faces.size(), merged_->triangles);
-  std::printf("merged: %zu vertices, %zu triangles, %zu grid triangles dropped\n",
-              merged_->vertices, merged_->triangles, merged_->dropped);
+  std::printf(
+      "merged: %zu vertices, %zu triangles (%zu across seams), %zu grid triangles dropped\n",
+      merged_->vertices, merged_->triangles, merged_->seams.size(), merged_->dropped);
 
   // Which patch each face came from: the file holds them patch by patch.
   std::vector<std::uint32_t> face_patch;
   for (std::size_t j = 0; j < merged_->patches.size(); ++j)
     face_patch.insert(face_patch.end(), triangleCount(merged_->patches[j]), std::uint32_t(j));
+  // The seam triangles come last, each a patch of its own here: one lying on a patch's triangle
+  // overlaps it as much as another patch's would.
+  face_patch.resize(mesh.faces.size(), std::uint32_t(merged_->patches.size()));
   const TriangleIndex index(mesh, 0.5f);
 
   // No overlap: a triangle's centroid on a triangle of another patch (within 0.02 mm of its
@@ -173,11 +177,13 @@ TEST_F(MergedMeshTest, HasNoTriangleOnAnotherPatchsAndOpensOnlyNarrowSeams) {
   EXPECT_LT(overlapping, mesh.faces.size() / 100000);
 
   // Seams: the points of the truth that their own view's triangulation covers but the merged
-  // mesh does not (every 4th pixel). The merge drops whole triangles and does not stitch yet, so
-  // a seam stays open by less than a triangle of either patch: at most a few footprints wide, a
-  // strip whose share of the surface grows with the pixel (1.3% of the points at full resolution,
-  // 2.8% binned 2x).
-  std::size_t covered_before = 0, open = 0;
+  // mesh does not (every 4th pixel), with the seams' triangles and without. Without, a seam stays
+  // open by less than a triangle of either patch: at most a few footprints wide, a strip whose
+  // share of the surface grows with the pixel (1.3% of the points at full resolution, 2.8% binned
+  // 2x). The stitching closes most of it; it leaves gaps where a boundary edge finds no other
+  // patch's boundary vertex across, or where its triangle would overlap a kept one.
+  const std::uint32_t seam_face = std::uint32_t(merged_->patches.size());
+  std::size_t covered_before = 0, open = 0, open_unstitched = 0;
   double widest = 0;
   for (std::size_t j = 0; j < truth_->size(); ++j) {
     const DepthPatch& view = (*truth_)[j];
@@ -190,8 +196,12 @@ TEST_F(MergedMeshTest, HasNoTriangleOnAnotherPatchsAndOpensOnlyNarrowSeams) {
       ++covered_before;
       const int u = int(k % std::size_t(view.width())), v = int(k / std::size_t(view.width()));
       const Eigen::Vector3f q = view.worldPoint(u, v).cast<float>();
-      bool covered = false;
-      index.holding(q, 0.02f, [&](std::uint32_t) { covered = true; });
+      bool covered = false, covered_unstitched = false;
+      index.holding(q, 0.02f, [&](std::uint32_t t) {
+        covered = true;
+        covered_unstitched = covered_unstitched || face_patch[t] != seam_face;
+      });
+      open_unstitched += !covered_unstitched;
       if (covered) continue;
       ++open;
       widest = std::max(widest, double(index.nearestVertex(q)));
@@ -199,10 +209,11 @@ TEST_F(MergedMeshTest, HasNoTriangleOnAnotherPatchsAndOpensOnlyNarrowSeams) {
   }
   const float footprint = 450.0f / float((*truth_)[0].camera().intrinsics().fx);
   std::printf(
-      "truth points in their own view's mesh but in no merged triangle: %zu of %zu, "
-      "the farthest %.3f mm from a vertex (%.1f footprints)\n",
-      open, covered_before, widest, widest / footprint);
-  EXPECT_LT(open, covered_before / 25);
+      "truth points in their own view's mesh but in no merged triangle: %zu of %zu (%zu without "
+      "the seams' triangles), the farthest %.3f mm from a vertex (%.1f footprints)\n",
+      open, covered_before, open_unstitched, widest, widest / footprint);
+  EXPECT_LT(open_unstitched, covered_before / 25);
+  EXPECT_LT(open, open_unstitched / 2);
   EXPECT_LT(widest, 4 * footprint);
 }
 
@@ -213,6 +224,9 @@ TEST(MergedMeshInput, BadOptionsAndAForeignMeshAreRefusedAndTheFileStays) {
   EXPECT_THROW(mergePatches(patches, bad), Error);
   bad = {};
   bad.threads = -2;
+  EXPECT_THROW(mergePatches(patches, bad), Error);
+  bad = {};
+  bad.seam_reach = 0;
   EXPECT_THROW(mergePatches(patches, bad), Error);
 
   const MergedMesh merged = mergePatches(patches);
@@ -227,6 +241,16 @@ TEST(MergedMeshInput, BadOptionsAndAForeignMeshAreRefusedAndTheFileStays) {
   forEachTriangle(merged.patches[0],
                   [&](const GridMesh::Triangle& t) { holed[0].depth()[t[0]] = std::nanf(""); });
   EXPECT_THROW(writeMergedPly(dir / "merged.ply", holed, merged), Error);
+  ASSERT_FALSE(merged.seams.empty());
+  foreign = merged;
+  foreign.seams[0][2].patch = 2;
+  EXPECT_THROW(writeMergedPly(dir / "merged.ply", patches, foreign), Error);
+  foreign = merged;
+  const DepthPatch& seam_patch = patches[foreign.seams[0][2].patch];
+  std::int32_t no_point = 0;
+  while (!std::isnan(seam_patch.depth()[std::size_t(no_point)])) ++no_point;
+  foreign.seams[0][2].pixel = no_point;
+  EXPECT_THROW(writeMergedPly(dir / "merged.ply", patches, foreign), Error);
   EXPECT_EQ(readFile(dir / "merged.ply"), "old");
   EXPECT_EQ(testing::filesIn(dir), (std::vector<std::string>{"merged.ply"}));
 
@@ -244,6 +268,15 @@ TEST(MergedMeshInput, BadOptionsAndAForeignMeshAreRefusedAndTheFileStays) {
                                                    int(first / std::size_t(patches[0].width())))
                                        .cast<float>();
   EXPECT_LT((mesh.vertices[0] - expected).norm(), 1e-4f);
+  // The seam triangles come last: the first one's corners are its pixels' points.
+  const auto& face = mesh.faces[merged.triangles - merged.seams.size()];
+  for (int k = 0; k < 3; ++k) {
+    const MeshVertex& corner = merged.seams[0][std::size_t(k)];
+    const DepthPatch& patch = patches[corner.patch];
+    const Eigen::Vector3f point =
+        patch.worldPoint(corner.pixel % patch.width(), corner.pixel / patch.width()).cast<float>();
+    EXPECT_LT((mesh.vertices[std::size_t(face[std::size_t(k)])] - point).norm(), 1e-4f) << k;
+  }
 }
 
 TEST(MergedMeshThreads, AnyCountGivesTheSameMesh) {
@@ -257,8 +290,10 @@ TEST(MergedMeshThreads, AnyCountGivesTheSameMesh) {
   ASSERT_EQ(one.patches.size(), three.patches.size());
   for (std::size_t j = 0; j < one.patches.size(); ++j)
     EXPECT_TRUE(one.patches[j].codes == three.patches[j].codes) << "patch " << j;
+  EXPECT_TRUE(one.seams == three.seams);
   EXPECT_EQ(one.triangles, three.triangles);
   EXPECT_GT(one.dropped, 0u);
+  EXPECT_FALSE(one.seams.empty());
 }
 
 }  // namespace
