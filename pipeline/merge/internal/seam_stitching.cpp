@@ -134,9 +134,13 @@ std::vector<SeamTriangle> stitchSeams(std::span<const DepthPatch> patches,
         if (!(side.norm() > 0) || !(length > 0)) continue;
         const Eigen::Vector3f plane = side.normalized(), mid = (p + q) / 2;
         const float limit = reach * length;
-        float best = limit;
+        // The vertex that sees the edge under the largest angle: the strip's Delaunay
+        // triangle on this side, on which the edges of the other side agree (the vertex nearest
+        // the midpoint left a quarter more open, where ties split a quad both ways).
+        float best_cos = 1;
         std::size_t best_patch = count;
         std::int32_t best_pixel = 0;
+        Eigen::Vector3f best_point;
         for (std::size_t i = 0; i < count; ++i) {
           if (i == j) continue;
           const DepthPatch& other = patches[i];
@@ -155,25 +159,22 @@ std::vector<SeamTriangle> stitchSeams(std::span<const DepthPatch> patches,
               if (!on_boundary[i][std::size_t(k)]) continue;
               // The candidate in this patch's frame.
               const Eigen::Vector3f c = back * (other.point(u, v) - to[i].translation);
-              const float distance = (c - mid).norm();
-              if (!(distance < best)) continue;
+              if (!((c - mid).norm() < limit)) continue;
+              const float cos_angle = (p - c).normalized().dot((q - c).normalized());
+              if (!(cos_angle < best_cos)) continue;
               // The new triangle (q, p, c) continues the surface past the edge: its normal
               // agrees with the edge's triangle's, within 60 degrees.
               const Eigen::Vector3f normal = (p - q).cross(c - q);
               if (!(normal.dot(plane) > 0.5f * normal.norm())) continue;
-              best = distance, best_patch = i, best_pixel = k;
+              best_cos = cos_angle, best_patch = i, best_pixel = k, best_point = c;
             }
         }
-        if (best_patch == count) continue;
-        const Eigen::Vector3f c =
-            to[best_patch].rotation.transpose() *
-            (patches[best_patch].point(best_pixel % patches[best_patch].width(),
-                                       best_pixel / patches[best_patch].width()) -
-             to[best_patch].translation);
         // Where the gap is not one (the patches' kept parts still lie on one another there),
         // or where a patch's surface goes on under it, the new triangle would overlap kept ones:
         // no kept triangle's centroid may lie on it, nor its centroid on a kept triangle.
-        if (overlapsKept(patches, surfaces, to, {q, p, c}, max_distance)) continue;
+        if (best_patch == count ||
+            overlapsKept(patches, surfaces, to, {q, p, best_point}, max_distance))
+          continue;
         found[std::size_t(e)] = {MeshVertex{std::uint32_t(j), edge.to},
                                  MeshVertex{std::uint32_t(j), edge.from},
                                  MeshVertex{std::uint32_t(best_patch), best_pixel}};

@@ -1,8 +1,8 @@
 // Closing the seams of the merge (paper 5's zippering, without new vertices): the gap between two
 // patches' kept parts is a strip between their boundaries, at most a triangle or two wide. Each
-// boundary edge that faces such a gap gets one triangle, to the nearest boundary vertex of another
-// patch across it, so the strip fills as two polylines are joined: every edge of either side with
-// a vertex of the other. Internal to pipeline/merge: mergePatches calls it.
+// boundary edge that faces such a gap gets one triangle, to a boundary vertex of another patch
+// across it, so the strip fills as two polylines are joined: every edge of either side with a
+// vertex of the other. Internal to pipeline/merge: mergePatches calls it.
 #pragma once
 
 #include <span>
@@ -15,9 +15,9 @@
 namespace gridscan::detail {
 
 // The seam triangles of the kept meshes `surfaces` (one per patch, over the merged cell codes):
-// for each boundary edge of a patch, the triangle to the nearest boundary vertex of another patch
-// within `reach` edge lengths of the edge's midpoint, on the far side of the edge in its triangle's
-// plane (so the new triangle continues the surface with the same orientation), unless it overlaps
+// for each boundary edge of a patch, the triangle to the boundary vertex of another patch that sees
+// the edge under the largest angle (the strip's Delaunay triangle on that side), within `reach`
+// edge lengths of the edge's midpoint, on the far side of the edge in its triangle's plane (so the new triangle continues the surface with the same orientation), unless it overlaps
 // a kept triangle of any patch: one's centroid within `max_distance` mm of the other's plane and
 // inside it. In patch order, then edge order, the same for any thread count.
 std::vector<SeamTriangle> stitchSeams(std::span<const DepthPatch> patches,
