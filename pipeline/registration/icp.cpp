@@ -42,6 +42,7 @@ void validate(const IcpOptions& o) {
   if (!(o.kernel_scale > 0)) fail("kernel_scale must be positive");
   if (!(o.rotation_tolerance > 0) || !(o.translation_tolerance > 0))
     fail("the convergence tolerances must be positive");
+  if (!(o.noise_tolerance >= 0)) fail("noise_tolerance must not be negative");
   if (!(o.min_overlap >= 0 && o.min_overlap <= 1)) fail("min_overlap must be in [0, 1]");
   if (!(o.min_constraint >= 0)) fail("min_constraint must not be negative");
   if (!(o.max_rms > 0)) fail("max_rms must be positive");
@@ -364,8 +365,11 @@ IcpResult alignPair(const IcpPyramid& source, const IcpPyramid& target,
       const Pose turn = Pose::fromAxisAngle(omega, Eigen::Vector3d::Zero());
       // Turn about c, then shift: p -> R (p - c) + c + shift.
       s2t = Pose{turn.rotation, c + shift - turn.rotation * c} * s2t;
-      converged = reversed || (omega.norm() < options.rotation_tolerance &&
-                               shift.norm() < options.translation_tolerance);
+      const bool below_noise =
+          std::sqrt(std::max(0.0, step.dot(s.h * step))) < options.noise_tolerance * result.rms;
+      converged = reversed || below_noise ||
+                  (omega.norm() < options.rotation_tolerance &&
+                   shift.norm() < options.translation_tolerance);
     }
     if (k == finest && !converged)
       return fail(IcpFailure::kNotConverged,

@@ -63,6 +63,13 @@ struct IcpOptions {
   // after half that step.
   double rotation_tolerance = 1e-6;
   double translation_tolerance = 1e-4;
+  // A level has also converged when a step is below this fraction of the pose's standard
+  // deviation that the residuals imply (its Mahalanobis length under sigma^2 (J^T W J)^-1, sigma
+  // the RMS residual): on noisy data the correspondences keep flipping between pixels, and their
+  // steps stay above the fixed tolerances while moving the pose by less than its noise (a
+  // decoded 320x256 pair stepped 0.13 to 0.16 sigma, 4e-4 mm, for 25 iterations). A quarter sigma
+  // adds 3% to the pose's RMS error at most.
+  double noise_tolerance = 0.25;
   // Failure thresholds. At every level: fewer correspondences than min_correspondences, or a
   // smaller overlap (correspondences over the source's valid points at that level) than
   // min_overlap. At the end: a smallest eigenvalue of the normalised system

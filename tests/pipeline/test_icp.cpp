@@ -214,6 +214,7 @@ TEST(Icp, InvalidOptionsAreErrors) {
   rejects([](IcpOptions& o) { o.min_overlap = 2; });
   rejects([](IcpOptions& o) { o.threads = -1; });
   rejects([](IcpOptions& o) { o.finest_level = 4; });
+  rejects([](IcpOptions& o) { o.noise_tolerance = -0.1; });
   IcpOptions three;
   three.levels.resize(3);
   const IcpPyramid pyramid = icpPyramid(p.target.depth, IcpOptions{});
