@@ -4,8 +4,9 @@
 # every projector backend.
 add_executable(
   gridscan main.cpp calibrate_capture.cpp calibrate_command.cpp decode_command.cpp decode_summary.cpp devices_command.cpp
-           file_commands.cpp patch_export.cpp process_command.cpp pull_command.cpp scan_command.cpp
-           status_command.cpp watch_command.cpp)
+           file_commands.cpp live_scan.cpp merge_stages.cpp patch_export.cpp patch_folder.cpp
+           process_command.cpp pull_command.cpp scan_command.cpp status_command.cpp view_chain.cpp
+           watch_command.cpp)
 target_link_libraries(gridscan PRIVATE gridscan_pipeline gridscan_calib gridscan_drivers
                       gridscan_client CLI11::CLI11 nlohmann_json::nlohmann_json)
 if(GRIDSCAN_WITH_SIMULATOR)

@@ -24,10 +24,9 @@ struct DaemonOptions {
   std::filesystem::path client_key;  // this client's CURVE secret key file
 };
 
-// Adds --endpoint, --timeout, --server-key and --client-key to `command`, bound to `options`.
-inline void addEndpointOptions(CLI::App* command, DaemonOptions& options) {
-  command->add_option("--endpoint", options.endpoint, "gridscand's control endpoint")
-      ->capture_default_str();
+// Adds --timeout, --server-key and --client-key to `command`, bound to `options`: for a command
+// that names the endpoint otherwise (process --from).
+inline void addConnectionOptions(CLI::App* command, DaemonOptions& options) {
   command->add_option("--timeout", options.timeout_s, "Seconds to wait for each reply")
       ->check(CLI::Range(0.001, 3600.0))
       ->capture_default_str();
@@ -37,6 +36,13 @@ inline void addEndpointOptions(CLI::App* command, DaemonOptions& options) {
   command->add_option("--client-key", options.client_key,
                       "CURVE: a file holding this client's secret key, its public key listed in "
                       "the daemon's server.curve_client_keys");
+}
+
+// Adds --endpoint and the connection options to `command`, bound to `options`.
+inline void addEndpointOptions(CLI::App* command, DaemonOptions& options) {
+  command->add_option("--endpoint", options.endpoint, "gridscand's control endpoint")
+      ->capture_default_str();
+  addConnectionOptions(command, options);
 }
 
 inline std::chrono::milliseconds replyTimeout(const DaemonOptions& options) {

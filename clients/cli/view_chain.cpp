@@ -1,0 +1,90 @@
+#include "clients/cli/view_chain.h"
+
+#include <Eigen/Geometry>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <utility>
+
+#include "clients/cli/decode_summary.h"
+
+namespace gridscan::cli {
+namespace {
+
+// The rotation angle (degrees) and translation (mm) of a pose: how far a correction moves.
+std::pair<double, double> sizeOf(const Pose& pose) {
+  return {Eigen::AngleAxisd(pose.rotation).angle() * 180 / M_PI, pose.translation.norm()};
+}
+
+}  // namespace
+
+ViewChain::ViewChain(bool align, int threads) : align_(align) {
+  options_.threads = threads;
+  // A decoded patch's noise makes the finest level creep to its tolerances: its default 10 steps
+  // left 2 of make demo's 7 pairs unconverged, 30 converge them all (37 and 43 steps in all).
+  options_.levels[0].iterations = 30;
+}
+
+void ViewChain::add(DepthPatch patch) {
+  guesses_.push_back(patch.pose());
+  patches_.push_back(std::move(patch));
+  if (!align_) return;
+  const auto start = std::chrono::steady_clock::now();
+  IcpPyramid pyramid = icpPyramid(patches_.back(), options_);
+  const std::size_t k = patches_.size() - 1;
+  if (k == 0) {
+    first_ = pyramid;
+    last_ = std::move(pyramid);
+    seconds_ += secondsSince(start);
+    return;
+  }
+  const Pose guess = guesses_[k - 1].inverse() * guesses_[k];
+  const IcpResult r = alignPair(pyramid, *last_, guess, options_);
+  last_ = std::move(pyramid);
+  const std::string pair = "view " + std::to_string(patches_[k].metadata().view) + " to " +
+                           std::to_string(patches_[k - 1].metadata().view);
+  if (r.converged()) {
+    ++converged_;
+    patches_[k].setPose(patches_[k - 1].pose() * *r.source_to_target);
+    const auto [degrees, mm] = sizeOf(guess.inverse() * *r.source_to_target);
+    std::printf(
+        "  align        %s: moved %.4f deg, %.4f mm from the guess; residual %.4f mm "
+        "RMS, %.0f%% overlap, %d steps\n",
+        pair.c_str(), degrees, mm, r.rms, 100 * r.overlap, r.iterations);
+  } else {
+    patches_[k].setPose(patches_[k - 1].pose() * guess);
+    std::printf("  align        %s: %s; kept its guess\n", pair.c_str(), r.message.c_str());
+  }
+  std::fflush(stdout);
+  seconds_ += secondsSince(start);
+}
+
+std::vector<DepthPatch> ViewChain::finish() {
+  if (!align_) {
+    std::printf("  align        skipped (--no-align): each patch stays at its own pose\n");
+    return std::move(patches_);
+  }
+  const auto start = std::chrono::steady_clock::now();
+  if (patches_.size() > 2) {
+    const Pose chained = patches_.front().pose().inverse() * patches_.back().pose();
+    const IcpResult r = alignPair(*last_, *first_, chained, options_);
+    if (r.converged()) {
+      const auto [degrees, mm] = sizeOf(chained.inverse() * *r.source_to_target);
+      std::printf(
+          "  align        loop: the last view sits %.4f deg, %.4f mm from where the first "
+          "puts it (not spread over the loop)\n",
+          degrees, mm);
+    } else {
+      std::printf("  align        loop: the last view to the first: %s\n", r.message.c_str());
+    }
+  }
+  first_.reset();
+  last_.reset();
+  seconds_ += secondsSince(start);
+  std::printf("  align        %zu of %zu pairs converged, %.1f s\n", converged_,
+              patches_.empty() ? 0 : patches_.size() - 1, seconds_);
+  return std::move(patches_);
+}
+
+}  // namespace gridscan::cli
