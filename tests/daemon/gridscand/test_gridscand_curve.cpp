@@ -3,7 +3,8 @@
 // key gets its replies and the stream, a client without CURVE or with an unlisted key gets no
 // reply at all, and the daemon logs the unlisted key. ipc:// stays plain. The clients are plain
 // ZeroMQ sockets with the options docs/protocol.md names, as a third party would set them; then
-// the `gridscan` CLI (the C++ client library) with key files: it scans with the listed key, and is
+// the `gridscan` CLI (the C++ client library) with key files: it scans and processes a scan live
+// with the listed key, and is
 // told of its refusal without a key or with an unlisted one as soon as ZeroMQ reports the failed
 // handshake, well within a reply timeout it never waits out.
 #include <gtest/gtest.h>
@@ -181,6 +182,13 @@ TEST_F(GridscandCurve, TheCliScansWithKeyFilesAndIsToldOfItsRefusal) {
       run({"pull", "1", "--endpoint", control_, "--out", (dir_ / "out").string()}, keys, "pull");
   ASSERT_EQ(pull.status, 0) << pull.err;
   EXPECT_LT(compareWithTruth(readPatchFile(dir_ / "out" / "patch-1.gsp"), 1).rms_mm, 0.1);
+  // The live pipeline, its control requests and its stream over CURVE.
+  const RunResult process = run({"process", "--from", control_, "--scan", "new", "--views", "2",
+                                 "--no-align", "-o", (dir_ / "merged.ply").string()},
+                                keys, "process");
+  ASSERT_EQ(process.status, 0) << process.out << process.err;
+  EXPECT_CONTAINS(process.out, "gridscan process: scan 2 from " + control_ + ", 2 views");
+  EXPECT_CONTAINS(process.out, "  received     2 views");
 
   // Refused: the reply timeout is far longer than the test may take, so the message can only come
   // from the failed handshake.
