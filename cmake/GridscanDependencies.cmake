@@ -39,7 +39,8 @@ else()
   find_path(CPPZMQ_INCLUDE_DIR zmq.hpp REQUIRED)
   pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 
-  # Ceres: calib/'s bundle adjustment and covariance; nothing else links it.
+  # Ceres: calib/'s bundle adjustment and covariance, and gridscan_alignment's pose graph
+  # (pipeline/CMakeLists.txt); nothing else links it.
   find_package(Ceres 2.1 REQUIRED)
 endif()
 

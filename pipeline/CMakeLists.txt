@@ -1,10 +1,19 @@
 # The heart of gridscan: core types, formats and algorithms. No hardware, nothing from other folders.
 file(GLOB_RECURSE pipeline_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+# The pose graph and the N-view alignment on it need Ceres, which the pipeline-only cross build
+# does not have: they are gridscan_alignment, below.
+set(alignment_sources ${CMAKE_CURRENT_SOURCE_DIR}/registration/pose_graph.cpp
+                      ${CMAKE_CURRENT_SOURCE_DIR}/registration/view_alignment.cpp)
+list(REMOVE_ITEM pipeline_sources ${alignment_sources})
 add_library(gridscan_pipeline STATIC ${pipeline_sources})
 target_include_directories(gridscan_pipeline PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gridscan_pipeline
   PUBLIC Eigen3::Eigen gridscan_options
   PRIVATE PkgConfig::ZSTD PkgConfig::LIBDEFLATE nlohmann_json::nlohmann_json gridscan_opencv hwy::hwy)
+if(NOT GRIDSCAN_PIPELINE_ONLY)
+  add_library(gridscan_alignment STATIC ${alignment_sources})
+  target_link_libraries(gridscan_alignment PUBLIC gridscan_pipeline PRIVATE Ceres::ceres)
+endif()
 
 # The decoder's row loops hold conditionals and square roots: without the first two flags GCC
 # keeps them scalar (a select of a trapping operation, or sqrt setting errno, cannot run

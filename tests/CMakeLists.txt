@@ -195,7 +195,7 @@ if(NOT TARGET gridscan_sim)
   return()
 endif()
 
-gridscan_test_suite(test_pipeline pipeline LINK gridscan_sim gridscan_opencv
+gridscan_test_suite(test_pipeline pipeline LINK gridscan_sim gridscan_alignment gridscan_opencv
                     nlohmann_json::nlohmann_json)
 gridscan_test_suite(test_sim sim LINK gridscan_sim)
 gridscan_test_suite(test_calib calib LINK gridscan_calib gridscan_sim gridscan_opencv)
