@@ -276,6 +276,36 @@ TEST(PoseGraph, BadGraphsAreErrorsThatNameTheViewOrEdge) {
   PoseGraphOptions fixed;
   fixed.fixed_view = 12;
   expectMessage(message(nodes, edges, fixed), "the fixed view 12 is not in the graph");
+  PoseGraphOptions scale;
+  scale.loss_scale = 0;
+  expectMessage(message(nodes, edges, scale), "loss_scale must be positive");
+}
+
+TEST(ViewAlignment, BadInputIsAnErrorBeforeAnyPairIsAligned) {
+  // Empty patches of a small camera: the checks come before the pyramids.
+  const auto camera = CameraModel::shared(
+      {.width = 16, .height = 12, .fx = 20, .fy = 20, .cx = 8, .cy = 6, .distortion = {}});
+  std::vector<DepthPatch> patches(2, DepthPatch(camera));
+  patches[1].metadata().view = 1;
+  auto message = [&](std::vector<DepthPatch> p, const ViewAlignmentOptions& o) {
+    try {
+      alignViews(p, o);
+    } catch (const Error& error) {
+      return std::string(error.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message({patches[0]}, {}), "view alignment: needs at least 2 views, not 1");
+  EXPECT_EQ(message({patches[0], patches[0]}, {}), "view alignment: view 0 is given twice");
+  ViewAlignmentOptions o;
+  o.guessed_overlap_distance = 0;
+  EXPECT_EQ(message(patches, o), "view alignment: guessed_overlap_distance must be positive");
+  o = {};
+  o.min_residual_sigma = 0;
+  EXPECT_EQ(message(patches, o), "view alignment: min_residual_sigma must be positive and finite");
+  o = {};
+  o.min_guessed_overlap = -1;
+  EXPECT_EQ(message(patches, o), "view alignment: min_guessed_overlap must not be negative");
 }
 
 // ICP on the rendered views with the decoder's noise; view 0 at its truth, the others' guesses
