@@ -7,7 +7,7 @@ add_executable(
            file_commands.cpp live_scan.cpp merge_stages.cpp patch_export.cpp patch_folder.cpp
            process_command.cpp pull_command.cpp scan_command.cpp status_command.cpp view_chain.cpp
            watch_command.cpp)
-target_link_libraries(gridscan PRIVATE gridscan_pipeline gridscan_calib gridscan_drivers
+target_link_libraries(gridscan PRIVATE gridscan_pipeline gridscan_alignment gridscan_calib gridscan_drivers
                       gridscan_client CLI11::CLI11 nlohmann_json::nlohmann_json)
 if(GRIDSCAN_WITH_SIMULATOR)
   target_sources(gridscan PRIVATE demo_command.cpp depth_error.cpp mesh_error.cpp sim_command.cpp)

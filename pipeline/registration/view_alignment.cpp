@@ -94,22 +94,31 @@ ViewAlignment alignViews(std::vector<DepthPatch>& patches, const ViewAlignmentOp
   ViewAlignment out;
   out.pairs = choosePairs(patches, pyramids, options);
 
-  std::vector<PoseGraphEdge> edges;
   for (std::size_t k = 0; k < out.pairs.size(); ++k) {
     AlignedPair& p = out.pairs[k];
     const Pose guess = patches[p.target].pose().inverse() * patches[p.source].pose();
     p.icp = alignPair(pyramids[p.source], pyramids[p.target], guess, options.icp);
-    if (p.icp.converged()) {
-      p.edge = int(edges.size());
-      const double sigma = std::max(p.icp.rms, options.min_residual_sigma);
-      const IcpPyramid& source = pyramids[p.source];
-      edges.push_back({p.source_view, p.target_view, *p.icp.source_to_target,
-                       p.icp.information / (sigma * sigma),
-                       *p.icp.source_to_target * source.centroid.front()});
-    }
+    p.source_centroid = pyramids[p.source].centroid.front();
     if (options.progress) options.progress(k + 1, out.pairs.size());
   }
+  return solveAlignedPairs(patches, std::move(out.pairs), options);
+}
 
+ViewAlignment solveAlignedPairs(std::vector<DepthPatch>& patches, std::vector<AlignedPair> pairs,
+                                const ViewAlignmentOptions& options) {
+  validate(patches, options);
+  ViewAlignment out;
+  out.pairs = std::move(pairs);
+  std::vector<PoseGraphEdge> edges;
+  for (AlignedPair& p : out.pairs) {
+    p.edge = -1;
+    if (!p.icp.converged()) continue;
+    p.edge = int(edges.size());
+    const double sigma = std::max(p.icp.rms, options.min_residual_sigma);
+    edges.push_back({p.source_view, p.target_view, *p.icp.source_to_target,
+                     p.icp.information / (sigma * sigma),
+                     *p.icp.source_to_target * p.source_centroid});
+  }
   // The start: the fixed view at its guess, the others reached through the converged pairs in
   // their order, so along the consecutive chain where it holds.
   std::vector<PoseGraphNode> nodes;

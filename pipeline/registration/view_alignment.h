@@ -7,6 +7,7 @@
 // graph checks each consecutive pair against a longer way round.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstddef>
 #include <functional>
 #include <string>
@@ -46,6 +47,8 @@ struct AlignedPair {
   const char* why = "";        // "consecutive", "loop" or "overlap"
   double guessed_overlap = 0;  // the fraction above, at the guesses
   IcpResult icp;
+  // The source's valid points' centroid (camera frame): the edge reports its mm residual there.
+  Eigen::Vector3d source_centroid = Eigen::Vector3d::Zero();
   // The pair's edge in the graph (an index into ViewAlignment::graph.edges), or -1 when ICP
   // failed (icp.message says why).
   int edge = -1;
@@ -62,5 +65,11 @@ struct ViewAlignment {
 // repeat, and when the converged pairs leave views cut off (naming them and every failed pair's
 // reason); the patches then keep their guesses.
 ViewAlignment alignViews(std::vector<DepthPatch>& patches, const ViewAlignmentOptions& options);
+
+// alignViews's graph for pairs whose ICP has already run (a chain that aligned each view as it
+// came): source, target, their views, icp and source_centroid set; edge is set here. The poses of
+// `patches` are the start where no converged pair reaches a view. The same errors.
+ViewAlignment solveAlignedPairs(std::vector<DepthPatch>& patches, std::vector<AlignedPair> pairs,
+                                const ViewAlignmentOptions& options);
 
 }  // namespace gridscan

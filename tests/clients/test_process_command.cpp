@@ -52,7 +52,8 @@ TEST_F(ProcessCommand, MergesAFolderIntoTheMeshTheLibraryMakes) {
   // guesses, which here are exact, so the mesh is the library's from the patches as written.
   EXPECT_CONTAINS(r.out, "  align        view 1 to 0: degenerate");
   EXPECT_CONTAINS(r.out, "kept its guess");
-  EXPECT_CONTAINS(r.out, "  align        0 of 2 pairs converged");
+  EXPECT_CONTAINS(r.out, "  align        0 of 2 consecutive pairs converged");
+  EXPECT_CONTAINS(r.out, "; the views keep the chain's poses");
   EXPECT_CONTAINS(r.out, "  overlaps     ");
   EXPECT_CONTAINS(r.out, "  merge        ");
   EXPECT_CONTAINS(r.out, "  wrote        " + out.string());

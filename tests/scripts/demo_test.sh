@@ -42,7 +42,7 @@ awk -v total="$(sed -n 's/^  views        8 stored, \([0-9]*\) points in all.*/\
     exit bad
   }' "$work/summary.txt" >&2 || fail "the summary disagrees with the truth"
 [ -s "$work/out/merged.ply" ] || fail "no merged mesh $work/out/merged.ply"
-grep -Eq "^    align        [0-7] of 7 pairs converged" "$work/summary.txt" ||
+grep -Eq "^    align        [0-7] of 7 consecutive pairs converged" "$work/summary.txt" ||
   fail "the summary does not say how the 7 pairs aligned"
 awk -v total="$(sed -n 's/^  views        8 stored, \([0-9]*\) points in all.*/\1/p' \
     "$work/summary.txt")" '
