@@ -27,12 +27,14 @@ if(GRIDSCAN_BENCH_PEERS)
                         ${PCL_LIBRARIES} Open3D::Open3D gridscan_opencv ${OPENCV_rgbd_LIBRARY})
 endif()
 
-# Suite `merge`: pairwise ICP against Open3D's point-to-plane ICP and OpenCV contrib's rgbd
-# ICPOdometry, so only with the peers; each peer in its own source file. The pair and its error
-# measure are the ICP tests' (tests/pipeline/icp_pair.cpp).
+# Suite `merge`: the merge against Open3D's TSDF and screened Poisson, and pairwise ICP against
+# Open3D's point-to-plane ICP and OpenCV contrib's rgbd ICPOdometry, so only with the peers; each
+# peer in its own source file. The pair, its error measure and the noise are the ICP tests'
+# (tests/pipeline/icp_pair.cpp).
 if(GRIDSCAN_BENCH_PEERS)
-  add_executable(bench_merge merge/bench_merge.cpp merge/peers_open3d.cpp merge/peers_opencv.cpp
-                             ${PROJECT_SOURCE_DIR}/tests/pipeline/icp_pair.cpp)
+  add_executable(bench_merge merge/bench_merge.cpp merge/merge_rows.cpp merge/merge_methods.cpp
+                             merge/merge_views.cpp merge/mesh_accuracy.cpp merge/peers_open3d.cpp
+                             merge/peers_opencv.cpp ${PROJECT_SOURCE_DIR}/tests/pipeline/icp_pair.cpp)
   target_link_libraries(bench_merge PRIVATE gridscan_pipeline gridscan_sim gridscan_bench_report
                         Open3D::Open3D gridscan_opencv ${OPENCV_rgbd_LIBRARY})
 endif()

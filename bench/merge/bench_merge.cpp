@@ -1,14 +1,23 @@
-// Bench suite `merge`: pairwise alignment (pipeline/registration/icp.h). ICP of views 1 (source)
+// Bench suite `merge`, in two halves. The merge (merge_rows.h): overlap removal, the merged mesh
+// and its PLY against Open3D's TSDF and screened Poisson on 8 aligned views, each in a process of
+// its own (this binary started again with --merge-method), with time, peak RSS, triangles and
+// Chamfer and Hausdorff distances to the truth. And pairwise alignment
+// (pipeline/registration/icp.h): ICP of views 1 (source)
 // and 0 (target) of the simulator's `part` turntable, 45 degrees apart, true depth plus 0.025 mm
 // of Gaussian noise per pixel (the decoder's depth noise, docs/decoding.md), from one start 5
 // degrees and 20 mm off (turned about the overlap's centroid; tests/pipeline/icp_pair.h), ours
 // against Open3D point-to-plane ICP at full resolution and on every 4th pixel of every 4th row,
 // and OpenCV rgbd ICPOdometry, each with its time and final error against the simulator's truth.
 #include <algorithm>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "bench/merge/merge_methods.h"
+#include "bench/merge/merge_rows.h"
 #include "bench/merge/peers.h"
 #include "bench/report.h"
 #include "bench/timing.h"
@@ -17,6 +26,9 @@
 
 namespace gridscan::bench {
 namespace {
+
+// The hidden mode: `bench_merge --merge-method METHOD DIR OUT` runs one merge method.
+constexpr const char* kMethodFlag = "--merge-method";
 
 constexpr int kRounds = 7;  // ours: tens of ms a run, interleaved
 constexpr double kSigma = 0.025;
@@ -162,6 +174,7 @@ int run(const char* out_path) {
                      "once per patch for all its pairs; not in the ICP times above, as the peers' "
                      "normals are not in theirs",
                      pyramid_ms[0].wall_ms)});
+  addMergeRows(report, std::filesystem::read_symlink("/proc/self/exe").c_str(), kMethodFlag);
   report.write(out_path);
   return 0;
 }
@@ -170,5 +183,18 @@ int run(const char* out_path) {
 }  // namespace gridscan::bench
 
 int main(int argc, char** argv) {
+  if (argc >= 2 && std::string(argv[1]) == gridscan::bench::kMethodFlag) {
+    if (argc != 5) {
+      std::fprintf(stderr, "usage: bench_merge %s METHOD DIR OUT\n", argv[1]);
+      return 2;
+    }
+    try {
+      gridscan::bench::runMergeMethod(argv[2], argv[3], argv[4]);
+      return 0;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "bench_merge %s: %s\n", argv[2], e.what());
+      return 1;
+    }
+  }
   return gridscan::bench::suiteMain(argc, argv, "bench_merge", gridscan::bench::run);
 }
