@@ -8,8 +8,8 @@
 #include <unistd.h>
 
 #include <array>
+#include <cstdio>
 #include <filesystem>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -53,13 +53,18 @@ std::vector<std::string> linesStartingWith(const std::string& text, const std::s
 // The received line's counts: listed at the start, from the stream, fetched by id; all -1 when
 // the line is not there.
 std::array<int, 3> receivedCounts(const std::string& out, int views) {
-  std::smatch m;
-  if (!std::regex_search(out, m,
-                         std::regex("  received     " + std::to_string(views) +
-                                    " views \\(.*\\) in .* s: (\\d+) listed at the start, (\\d+) "
-                                    "from the stream, (\\d+) fetched by id")))
-    return {-1, -1, -1};
-  return {std::stoi(m[1]), std::stoi(m[2]), std::stoi(m[3])};
+  // Parsed by hand: std::regex trips GCC 12's -Wmaybe-uninitialized under the sanitizers.
+  for (const std::string& line :
+       linesStartingWith(out, "  received     " + std::to_string(views) + " views (")) {
+    const std::size_t colon = line.find(" s: ");
+    std::array<int, 3> counts{};
+    if (colon != std::string::npos &&
+        std::sscanf(line.c_str() + colon,
+                    " s: %d listed at the start, %d from the stream, %d fetched by id", &counts[0],
+                    &counts[1], &counts[2]) == 3)
+      return counts;
+  }
+  return {-1, -1, -1};
 }
 
 TEST(GridscanProcessLive, AScanProcessedAsItIsStoredGivesTheFolderFormsMesh) {
