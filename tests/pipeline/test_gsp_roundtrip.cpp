@@ -16,6 +16,7 @@
 #include "sim/scaled_sensor.h"
 #include "sim/sphere_on_plane.h"
 #include "tests/support/same_bits.h"
+#include "tests/support/test_dir.h"
 #include "tests/support/test_environment.h"
 
 namespace gridscan {
@@ -56,9 +57,10 @@ class GspRoundTrip : public ::testing::Test {
     patch_->metadata() = {
         0xFFFF'FFFF'FFFF'FFF0ull,     42,        7,
         -1'234'567'890'123'456'789ll, 1.0 / 7.0, "phase-shift \"4+4\" f=[1,8,64] \xc3\xbc"};
-    dir_ = testing::tmpDir() / "gsp_roundtrip";
-    fs::create_directories(dir_);
   }
+  // A directory of each test's own: ctest runs the suite's tests in parallel processes, and one
+  // test's check for temporary files saw another's, in a shared directory.
+  void SetUp() override { dir_ = testing::freshTestDir(); }
   static void TearDownTestSuite() {
     patch_.reset();
     camera_.reset();
@@ -81,12 +83,11 @@ class GspRoundTrip : public ::testing::Test {
 
   static std::shared_ptr<const CameraModel> camera_;
   static std::unique_ptr<DepthPatch> patch_;
-  static fs::path dir_;
+  fs::path dir_;
 };
 
 std::shared_ptr<const CameraModel> GspRoundTrip::camera_;
 std::unique_ptr<DepthPatch> GspRoundTrip::patch_;
-fs::path GspRoundTrip::dir_;
 
 TEST_F(GspRoundTrip, Float32RawAndZstdAreExact) {
   const std::size_t plane = patch_->depth().bytes();
