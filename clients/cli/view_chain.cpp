@@ -106,11 +106,7 @@ std::vector<DepthPatch> ViewChain::finish() {
 }
 
 void ViewChain::solveGraph() {
-  const std::vector<Pose> chain = [&] {
-    std::vector<Pose> poses;
-    for (const DepthPatch& p : patches_) poses.push_back(p.pose());
-    return poses;
-  }();
+  // On an error the patches keep their poses, the chain's (view_alignment.h).
   try {
     const ViewAlignment solved = solveAlignedPairs(patches_, pairs_, options_);
     double worst_degrees = 0, worst_mm = 0;
@@ -132,7 +128,6 @@ void ViewChain::solveGraph() {
         solved.graph.converged ? "converged" : "stopped", solved.graph.iterations, worst_degrees,
         worst_mm);
   } catch (const Error& e) {
-    for (std::size_t k = 0; k < patches_.size(); ++k) patches_[k].setPose(chain[k]);
     std::printf("  align        graph: %s; the views keep the chain's poses\n", e.what());
   }
 }
