@@ -129,8 +129,8 @@ MergedMesh mergePatches(std::span<const DepthPatch> patches, const MergeOptions&
   }
 
   if (options.stitch)
-    merged.seams = detail::stitchSeams(patches, surfaces, options.seam_reach, options.max_distance,
-                                       options.threads);
+    merged.seams = detail::stitchSeams(patches, merged.patches, options.seam_reach,
+                                       options.max_distance, options.threads);
 
   for (std::size_t j = 0; j < count; ++j) {
     const CellMesh& cells = merged.patches[j];

@@ -4,8 +4,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 
 #include "pipeline/internal/row_bands.h"
+#include "pipeline/merge/internal/triangle_crossing.h"
 
 namespace gridscan::detail {
 namespace {
@@ -65,12 +67,12 @@ bool onTriangle(const Eigen::Vector3f& x, const Eigen::Vector3f& a, const Eigen:
 // Whether triangle `t` (in patch frame F, `to[k]` taking F into patch k's) overlaps a kept
 // triangle of any patch: one's centroid on the other, either way, as the merge's rule. The kept
 // triangles looked at are those of the cells that t's corners project into, one cell around.
-bool overlapsKept(std::span<const DepthPatch> patches, std::span<const CrossedSurface> surfaces,
+bool overlapsKept(std::span<const DepthPatch> patches, std::span<const CellMesh> meshes,
                   const std::vector<RelativeFrame>& to, const std::array<Eigen::Vector3f, 3>& t,
                   float distance) {
   for (std::size_t k = 0; k < patches.size(); ++k) {
     const DepthPatch& patch = patches[k];
-    const CellMesh& cells = *surfaces[k].cells;
+    const CellMesh& cells = meshes[k];
     std::array<Eigen::Vector3f, 3> in_k;
     double u_lo = 1e9, u_hi = -1e9, v_lo = 1e9, v_hi = -1e9;
     bool behind = false;
@@ -108,13 +110,12 @@ bool overlapsKept(std::span<const DepthPatch> patches, std::span<const CrossedSu
 }  // namespace
 
 std::vector<SeamTriangle> stitchSeams(std::span<const DepthPatch> patches,
-                                      std::span<const CrossedSurface> surfaces, float reach,
+                                      std::span<const CellMesh> meshes, float reach,
                                       float max_distance, int threads) {
   const std::size_t count = patches.size();
   std::vector<std::vector<BoundaryEdge>> edges(count);
   std::vector<std::vector<std::uint8_t>> on_boundary(count);
-  for (std::size_t j = 0; j < count; ++j)
-    edges[j] = boundaryEdges(*surfaces[j].cells, on_boundary[j]);
+  for (std::size_t j = 0; j < count; ++j) edges[j] = boundaryEdges(meshes[j], on_boundary[j]);
 
   std::vector<SeamTriangle> seams;
   for (std::size_t j = 0; j < count; ++j) {
@@ -122,8 +123,7 @@ std::vector<SeamTriangle> stitchSeams(std::span<const DepthPatch> patches,
     std::vector<RelativeFrame> to(count);
     for (std::size_t i = 0; i < count; ++i) to[i] = relativeFrame(patch, patches[i]);
     const std::vector<BoundaryEdge>& boundary = edges[j];
-    std::vector<SeamTriangle> found(boundary.size());
-    std::vector<std::uint8_t> has(boundary.size(), 0);
+    std::vector<std::optional<SeamTriangle>> found(boundary.size());
     forRowBands(int(boundary.size()), threads, [&](int begin, int end) {
       for (int e = begin; e < end; ++e) {
         const BoundaryEdge& edge = boundary[std::size_t(e)];
@@ -173,16 +173,15 @@ std::vector<SeamTriangle> stitchSeams(std::span<const DepthPatch> patches,
         // or where a patch's surface goes on under it, the new triangle would overlap kept ones:
         // no kept triangle's centroid may lie on it, nor its centroid on a kept triangle.
         if (best_patch == count ||
-            overlapsKept(patches, surfaces, to, {q, p, best_point}, max_distance))
+            overlapsKept(patches, meshes, to, {q, p, best_point}, max_distance))
           continue;
         found[std::size_t(e)] = {MeshVertex{std::uint32_t(j), edge.to},
                                  MeshVertex{std::uint32_t(j), edge.from},
                                  MeshVertex{std::uint32_t(best_patch), best_pixel}};
-        has[std::size_t(e)] = 1;
       }
     });
-    for (std::size_t e = 0; e < found.size(); ++e)
-      if (has[e]) seams.push_back(found[e]);
+    for (const std::optional<SeamTriangle>& seam : found)
+      if (seam) seams.push_back(*seam);
   }
   return seams;
 }

@@ -9,12 +9,12 @@
 #include <vector>
 
 #include "pipeline/core/depth_patch.h"
-#include "pipeline/merge/internal/triangle_crossing.h"
+#include "pipeline/geometry/cell_mesh.h"
 #include "pipeline/merge/merged_mesh.h"
 
 namespace gridscan::detail {
 
-// The seam triangles of the kept meshes `surfaces` (one per patch, over the merged cell codes):
+// The seam triangles of the kept meshes `meshes` (one per patch: the merged cell codes):
 // for each boundary edge of a patch, the triangle to the boundary vertex of another patch that sees
 // the edge under the largest angle (the strip's Delaunay triangle on that side), within `reach`
 // edge lengths of the edge's midpoint, on the far side of the edge in its triangle's plane (so the
@@ -22,7 +22,7 @@ namespace gridscan::detail {
 // of any patch: one's centroid within `max_distance` mm of the other's plane and inside it. In
 // patch order, then edge order, the same for any thread count.
 std::vector<SeamTriangle> stitchSeams(std::span<const DepthPatch> patches,
-                                      std::span<const CrossedSurface> surfaces, float reach,
+                                      std::span<const CellMesh> meshes, float reach,
                                       float max_distance, int threads);
 
 }  // namespace gridscan::detail
