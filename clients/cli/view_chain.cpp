@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <string_view>
 #include <utility>
 
 #include "clients/cli/decode_summary.h"
@@ -61,7 +62,6 @@ void ViewChain::add(DepthPatch patch) {
   const std::string pair = "view " + std::to_string(patches_[k].metadata().view) + " to " +
                            std::to_string(patches_[k - 1].metadata().view);
   if (r.converged()) {
-    ++converged_;
     patches_[k].setPose(patches_[k - 1].pose() * *r.source_to_target);
     const auto [degrees, mm] = sizeOf(guess.inverse() * *r.source_to_target);
     std::printf(
@@ -100,7 +100,10 @@ std::vector<DepthPatch> ViewChain::finish() {
   first_.reset();
   last_.reset();
   seconds_ += secondsSince(start);
-  std::printf("  align        %zu of %zu consecutive pairs converged, %.1f s\n", converged_,
+  const auto converged = std::count_if(pairs_.begin(), pairs_.end(), [](const AlignedPair& p) {
+    return std::string_view(p.why) == "consecutive" && p.icp.converged();
+  });
+  std::printf("  align        %td of %zu consecutive pairs converged, %.1f s\n", converged,
               patches_.empty() ? 0 : patches_.size() - 1, seconds_);
   return std::move(patches_);
 }

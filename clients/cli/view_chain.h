@@ -43,7 +43,6 @@ class ViewChain {
   std::vector<Pose> guesses_;  // each patch's pose as it came
   // Only the first view's pyramid (for the loop) and the last one's (for the next pair) are kept.
   std::optional<IcpPyramid> first_, last_;
-  std::size_t converged_ = 0;
   double seconds_ = 0;  // spent aligning, not waiting for views
 };
 
