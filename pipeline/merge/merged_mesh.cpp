@@ -24,9 +24,8 @@ struct Centroid {
 };
 
 Centroid centroidOf(const DepthPatch& patch, const std::array<std::int32_t, 3>& pixels) {
-  const int w = patch.width();
   Eigen::Vector3f p[3];
-  for (int k = 0; k < 3; ++k) p[k] = patch.point(pixels[k] % w, pixels[k] / w);
+  for (int k = 0; k < 3; ++k) p[k] = detail::pixelPoint(patch, pixels[k]);
   Eigen::Vector3f normal = (p[1] - p[0]).cross(p[2] - p[0]).normalized();
   if (normal.dot(p[0]) > 0) normal = -normal;
   return {(p[0] + p[1] + p[2]) / 3, normal};

@@ -47,10 +47,6 @@ std::vector<BoundaryEdge> boundaryEdges(const CellMesh& cells,
   return edges;
 }
 
-Eigen::Vector3f pointOf(const DepthPatch& patch, std::int32_t pixel) {
-  return patch.point(pixel % patch.width(), pixel / patch.width());
-}
-
 // Whether X lies on triangle (a, b, c): within `distance` of its plane, inside it seen along its
 // normal.
 bool onTriangle(const Eigen::Vector3f& x, const Eigen::Vector3f& a, const Eigen::Vector3f& b,
@@ -96,8 +92,8 @@ bool overlapsKept(std::span<const DepthPatch> patches, std::span<const CellMesh>
         for (const std::uint8_t bit : {kFirstTriangle, kSecondTriangle}) {
           if (!(code & bit)) continue;
           const std::array<std::int32_t, 3> pixels = cellTriangle(code, bit, u, v, patch.width());
-          const Eigen::Vector3f a = pointOf(patch, pixels[0]), b = pointOf(patch, pixels[1]),
-                                c = pointOf(patch, pixels[2]);
+          const Eigen::Vector3f a = pixelPoint(patch, pixels[0]), b = pixelPoint(patch, pixels[1]),
+                                c = pixelPoint(patch, pixels[2]);
           if (onTriangle((a + b + c) / 3, in_k[0], in_k[1], in_k[2], distance) ||
               onTriangle(c_k, a, b, c, distance))
             return true;
@@ -127,8 +123,8 @@ std::vector<SeamTriangle> stitchSeams(std::span<const DepthPatch> patches,
     forRowBands(int(boundary.size()), threads, [&](int begin, int end) {
       for (int e = begin; e < end; ++e) {
         const BoundaryEdge& edge = boundary[std::size_t(e)];
-        const Eigen::Vector3f p = pointOf(patch, edge.from), q = pointOf(patch, edge.to),
-                              t = pointOf(patch, edge.third);
+        const Eigen::Vector3f p = pixelPoint(patch, edge.from), q = pixelPoint(patch, edge.to),
+                              t = pixelPoint(patch, edge.third);
         const Eigen::Vector3f side = (q - p).cross(t - p);
         const float length = (q - p).norm();
         if (!(side.norm() > 0) || !(length > 0)) continue;

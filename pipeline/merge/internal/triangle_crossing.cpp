@@ -123,7 +123,7 @@ bool crossSurface(const CrossedSurface& surface, const Eigen::Vector3f& o, const
     const std::array<std::int32_t, 3> pixels = cellTriangle(code, triangle, u0, v0, w);
     Eigen::Vector3f vertex[3];
     for (int k = 0; k < 3; ++k) {
-      vertex[k] = patch.point(pixels[k] % w, pixels[k] / w);
+      vertex[k] = pixelPoint(patch, pixels[k]);
       out.vertex[k] = pixels[k];
     }
     if (crossTriangle(vertex, *surface.normals, o, d, z, normal, spot, out)) {

@@ -23,6 +23,11 @@ struct RelativeFrame {
 };
 RelativeFrame relativeFrame(const DepthPatch& from, const DepthPatch& to);
 
+// The camera-frame point of pixel index v * width + u.
+inline Eigen::Vector3f pixelPoint(const DepthPatch& patch, std::int32_t pixel) {
+  return patch.point(pixel % patch.width(), pixel / patch.width());
+}
+
 // The pixels of triangle `triangle` (kFirstTriangle or kSecondTriangle) of cell (u, v), whose
 // code is `code`, in a patch `width` pixels wide: cell_mesh.h's corners and order.
 std::array<std::int32_t, 3> cellTriangle(std::uint8_t code, std::uint8_t triangle, int u, int v,
